@@ -1,0 +1,1 @@
+"""The sotlang grammar (``sotlang.lark``), shipped as package data."""

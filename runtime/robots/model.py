@@ -1,0 +1,139 @@
+"""The kinematic model of a robot: Pinocchio, built from the profile's URDF with a free flyer.
+
+Configuration ``q`` (nq,) is Pinocchio's: base position (m), base quaternion (x, y, z, w), then
+one angle (rad) per actuated joint in the model's joint order. Velocities ``v`` (nv,) have the base
+twist (linear, angular, in the base frame) first. Operational frames of the profile (grippers,
+cameras, shoulder, ...) are added to the model as ``OP_FRAME`` frames under their names.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.errors import ProfileError
+from runtime.robots.assets import package_share, resolve_package_uris
+from runtime.robots.profile import FrameSpec, RobotProfile, load_profile
+
+__all__ = ["JointSlot", "RobotModel", "load_robot"]
+
+
+@dataclass(frozen=True)
+class JointSlot:
+    """Where a one-DoF joint lives in q and v."""
+
+    name: str
+    idx_q: int
+    idx_v: int
+
+
+class RobotModel:
+    """A robot profile joined to its Pinocchio model. Build it with :func:`load_robot`."""
+
+    def __init__(self, profile: RobotProfile, model: pin.Model, q_reference: np.ndarray) -> None:
+        self.profile = profile
+        self.model = model
+        self.q_reference = q_reference  # (nq,) the profile's posture (half-sitting on Talos)
+        self.q_reference.setflags(write=False)
+
+    @property
+    def nq(self) -> int:
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        return int(self.model.nv)
+
+    def create_data(self) -> pin.Data:
+        return self.model.createData()
+
+    @cached_property
+    def joints(self) -> dict[str, JointSlot]:
+        """Actuated one-DoF joints by name, in model order (the free flyer excluded)."""
+        out: dict[str, JointSlot] = {}
+        for jid in range(2, self.model.njoints):
+            j = self.model.joints[jid]
+            out[self.model.names[jid]] = JointSlot(self.model.names[jid], j.idx_q, j.idx_v)
+        return out
+
+    def joint(self, name: str) -> JointSlot:
+        try:
+            return self.joints[name]
+        except KeyError:
+            raise ProfileError(
+                f"robot {self.profile.name!r} has no joint {name!r}; "
+                f"joints: {', '.join(self.joints)}"
+            ) from None
+
+    def group_v(self, group: str) -> np.ndarray:
+        """Velocity indices (int array) of the joints of a named joint group, in group order."""
+        return np.array([self.joint(j).idx_v for j in self._group(group)], dtype=int)
+
+    def group_q(self, group: str) -> np.ndarray:
+        """Configuration indices (int array) of the joints of a named joint group."""
+        return np.array([self.joint(j).idx_q for j in self._group(group)], dtype=int)
+
+    def _group(self, group: str) -> tuple[str, ...]:
+        try:
+            return self.profile.joint_groups[group]
+        except KeyError:
+            known = ", ".join(self.profile.joint_groups)
+            raise ProfileError(f"unknown joint group {group!r}; groups: {known}") from None
+
+    def frame_id(self, name: str) -> int:
+        """Index of a frame (URDF link, joint or operational frame) in the Pinocchio model."""
+        if not self.model.existFrame(name):
+            raise ProfileError(f"robot {self.profile.name!r} has no frame {name!r}")
+        return int(self.model.getFrameId(name))
+
+    @cached_property
+    def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper joint position limits (nq,), rad; the base is unbounded."""
+        return self.model.lowerPositionLimit.copy(), self.model.upperPositionLimit.copy()
+
+    @cached_property
+    def velocity_limits(self) -> np.ndarray:
+        """Joint velocity limits (nv,), rad/s; the base's entries are +inf."""
+        v = self.model.velocityLimit.copy()
+        v[:6] = np.inf
+        return v
+
+
+def load_robot(name: str = "talos") -> RobotModel:
+    """Build the Pinocchio model of robot ``name`` from its profile (free-flyer base)."""
+    profile = load_profile(name)
+    share = package_share(profile.model.package)
+    urdf_path = share / profile.model.package / profile.model.urdf
+    srdf_path = share / profile.model.package / profile.model.srdf
+    urdf_text = resolve_package_uris(urdf_path.read_text(encoding="utf-8"), profile.model.package)
+    model = pin.buildModelFromXML(urdf_text, pin.JointModelFreeFlyer())
+    pin.loadReferenceConfigurations(model, str(srdf_path), False)
+    if profile.model.posture not in model.referenceConfigurations:
+        raise ProfileError(
+            f"{srdf_path} has no posture {profile.model.posture!r}; "
+            f"it has: {', '.join(k for k in model.referenceConfigurations)}"
+        )
+    q_ref = np.array(model.referenceConfigurations[profile.model.posture], dtype=float)
+    for spec in (*profile.frames.values(), *(c.as_frame() for c in profile.cameras.values())):
+        _add_frame(model, spec)
+    return RobotModel(profile, model, q_ref)
+
+
+def _add_frame(model: pin.Model, spec: FrameSpec) -> None:
+    if not model.existFrame(spec.parent):
+        raise ProfileError(f"frame {spec.name!r}: parent {spec.parent!r} is not in the URDF")
+    parent_id = model.getFrameId(spec.parent)
+    parent = model.frames[parent_id]
+    local = pin.SE3(pin.rpy.rpyToMatrix(*spec.rpy), np.array(spec.xyz))
+    model.addFrame(
+        pin.Frame(
+            spec.name,
+            parent.parentJoint,
+            parent_id,
+            parent.placement * local,
+            pin.FrameType.OP_FRAME,
+        )
+    )

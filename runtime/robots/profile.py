@@ -1,0 +1,204 @@
+"""Robot profiles: the names and mounting poses a mission can refer to.
+
+A profile is a YAML file next to this module (``<name>.yaml``). Loading one needs only PyYAML, so
+that the language checker can resolve names without importing Pinocchio or MuJoCo; the kinematic
+model built from it lives in :mod:`runtime.robots.model`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from runtime.errors import ProfileError
+
+__all__ = [
+    "PROFILE_DIR",
+    "CameraSpec",
+    "FootSpec",
+    "FrameSpec",
+    "GripperSpec",
+    "ModelSource",
+    "RobotProfile",
+    "available_robots",
+    "load_profile",
+]
+
+PROFILE_DIR = Path(__file__).resolve().parent
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    """An operational frame rigidly attached to a frame of the URDF.
+
+    ``xyz`` (m) and ``rpy`` (rad, roll-pitch-yaw about the parent's fixed axes) give the pose of
+    this frame in ``parent``.
+    """
+
+    name: str
+    parent: str
+    xyz: tuple[float, float, float]
+    rpy: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    """A pinhole camera. Its optical frame has Z forward, X right and Y down (image axes)."""
+
+    name: str
+    parent: str
+    xyz: tuple[float, float, float]
+    rpy: tuple[float, float, float]
+    width: int  # pixels
+    height: int  # pixels
+    fovy_deg: float  # vertical field of view, degrees
+
+    @property
+    def focal_px(self) -> float:
+        """Focal length in pixels, f = (h/2) / tan(fovy/2); square pixels."""
+        import math
+
+        return 0.5 * self.height / math.tan(math.radians(self.fovy_deg) / 2.0)
+
+    def as_frame(self) -> FrameSpec:
+        return FrameSpec(self.name, self.parent, self.xyz, self.rpy)
+
+
+@dataclass(frozen=True)
+class GripperSpec:
+    """A one-joint gripper: the joint, its open and closed positions (rad), its grip frame."""
+
+    name: str
+    joint: str
+    frame: str
+    open: float
+    closed: float
+
+
+@dataclass(frozen=True)
+class FootSpec:
+    """A foot: its sole frame and its contact rectangle (length along X, width along Y, m)."""
+
+    side: str
+    frame: str
+    size: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class ModelSource:
+    """Where the robot's model files come from (paths relative to the package's share folder)."""
+
+    package: str
+    urdf: str
+    srdf: str
+    posture: str
+    base: str
+
+
+@dataclass(frozen=True)
+class RobotProfile:
+    """Everything a mission may name on a robot, and how to build its model."""
+
+    name: str
+    description: str
+    model: ModelSource
+    joint_groups: Mapping[str, tuple[str, ...]]  # group -> joint names, groups expanded
+    frames: Mapping[str, FrameSpec]
+    cameras: Mapping[str, CameraSpec]
+    grippers: Mapping[str, GripperSpec]
+    feet: Mapping[str, FootSpec]
+    path: Path
+
+
+def available_robots() -> tuple[str, ...]:
+    """Names of the robots that have a profile, sorted."""
+    return tuple(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
+
+
+@cache
+def load_profile(name: str) -> RobotProfile:
+    """Load the profile of robot ``name``; :class:`ProfileError` lists the known robots."""
+    path = PROFILE_DIR / f"{name}.yaml"
+    if not path.is_file():
+        known = ", ".join(available_robots()) or "none"
+        raise ProfileError(f"unknown robot {name!r}; known robots: {known}")
+    try:
+        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as exc:
+        raise ProfileError(f"{path}: not valid YAML: {exc}") from exc
+    try:
+        return _build(raw, path)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ProfileError(f"{path}: malformed profile: {exc!r}") from exc
+
+
+def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
+    m = raw["model"]
+    model = ModelSource(m["package"], m["urdf"], m["srdf"], m["posture"], m["base"])
+    groups = _expand_groups(raw["joint_groups"], path)
+    frames = {
+        n: FrameSpec(n, f["parent"], _vec3(f["xyz"]), _vec3(f["rpy"]))
+        for n, f in raw["frames"].items()
+    }
+    cameras = {
+        n: CameraSpec(
+            n,
+            c["parent"],
+            _vec3(c["xyz"]),
+            _vec3(c["rpy"]),
+            int(c["resolution"][0]),
+            int(c["resolution"][1]),
+            float(c["fovy_deg"]),
+        )
+        for n, c in raw["cameras"].items()
+    }
+    grippers = {
+        n: GripperSpec(n, g["joint"], g["frame"], float(g["open"]), float(g["closed"]))
+        for n, g in raw["grippers"].items()
+    }
+    feet = {
+        s: FootSpec(s, f["frame"], (float(f["size"][0]), float(f["size"][1])))
+        for s, f in raw["feet"].items()
+    }
+    for g in grippers.values():
+        if g.frame not in frames:
+            raise ProfileError(f"{path}: gripper {g.name!r} names unknown frame {g.frame!r}")
+    return RobotProfile(
+        raw["name"],
+        str(raw.get("description", "")).strip(),
+        model,
+        groups,
+        frames,
+        cameras,
+        grippers,
+        feet,
+        path,
+    )
+
+
+def _expand_groups(raw: Mapping[str, list[str]], path: Path) -> dict[str, tuple[str, ...]]:
+    """Expand group references (an entry naming another group) into joint names, in order."""
+    out: dict[str, tuple[str, ...]] = {}
+
+    def expand(name: str, seen: tuple[str, ...]) -> tuple[str, ...]:
+        if name in seen:
+            raise ProfileError(f"{path}: joint group cycle {' -> '.join((*seen, name))}")
+        joints: list[str] = []
+        for item in raw[name]:
+            joints.extend(expand(item, (*seen, name)) if item in raw else (item,))
+        return tuple(joints)
+
+    for name in raw:
+        out[name] = expand(name, ())
+    return out
+
+
+def _vec3(v: list[float]) -> tuple[float, float, float]:
+    if len(v) != 3:
+        raise ValueError(f"expected 3 numbers, got {v!r}")
+    return (float(v[0]), float(v[1]), float(v[2]))

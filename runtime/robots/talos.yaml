@@ -1,0 +1,99 @@
+# Robot profile: Talos (PAL Robotics), as shipped by example-robot-data.
+#
+# The language checker reads the names below (joint groups, frames, cameras, grippers); the
+# runtime reads the whole file. Poses are in metres and radians; `rpy` is roll-pitch-yaw about
+# the parent's fixed x, y, z axes (URDF convention). Every `parent` is a frame of the URDF.
+
+name: talos
+description: >-
+  PAL Robotics Talos, 32 actuated joints (talos_reduced.urdf), with a free-flyer base.
+  Stereo cameras are added on the head with HRP-2's 0.144 m baseline.
+
+model:
+  package: example-robot-data          # a wheel that installs its files under cmeel.prefix/share
+  urdf: robots/talos_data/robots/talos_reduced.urdf
+  srdf: robots/talos_data/srdf/talos.srdf
+  posture: half_sitting                # reference configuration in the SRDF
+  base: base_link                      # the link that receives the free-flyer joint
+
+joint_groups:                          # an entry may name joints or other groups
+  left_leg: [leg_left_1_joint, leg_left_2_joint, leg_left_3_joint,
+             leg_left_4_joint, leg_left_5_joint, leg_left_6_joint]
+  right_leg: [leg_right_1_joint, leg_right_2_joint, leg_right_3_joint,
+              leg_right_4_joint, leg_right_5_joint, leg_right_6_joint]
+  legs: [left_leg, right_leg]
+  torso: [torso_1_joint, torso_2_joint]          # the paper's chest: yaw, pitch
+  neck: [head_1_joint, head_2_joint]             # pitch (down positive), yaw
+  right_arm: [arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint,
+              arm_right_5_joint, arm_right_6_joint, arm_right_7_joint]
+  left_arm: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint,
+             arm_left_5_joint, arm_left_6_joint, arm_left_7_joint]
+  upper_body: [torso, neck, right_arm, left_arm]
+
+frames:                                # operational frames; added to the models by name
+  right_gripper:                       # grip centre, Z along the opening (paper Fig. 1)
+    parent: gripper_right_base_link
+    xyz: [0.0, 0.0, -0.11]
+    rpy: [3.141592653589793, 0.0, 0.0]
+  left_gripper:
+    parent: gripper_left_base_link
+    xyz: [0.0, 0.0, -0.11]
+    rpy: [3.141592653589793, 0.0, 0.0]
+  right_shoulder:                      # intersection of the first two shoulder axes
+    parent: arm_right_2_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+  left_shoulder:
+    parent: arm_left_2_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+  head:
+    parent: head_2_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+  torso:
+    parent: torso_2_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+  waist:
+    parent: base_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+  left_sole:
+    parent: left_sole_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+  right_sole:
+    parent: right_sole_link
+    xyz: [0.0, 0.0, 0.0]
+    rpy: [0.0, 0.0, 0.0]
+
+cameras:                               # optical frames: Z forward, X right, Y down (image axes)
+  left:
+    parent: head_2_link
+    xyz: [0.066, 0.072, 0.1982]        # beside the RGB-D sensor; baseline 0.144 m as on HRP-2
+    rpy: [-1.5707963267948966, 0.0, -1.5707963267948966]
+    resolution: [320, 240]             # width, height in pixels
+    fovy_deg: 50.0                     # vertical field of view
+  right:
+    parent: head_2_link
+    xyz: [0.066, -0.072, 0.1982]
+    rpy: [-1.5707963267948966, 0.0, -1.5707963267948966]
+    resolution: [320, 240]
+    fovy_deg: 50.0
+
+grippers:
+  right_gripper:
+    joint: gripper_right_joint
+    frame: right_gripper
+    open: 0.0                          # rad
+    closed: -1.0                       # rad, fully closed (the joint limit is -1.047)
+  left_gripper:
+    joint: gripper_left_joint
+    frame: left_gripper
+    open: 0.0
+    closed: -1.0
+
+feet:                                  # sole frames and contact boxes (metres)
+  left: {frame: left_sole, size: [0.20, 0.13]}
+  right: {frame: right_sole, size: [0.20, 0.13]}

@@ -1,0 +1,1 @@
+"""sotlang: a declarative language for stack-of-tasks missions."""

@@ -1,0 +1,35 @@
+"""Robot profiles: discovery, group expansion, clear errors."""
+
+import pytest
+
+from runtime.errors import ProfileError
+from runtime.robots.profile import available_robots, load_profile
+
+
+def test_talos_is_discoverable():
+    assert "talos" in available_robots()
+
+
+def test_unknown_robot_lists_known_ones():
+    with pytest.raises(ProfileError, match=r"unknown robot 'hrp9'.*talos"):
+        load_profile("hrp9")
+
+
+def test_groups_expand_references_in_order():
+    p = load_profile("talos")
+    assert p.joint_groups["legs"] == p.joint_groups["left_leg"] + p.joint_groups["right_leg"]
+    assert len(p.joint_groups["legs"]) == 12
+    assert len(p.joint_groups["upper_body"]) == 2 + 2 + 7 + 7
+
+
+def test_stereo_baseline_is_hrp2s():
+    p = load_profile("talos")
+    left, right = p.cameras["left"], p.cameras["right"]
+    assert left.xyz[1] - right.xyz[1] == pytest.approx(0.144)
+    assert left.focal_px == pytest.approx(0.5 * left.height / 0.4663, rel=1e-3)  # tan(25 deg)
+
+
+def test_grippers_name_profile_frames():
+    p = load_profile("talos")
+    for g in p.grippers.values():
+        assert g.frame in p.frames
