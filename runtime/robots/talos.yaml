@@ -29,6 +29,9 @@ joint_groups:                          # an entry may name joints or other group
   left_arm: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint,
              arm_left_5_joint, arm_left_6_joint, arm_left_7_joint]
   upper_body: [torso, neck, right_arm, left_arm]
+  # The joints the stack of tasks drives, in the order of the paper's eq. (13): legs, chest,
+  # neck, arms (30 DoF, as on HRP-2). Grippers are driven by close/open actions, not by tasks.
+  controlled: [legs, torso, neck, right_arm, left_arm]
 
 frames:                                # operational frames; added to the models by name
   right_gripper:                       # grip centre, Z along the opening (paper Fig. 1)
