@@ -1,0 +1,220 @@
+"""Rule conditions: small expression trees evaluated against the engine's state every tick.
+
+A condition is built from constants, signals (``distance(a, b)``, ``norm(task)``, ``time``,
+``holding(g, o)``, ...), arithmetic, comparisons and ``and`` / ``or`` / ``not``. Values are SI
+floats or booleans. Evaluation is bounded by the size of the tree (no loops, no calls out of the
+registry below), so a mission cannot make a tick run long.
+
+Every evaluation also returns *why*: the comparisons and predicates that decided the result, with
+their values and thresholds, e.g. ``distance(right_shoulder, ball) = 0.497 < 0.52``. The events log
+records it.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+__all__ = [
+    "FUNCTIONS",
+    "And",
+    "BinOp",
+    "Call",
+    "Compare",
+    "Const",
+    "Expr",
+    "Not",
+    "Or",
+    "RuleState",
+    "evaluate",
+]
+
+
+class RuleState(Protocol):
+    """What a condition can read from the running mission (the engine implements it)."""
+
+    @property
+    def time(self) -> float:
+        """Seconds since the start of the mission."""
+        ...
+
+    def distance(self, a: str, b: str) -> float:
+        """Distance (m) between two frames or objects (objects by their estimated position)."""
+        ...
+
+    def error_norm(self, task: str) -> float:
+        """Norm of a task's current error, in the task's unit (defined whether or not stacked)."""
+        ...
+
+    def approaching_limit(self, group: str, within: float) -> bool:
+        """q + q̇·within crosses a joint-limit activation threshold for a joint of ``group``."""
+        ...
+
+    def holding(self, gripper: str, obj: str) -> bool: ...
+
+    def visible(self, obj: str, camera: str) -> bool: ...
+
+    def finished(self, plan: str) -> bool: ...
+
+    def active(self, task: str) -> bool: ...
+
+
+Value = float | bool
+Why = tuple[str, ...]
+
+FUNCTIONS: dict[str, Callable[..., Value]] = {
+    "time": lambda s: s.time,
+    "distance": lambda s, a, b: s.distance(a, b),
+    "norm": lambda s, task: s.error_norm(task),
+    "approaching_limit": lambda s, group, within: s.approaching_limit(group, within),
+    "holding": lambda s, gripper, obj: s.holding(gripper, obj),
+    "visible": lambda s, obj, camera: s.visible(obj, camera),
+    "finished": lambda s, plan: s.finished(plan),
+    "active": lambda s, task: s.active(task),
+}
+"""Signal name -> reader. Arguments are names (str) or SI numbers, already resolved."""
+
+
+@dataclass(frozen=True)
+class Const:
+    value: Value
+
+    def text(self) -> str:
+        return f"{self.value:.6g}" if isinstance(self.value, float) else str(self.value)
+
+
+@dataclass(frozen=True)
+class Call:
+    """A signal: ``name(args...)``; ``time`` is a call with no arguments."""
+
+    name: str
+    args: tuple[str | float, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.name not in FUNCTIONS:
+            raise ValueError(f"unknown signal {self.name!r}; signals: {', '.join(FUNCTIONS)}")
+
+    def text(self) -> str:
+        if self.name == "time":
+            return "time"
+        return f"{self.name}({', '.join(_arg_text(a) for a in self.args)})"
+
+
+@dataclass(frozen=True)
+class BinOp:
+    """Arithmetic ``left op right`` with op in + - * /."""
+
+    op: str
+    left: Expr
+    right: Expr
+
+    def text(self) -> str:
+        return f"({self.left.text()} {self.op} {self.right.text()})"
+
+
+@dataclass(frozen=True)
+class Compare:
+    """``left op right`` with op in < <= > >= == !=."""
+
+    op: str
+    left: Expr
+    right: Expr
+
+    def text(self) -> str:
+        return f"{self.left.text()} {self.op} {self.right.text()}"
+
+
+@dataclass(frozen=True)
+class And:
+    terms: tuple[Expr, ...]
+
+    def text(self) -> str:
+        return " and ".join(t.text() for t in self.terms)
+
+
+@dataclass(frozen=True)
+class Or:
+    terms: tuple[Expr, ...]
+
+    def text(self) -> str:
+        return " or ".join(t.text() for t in self.terms)
+
+
+@dataclass(frozen=True)
+class Not:
+    term: Expr
+
+    def text(self) -> str:
+        return f"not {self.term.text()}"
+
+
+Expr = Const | Call | BinOp | Compare | And | Or | Not
+
+_ARITH: dict[str, Callable[[float, float], float]] = {
+    "+": operator.add,
+    "-": operator.sub,
+    "*": operator.mul,
+    "/": lambda a, b: a / b if b != 0 else math.copysign(math.inf, a) if a else math.nan,
+}
+_COMPARE: dict[str, Callable[[float, float], bool]] = {
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+    "==": operator.eq,
+    "!=": operator.ne,
+}
+
+
+def evaluate(expr: Expr, state: RuleState) -> tuple[Value, Why]:
+    """Value of ``expr`` on ``state`` and the facts that decided it (for the events log).
+
+    ``and`` / ``or`` short-circuit, so *why* holds only the terms that decided the result.
+    """
+    match expr:
+        case Const(value):
+            return value, ()
+        case Call(name, args):
+            value = FUNCTIONS[name](state, *args)
+            is_predicate = isinstance(value, bool)
+            return value, ((f"{expr.text()} is {str(value).lower()}",) if is_predicate else ())
+        case BinOp(op, left, right):
+            lv, _ = evaluate(left, state)
+            rv, _ = evaluate(right, state)
+            return _ARITH[op](float(lv), float(rv)), ()
+        case Compare(op, left, right):
+            lv, _ = evaluate(left, state)
+            rv, _ = evaluate(right, state)
+            result = _COMPARE[op](float(lv), float(rv))
+            shown_op = op if result else _NEGATED[op]
+            return result, (f"{left.text()} = {float(lv):.4g} {shown_op} {float(rv):.4g}",)
+        case And(terms):
+            why: list[str] = []
+            for term in terms:
+                value, w = evaluate(term, state)
+                if not value:
+                    return False, w
+                why.extend(w)
+            return True, tuple(why)
+        case Or(terms):
+            why = []
+            for term in terms:
+                value, w = evaluate(term, state)
+                if value:
+                    return True, w
+                why.extend(w)
+            return False, tuple(why)
+        case Not(term):
+            value, w = evaluate(term, state)
+            return (not value), w
+    raise TypeError(f"not a condition node: {expr!r}")
+
+
+_NEGATED = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
+
+
+def _arg_text(a: str | float) -> str:
+    return a if isinstance(a, str) else f"{a:.6g}"
