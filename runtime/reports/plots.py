@@ -1,0 +1,191 @@
+"""The paper's figures, drawn from a run's ``log.npz`` and ``events.jsonl``.
+
+- ``stack.png`` — tasks in the stack over time with the events (paper Fig. 2);
+- ``image.png`` — the object in the left image, pixels and pixel velocity (Fig. 3);
+- ``gripper.png`` — the object in the gripper frame, position and velocity (Fig. 4);
+- ``joint_velocities.png`` — chest, head and arm joint velocities (Fig. 5);
+- ``zmp_com.png`` — ZMP reference, measured ZMP and CoM, over time and from above.
+
+Each figure is a function of the log; one that lacks its channels is skipped with a reason.
+matplotlib is imported lazily with the Agg backend (no display needed).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from runtime.reports import channels as ch
+
+__all__ = ["FIGURES", "write_plots"]
+
+Log = Mapping[str, np.ndarray]
+Events = list[dict[str, Any]]
+
+
+class _Skip(Exception):
+    """A figure cannot be drawn from this log (the reason is the message)."""
+
+
+def _need(log: Log, *names: str) -> None:
+    missing = [n for n in names if n not in log]
+    if missing:
+        raise _Skip(f"the log has no {', '.join(missing)}")
+
+
+def _mark_events(ax: Any, events: Events) -> None:
+    for k, e in enumerate(ev for ev in events if ev.get("action") in _STACK_ACTIONS):
+        ax.axvline(e["t"], color="0.5", lw=0.8, ls="--")
+        ax.annotate(
+            f"({k + 1})",
+            (e["t"], 1.0),
+            xycoords=("data", "axes fraction"),
+            fontsize=7,
+            ha="left",
+            va="top",
+        )
+
+
+_STACK_ACTIONS = {"push", "pop", "pop best of", "close", "open"}
+
+
+def plot_stack(log: Log, events: Events, fig: Any) -> None:
+    _need(log, "t", "active", "task_names")
+    t, active, names = (
+        log["t"],
+        np.asarray(log["active"], bool),
+        [str(n) for n in log["task_names"]],
+    )
+    ax = fig.add_subplot(1, 1, 1)
+    for i in range(len(names)):
+        on = active[:, i]
+        edges = np.flatnonzero(np.diff(np.r_[0, on.astype(int), 0]))
+        spans = [
+            (t[a], t[min(b, len(t) - 1)] - t[a])
+            for a, b in zip(edges[::2], edges[1::2], strict=True)
+        ]
+        ax.broken_barh(spans, (i - 0.35, 0.7), color=f"C{i % 10}")
+    ax.set_yticks(range(len(names)), names)
+    ax.set_ylim(-0.6, len(names) - 0.4)
+    ax.invert_yaxis()
+    ax.set_xlabel("time (s)")
+    ax.set_title("Tasks in the stack (paper Fig. 2)")
+    _mark_events(ax, events)
+
+
+def _first(log: Log, prefix: str, suffix: str = "") -> str:
+    for name in log:
+        if name.startswith(prefix) and name.endswith(suffix):
+            return name
+    raise _Skip(f"the log has no {prefix}*{suffix} channel")
+
+
+def plot_image(log: Log, events: Events, fig: Any) -> None:
+    _need(log, "t")
+    name = _first(log, "pixel/left/")
+    t, px = log["t"], np.asarray(log[name], float)
+    est_name = name.replace("pixel/", "pixel_estimate/", 1)
+    est = np.asarray(log[est_name], float) if est_name in log else px
+    ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2, sharex=None)
+    for j, label in enumerate(("u", "v")):
+        ax1.plot(t, est[:, j], color=f"C{j}", label=f"{label} (filtered)")
+        ax1.plot(t, px[:, j], ".", ms=2, color=f"C{j}", alpha=0.4, label=f"{label} (measured)")
+        ax2.plot(t, np.gradient(est[:, j], t), color=f"C{j}", label=f"d{label}/dt")
+    ax1.set_ylabel("pixel")
+    ax1.set_title(f"{ch.parse(name)[2]} in the left image (paper Fig. 3)")
+    ax1.legend(fontsize=7, ncol=2)
+    ax2.set_ylabel("pixel/s")
+    ax2.set_xlabel("time (s)")
+    ax2.legend(fontsize=7)
+    _mark_events(ax1, events)
+
+
+def plot_gripper(log: Log, events: Events, fig: Any) -> None:
+    _need(log, "t")
+    name = _first(log, "object/", "gripper")
+    t, p = log["t"], np.asarray(log[name], float)
+    ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    for j, label in enumerate("xyz"):
+        ax1.plot(t, p[:, j], color=f"C{j}", label=label)
+        ax2.plot(t, np.gradient(p[:, j], t), color=f"C{j}", label=f"d{label}/dt")
+    parts = ch.parse(name)
+    ax1.set_title(f"{parts[1]} in the {parts[3]} frame (paper Fig. 4)")
+    ax1.set_ylabel("m")
+    ax2.set_ylabel("m/s")
+    ax2.set_xlabel("time (s)")
+    ax1.legend(fontsize=7)
+    _mark_events(ax1, events)
+
+
+def plot_joint_velocities(log: Log, events: Events, fig: Any) -> None:
+    _need(log, "t", "qdot", "controlled_joints")
+    t, qdot = log["t"], np.asarray(log["qdot"], float)
+    names = [str(n) for n in log["controlled_joints"]]
+    shown = [(i, n) for i, n in enumerate(names) if n.startswith(("torso", "head", "arm_right"))]
+    if not shown:
+        raise _Skip("no chest, head or right-arm joints among the controlled joints")
+    ax = fig.add_subplot(1, 1, 1)
+    for i, n in shown:
+        ax.plot(t, qdot[:, i], lw=0.8, label=n.removesuffix("_joint"))
+    ax.set_ylabel("rad/s")
+    ax.set_xlabel("time (s)")
+    ax.set_title("Joint velocities: chest, head, right arm (paper Fig. 5)")
+    ax.legend(fontsize=6, ncol=4)
+    _mark_events(ax, events)
+
+
+def plot_zmp_com(log: Log, events: Events, fig: Any) -> None:
+    _need(log, "t", "com", "zmp_ref", "zmp")
+    t = log["t"]
+    com, ref, zmp = (np.asarray(log[n], float) for n in ("com", "zmp_ref", "zmp"))
+    for j, axis in enumerate("xy"):
+        ax = fig.add_subplot(1, 3, j + 1)
+        ax.plot(t, ref[:, j], label="ZMP reference")
+        ax.plot(t, zmp[:, j], lw=0.7, label="ZMP (measured)")
+        ax.plot(t, com[:, j], label="CoM")
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel(f"{axis} (m)")
+        ax.legend(fontsize=7)
+    ax = fig.add_subplot(1, 3, 3)
+    ax.plot(ref[:, 0], ref[:, 1], label="ZMP reference")
+    ax.plot(com[:, 0], com[:, 1], label="CoM")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("from above", fontsize=9)
+
+
+FIGURES: dict[str, tuple[Callable[[Log, Events, Any], None], tuple[float, float]]] = {
+    "stack.png": (plot_stack, (8.0, 3.5)),
+    "image.png": (plot_image, (8.0, 5.0)),
+    "gripper.png": (plot_gripper, (8.0, 5.0)),
+    "joint_velocities.png": (plot_joint_velocities, (8.0, 4.0)),
+    "zmp_com.png": (plot_zmp_com, (12.0, 3.5)),
+}
+"""File name -> (drawing function, figure size in inches)."""
+
+
+def write_plots(log: Log, events: Events, out_dir: Path) -> tuple[list[Path], dict[str, str]]:
+    """Draw every figure into ``out_dir``; return the files written and why others were skipped."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written, skipped = [], {}
+    for filename, (draw, size) in FIGURES.items():
+        fig = plt.figure(figsize=size, layout="constrained")
+        try:
+            draw(log, events, fig)
+        except _Skip as why:
+            skipped[filename] = str(why)
+        else:
+            fig.savefig(out_dir / filename, dpi=110)
+            written.append(out_dir / filename)
+        finally:
+            plt.close(fig)
+    return written, skipped
