@@ -1,0 +1,195 @@
+"""The kinematic state of one control tick, with the support foot fixed to the ground.
+
+Built once per tick from ``(robot, q, support_foot)``: one call to ``pin.computeJointJacobians``
+(which also runs the forward kinematics) and one to ``pin.updateFramePlacements``; every task then
+reads frame placements and Jacobians from it.
+
+**Support-fixed Jacobians** (paper eq. (17)-(18)). The free-flyer velocity is ``v = (ν_b, q̇_a)``:
+the base twist ``ν_b`` (6,) and the actuated joint rates. With the support sole held fixed,
+``J_s v = J_sb ν_b + J_sa q̇_a = 0``, so ``ν_b = K q̇_c`` with ``K = −J_sb⁻¹ J_sc`` (6, 30) over the
+``controlled`` joints (grippers and other joints are not driven by tasks: their rates count as 0).
+Any frame Jacobian ``J = [J_b J_a]`` then becomes ``J_c + J_b K`` (6, 30): the motion of the frame
+caused by the controlled joints while the support foot stays on the ground. ``J_sb`` is the
+adjoint of the base-to-sole transform, always invertible. This is the paper's
+``camJ_sl = camT_rfoot · rfootT_waist · J_rleg`` written for every frame at once.
+
+Reference frames (Pinocchio's names): ``"local"`` gives the frame's twist (v, ω) in the frame's
+own axes (used by image, gripper-frame and orientation tasks); ``"world"`` (LOCAL_WORLD_ALIGNED)
+gives the velocity of the frame origin and the angular velocity in world axes (used by world
+position and the vertical task). The CoM Jacobian is in world axes.
+"""
+
+from __future__ import annotations
+
+import weakref
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.errors import ProfileError
+from runtime.robots.model import RobotModel
+
+__all__ = [
+    "CONTROLLED_GROUP",
+    "JacobianFrame",
+    "KinematicState",
+    "SupportFoot",
+    "controlled_v",
+    "group_columns",
+]
+
+CONTROLLED_GROUP = "controlled"
+SupportFoot = Literal["left", "right"]
+JacobianFrame = Literal["local", "world"]
+
+_PIN_FRAMES = {"local": pin.LOCAL, "world": pin.LOCAL_WORLD_ALIGNED}
+
+
+class KinematicState:
+    """Frame placements and support-fixed Jacobians at configuration ``q`` (nq,).
+
+    Owns its own ``pin.Data``; treat it as an immutable value once built (``q`` is read-only).
+    ``nc`` is the number of controlled joints (30 on Talos, paper eq. (13) order).
+    """
+
+    def __init__(self, robot: RobotModel, q: np.ndarray, support_foot: SupportFoot) -> None:
+        feet = robot.profile.feet
+        if support_foot not in feet:
+            raise ProfileError(
+                f"support foot {support_foot!r} is not a foot of {robot.profile.name!r}; "
+                f"feet: {', '.join(feet)}"
+            )
+        q = np.array(q, dtype=float)
+        if q.shape != (robot.nq,):
+            raise ProfileError(
+                f"q has shape {q.shape}; robot {robot.profile.name!r} has nq = {robot.nq}"
+            )
+        q.setflags(write=False)
+        self.robot = robot
+        self.q = q  # (nq,)
+        self.support_foot: SupportFoot = support_foot
+        self.data = robot.create_data()
+        pin.computeJointJacobians(robot.model, self.data, q)
+        pin.updateFramePlacements(robot.model, self.data)
+        self._jac: dict[tuple[str, str], np.ndarray] = {}
+
+    # -- indices ---------------------------------------------------------------------------------
+    @cached_property
+    def controlled_v(self) -> np.ndarray:
+        """Velocity indices (30,) of the controlled joints, in eq. (13) order."""
+        return controlled_v(self.robot)
+
+    @property
+    def nc(self) -> int:
+        return int(self.controlled_v.size)
+
+    def columns(self, group: str) -> np.ndarray:
+        """Columns (k,) of a joint group in the controlled Jacobians; ProfileError if not driven."""
+        return group_columns(self.robot, group)
+
+    def group_positions(self, group: str) -> np.ndarray:
+        """Joint positions (k,) of a group, rad."""
+        return self.q[self.robot.group_q(group)]
+
+    # -- placements ------------------------------------------------------------------------------
+    def placement(self, frame: str) -> pin.SE3:
+        """World pose of a frame (a ``pin.SE3``: rotation (3, 3), translation (3,) in m)."""
+        return self.data.oMf[self.robot.frame_id(frame)]
+
+    def position(self, frame: str) -> np.ndarray:
+        """World position (3,) of a frame's origin, m."""
+        return np.array(self.placement(frame).translation)
+
+    def rotation(self, frame: str) -> np.ndarray:
+        """World orientation (3, 3) of a frame (columns: its axes in world coordinates)."""
+        return np.array(self.placement(frame).rotation)
+
+    # -- Jacobians -------------------------------------------------------------------------------
+    @cached_property
+    def base_map(self) -> np.ndarray:
+        """K (6, nc): base twist caused by the controlled joints with the support sole fixed."""
+        sole = self.robot.profile.feet[self.support_foot].frame
+        Js = self._full_jacobian(sole, "local")  # (6, nv)
+        return -np.linalg.solve(Js[:, :6], Js[:, self.controlled_v])
+
+    def jacobian(self, frame: str, reference: JacobianFrame = "local") -> np.ndarray:
+        """Support-fixed Jacobian (6, nc) of a frame: rows (v, ω) in ``reference`` axes."""
+        key = (frame, reference)
+        J = self._jac.get(key)
+        if J is None:
+            J = self.support_fixed(self._full_jacobian(frame, reference))
+            J.setflags(write=False)
+            self._jac[key] = J
+        return J
+
+    def support_fixed(self, J_full: np.ndarray) -> np.ndarray:
+        """Eliminate the base from any Jacobian (m, nv) -> (m, nc): ``J_c + J_b K``."""
+        return J_full[:, self.controlled_v] + J_full[:, :6] @ self.base_map
+
+    @cached_property
+    def _com(self) -> tuple[np.ndarray, np.ndarray]:
+        Jc = pin.jacobianCenterOfMass(self.robot.model, self.data, False)  # (3, nv)
+        J = self.support_fixed(np.asarray(Jc))
+        J.setflags(write=False)
+        return np.array(self.data.com[0]), J
+
+    @property
+    def com(self) -> np.ndarray:
+        """Centre of mass (3,), world frame, m."""
+        return self._com[0]
+
+    @property
+    def com_jacobian(self) -> np.ndarray:
+        """Support-fixed CoM Jacobian (3, nc), world axes."""
+        return self._com[1]
+
+    def _full_jacobian(self, frame: str, reference: JacobianFrame) -> np.ndarray:
+        try:
+            rf = _PIN_FRAMES[reference]
+        except KeyError:
+            raise ProfileError(
+                f"unknown Jacobian reference {reference!r}; choices: {', '.join(_PIN_FRAMES)}"
+            ) from None
+        fid = self.robot.frame_id(frame)
+        return pin.getFrameJacobian(self.robot.model, self.data, fid, rf)
+
+
+_CACHES: weakref.WeakKeyDictionary[RobotModel, dict[str, np.ndarray]] = weakref.WeakKeyDictionary()
+
+
+def _cache(robot: RobotModel) -> dict[str, np.ndarray]:
+    return _CACHES.setdefault(robot, {})
+
+
+def controlled_v(robot: RobotModel) -> np.ndarray:
+    """Velocity indices (nc,) of the robot's ``controlled`` group (cached per robot)."""
+    cache = _cache(robot)
+    out = cache.get(CONTROLLED_GROUP)
+    if out is None:
+        out = robot.group_v(CONTROLLED_GROUP)
+        out.setflags(write=False)
+        cache[CONTROLLED_GROUP] = out
+    return out
+
+
+def group_columns(robot: RobotModel, group: str) -> np.ndarray:
+    """Positions (k,) of a group's joints among the controlled joints (columns of task J)."""
+    cache = _cache(robot)
+    key = "columns:" + group
+    out = cache.get(key)
+    if out is None:
+        ctrl = {int(v): i for i, v in enumerate(controlled_v(robot))}
+        idx = robot.group_v(group)
+        names = robot.profile.joint_groups[group]
+        missing = [n for n, v in zip(names, idx, strict=True) if int(v) not in ctrl]
+        if missing:
+            raise ProfileError(
+                f"joint group {group!r} has joints the stack does not drive: {', '.join(missing)}; "
+                f"controlled joints are the group {CONTROLLED_GROUP!r}"
+            )
+        out = np.array([ctrl[int(v)] for v in idx], dtype=int)
+        out.setflags(write=False)
+        cache[key] = out
+    return out

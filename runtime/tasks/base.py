@@ -1,0 +1,154 @@
+"""The task base class and the registry of task kinds (the language's names).
+
+A task is a function ``e(q, world)`` (m,) with its Jacobian ``J = ∂e/∂q̇_c`` (m, nc) over the
+controlled joints, taken with the support foot fixed to the ground (paper eq. (17)-(18); see
+:mod:`runtime.robots.state`). Its reference velocity is ``ė* = −λ e`` (paper §II-A); the walk task
+adds its feed-forward (eq. (5)-(6)).
+
+Tasks are frozen dataclasses built for one robot: the constructor checks every name against the
+robot and stores the indices it needs, so a bad mission argument fails once, at build time, with
+the valid choices. Build one by its language name with :func:`make_task`.
+"""
+
+from __future__ import annotations
+
+import difflib
+from abc import ABC, abstractmethod
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+
+from runtime.errors import RuntimeFault
+from runtime.robots.model import RobotModel
+from runtime.robots.state import KinematicState
+from runtime.tasks.world import TaskWorld
+
+__all__ = [
+    "TASK_KINDS",
+    "Task",
+    "TaskError",
+    "as_vector",
+    "check_frame",
+    "check_name",
+    "gripper_frame",
+    "make_task",
+    "register",
+]
+
+
+class TaskError(RuntimeFault):
+    """A task was given a bad argument, or cannot be evaluated in the current state."""
+
+
+@dataclass(frozen=True)
+class Task(ABC):
+    """Base class of every task kind. Subclasses set ``kind`` and implement ``error``/``jacobian``.
+
+    ``robot`` is the model the task was built for (not part of equality or repr).
+    """
+
+    kind: ClassVar[str]
+    robot: RobotModel = field(repr=False, compare=False)
+
+    @property
+    @abstractmethod
+    def dim(self) -> int:
+        """Number of rows m of e and J."""
+
+    @abstractmethod
+    def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        """Task error e = s − s* (m,), in the task's units."""
+
+    @abstractmethod
+    def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        """∂e/∂q̇ (m, nc), support foot fixed."""
+
+    def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
+        """(e (m,), J (m, nc)); kinds that share work between the two override this."""
+        return self.error(state, world), self.jacobian(state, world)
+
+    def reference(
+        self, state: KinematicState, world: TaskWorld, gain: float, error: np.ndarray
+    ) -> np.ndarray:
+        """Reference task velocity ė* (m,) for gain λ (1/s): −λ e (paper §II-A)."""
+        return -gain * error
+
+    def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
+        """This task with every configuration-dependent reference s*(q) fixed at ``state``.
+
+        For most kinds s* does not depend on q and this is the task itself. The Jacobian of a task
+        is ∂e/∂q with s* held fixed; the finite-difference tests compare against the frozen task.
+        """
+        return self
+
+
+TASK_KINDS: dict[str, type[Task]] = {}
+"""Language name -> task class (``posture``, ``position``, ``walk``, ...)."""
+
+T = TypeVar("T", bound=type[Task])
+
+
+def register(cls: T) -> T:
+    """Class decorator: add a task kind to :data:`TASK_KINDS` under ``cls.kind``."""
+    if cls.kind in TASK_KINDS:
+        raise TaskError(f"task kind {cls.kind!r} registered twice")
+    TASK_KINDS[cls.kind] = cls
+    return cls
+
+
+def make_task(kind: str, robot: RobotModel, /, **args: Any) -> Task:
+    """Build a task by its language name, arguments by parameter name (SI values)."""
+    try:
+        cls = TASK_KINDS[kind]
+    except KeyError:
+        raise TaskError(
+            f"unknown task kind {kind!r}{_did_you_mean(kind, TASK_KINDS)}; "
+            f"kinds: {', '.join(sorted(TASK_KINDS))}"
+        ) from None
+    try:
+        return cls(robot, **args)
+    except TypeError as exc:
+        raise TaskError(f"task kind {kind!r}: {exc}") from None
+
+
+def check_name(what: str, name: str, choices: Iterable[str]) -> None:
+    """Raise :class:`TaskError` if ``name`` is not among ``choices``, naming the close ones."""
+    options = list(choices)
+    if name not in options:
+        raise TaskError(
+            f"unknown {what} {name!r}{_did_you_mean(name, options)}; {what}s: {', '.join(options)}"
+        )
+
+
+def check_frame(robot: RobotModel, name: str) -> None:
+    """Raise :class:`TaskError` unless ``name`` is a frame of the robot's model."""
+    if not robot.model.existFrame(name):
+        named = [*robot.profile.frames, *robot.profile.cameras]
+        raise TaskError(
+            f"robot {robot.profile.name!r} has no frame {name!r}{_did_you_mean(name, named)}; "
+            f"named frames: {', '.join(named)}"
+        )
+
+
+def gripper_frame(robot: RobotModel, name: str) -> str:
+    """The grip frame of a gripper named in the profile (TaskError lists the grippers)."""
+    check_name("gripper", name, robot.profile.grippers)
+    return robot.profile.grippers[name].frame
+
+
+def as_vector(what: str, value: Any, size: int) -> np.ndarray:
+    """A float vector (size,) from a scalar (broadcast) or a sequence of that length."""
+    arr = np.array(value, dtype=float).reshape(-1)
+    if arr.size == 1:
+        arr = np.full(size, float(arr[0]))
+    if arr.shape != (size,) or not np.all(np.isfinite(arr)):
+        raise TaskError(f"{what}: expected a finite number or {size} numbers, got {value!r}")
+    arr.setflags(write=False)
+    return arr
+
+
+def _did_you_mean(name: str, options: Iterable[str]) -> str:
+    close = difflib.get_close_matches(name, list(options), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -1,0 +1,52 @@
+"""Gripper axis on the object: ``gripper_axis(gripper, object)``, e_θ of paper eq. (19)-(22).
+
+With ``ʳʰp_o = (X_o, Y_o, Z_o)`` the object's estimated centre in the grip frame (origin at the
+grip centre, Z along the opening), the object is in front of the opening when it is on the Z axis:
+
+    e_θ = (X_o, Y_o)                      (2,) m, eq. (19)
+    L_θ = [[−1, 0, 0, 0, −Z_o, Y_o],
+           [0, −1, 0, Z_o, 0, −X_o]]       eq. (22), from ṗ_o = −v − ω × p_o (eq. (21))
+    J   = L_θ · J_rh^local                (2, nc)
+
+(v, ω) is the grip frame's twist in its own axes. Exact for an object at rest in the world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from runtime.robots.state import KinematicState
+from runtime.tasks.base import Task, gripper_frame, register
+from runtime.tasks.position import object_in_frame
+from runtime.tasks.world import TaskWorld
+
+__all__ = ["GripperAxis"]
+
+
+@register
+@dataclass(frozen=True)
+class GripperAxis(Task):
+    kind = "gripper_axis"
+    gripper: str
+    object: str
+    _frame: str = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_frame", gripper_frame(self.robot, self.gripper))
+
+    @property
+    def dim(self) -> int:
+        return 2
+
+    def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        return object_in_frame(state, self._frame, world.object_position(self.object))[:2]
+
+    def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        return self.evaluate(state, world)[1]
+
+    def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
+        X, Y, Z = object_in_frame(state, self._frame, world.object_position(self.object))
+        L = np.array([[-1.0, 0.0, 0.0, 0.0, -Z, Y], [0.0, -1.0, 0.0, Z, 0.0, -X]])  # (2, 6)
+        return np.array([X, Y]), L @ state.jacobian(self._frame, "local")

@@ -1,0 +1,91 @@
+"""Vertical gripper: ``vertical(gripper, axis)``, e_vert of paper eq. (24)-(25).
+
+The grip frame is ``(x_rh, y_rh, z_rh)`` (z_rh along the opening). The task turns the plane
+``P = (x_rh, z_rh)`` into the reference plane ``P_ref = (a, z_rh)``: the plane through the opening
+axis that contains the world axis ``a``. The paper writes ``a = x_w``; its world x is read here as
+the *vertical* ("regulates the plane P to the vertical"), which is also the only reading that is
+defined when the gripper points forward, so the default is our world vertical a = (0, 0, 1). A
+plane is regulated through its normal:
+
+    s     = y_rh                          (3,) world axes, unit
+    s*    = y_ref = ±(z_rh × a)/‖z_rh × a‖ the normal of P_ref, sign nearest to y_rh
+    e     = y_rh − y_ref                  (3,) dimensionless, eq. (24)
+    J     = −[y_rh]× · J_ω^world           (3, nc), eq. (25): L_vert = [0₃  −[y_rh]×]
+
+As in the paper, y_ref is a reference: it is re-computed from the current z_rh every tick and held
+fixed in J (the frozen-reference Jacobian of :meth:`Task.frozen`). L_vert has 3 rows and rank 2
+(rotations about y_rh leave y_rh unchanged). The sign of y_ref is the one closest to y_rh because
+a plane's normal is defined up to sign; the paper's eq. (25) differs from ours by the sign
+convention of its cross-product matrix. When z_rh is parallel to a the plane is undefined and
+y_ref = y_rh (no error).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.robots.state import KinematicState
+from runtime.tasks.base import Task, TaskError, as_vector, gripper_frame, register
+from runtime.tasks.world import TaskWorld
+
+__all__ = ["Vertical", "vertical_reference"]
+
+_PARALLEL = 1e-9
+
+
+def vertical_reference(y_rh: np.ndarray, z_rh: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """y_ref (3,): unit normal of the plane (axis, z_rh), with the sign nearest to y_rh."""
+    n = np.cross(z_rh, axis)
+    norm = float(np.linalg.norm(n))
+    if norm < _PARALLEL:
+        return np.array(y_rh, dtype=float)
+    n /= norm
+    return n if float(n @ y_rh) >= 0.0 else -n
+
+
+@register
+@dataclass(frozen=True)
+class Vertical(Task):
+    kind = "vertical"
+    gripper: str
+    axis: Any = (0.0, 0.0, 1.0)  # world axis a contained in the reference plane
+    reference: Any = None  # a fixed y_ref (3,), world; None: from the current z_rh each tick
+    _frame: str = field(init=False, repr=False, compare=False)
+    _axis: np.ndarray = field(init=False, repr=False, compare=False)
+    _ref: np.ndarray | None = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        a = as_vector(f"vertical({self.gripper}) axis", self.axis, 3)
+        if np.linalg.norm(a) < 1e-12:
+            raise TaskError(f"vertical({self.gripper}): axis must be a non-zero vector, got {a}")
+        ref = None
+        if self.reference is not None:
+            ref = as_vector(f"vertical({self.gripper}) reference", self.reference, 3)
+        object.__setattr__(self, "_frame", gripper_frame(self.robot, self.gripper))
+        object.__setattr__(self, "_axis", a / np.linalg.norm(a))
+        object.__setattr__(self, "_ref", ref)
+
+    @property
+    def dim(self) -> int:
+        return 3
+
+    def _y_ref(self, R: np.ndarray) -> np.ndarray:
+        return (
+            self._ref if self._ref is not None else vertical_reference(R[:, 1], R[:, 2], self._axis)
+        )
+
+    def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        R = state.placement(self._frame).rotation
+        return R[:, 1] - self._y_ref(R)
+
+    def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        y = state.placement(self._frame).rotation[:, 1]
+        return -pin.skew(y) @ state.jacobian(self._frame, "world")[3:]
+
+    def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
+        R = state.placement(self._frame).rotation
+        return Vertical(self.robot, self.gripper, tuple(self._axis), tuple(self._y_ref(R)))

@@ -1,0 +1,69 @@
+"""The kinematic state: controlled columns, support-fixed Jacobians, CoM."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from runtime.errors import ProfileError
+from runtime.robots.model import RobotModel, load_robot
+from runtime.robots.sampling import random_configuration
+from runtime.robots.state import KinematicState, group_columns
+from runtime.robots.support import integrate_support_fixed
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("talos")
+
+
+def test_controlled_columns_follow_eq_13(robot):
+    s = KinematicState(robot, robot.q_reference, "left")
+    assert s.nc == 30
+    np.testing.assert_array_equal(s.columns("legs"), np.arange(12))
+    np.testing.assert_array_equal(s.columns("torso"), [12, 13])
+    np.testing.assert_array_equal(s.columns("neck"), [14, 15])
+    np.testing.assert_array_equal(s.columns("right_arm"), np.arange(16, 23))
+    np.testing.assert_array_equal(s.columns("left_arm"), np.arange(23, 30))
+
+
+def test_a_group_with_a_gripper_joint_is_not_driven(robot):
+    groups = {**robot.profile.joint_groups, "hand": ("gripper_right_joint",)}
+    other = RobotModel(replace(robot.profile, joint_groups=groups), robot.model, robot.q_reference)
+    with pytest.raises(ProfileError, match="not drive: gripper_right_joint"):
+        group_columns(other, "hand")
+    np.testing.assert_array_equal(group_columns(other, "upper_body"), np.arange(12, 30))
+
+
+@pytest.mark.parametrize("foot", ["left", "right"])
+def test_com_and_frame_jacobians_predict_support_fixed_motion(robot, foot):
+    rng = np.random.default_rng(4)
+    q = random_configuration(robot, 4)
+    s = KinematicState(robot, q, foot)
+    dq = rng.normal(size=30)
+    h = 1e-6
+    plus = KinematicState(robot, integrate_support_fixed(robot, q, dq, h, foot), foot)
+    minus = KinematicState(robot, integrate_support_fixed(robot, q, dq, -h, foot), foot)
+    np.testing.assert_allclose((plus.com - minus.com) / (2 * h), s.com_jacobian @ dq, atol=1e-7)
+    for frame in ("right_gripper", "left", "head"):
+        fd = (plus.position(frame) - minus.position(frame)) / (2 * h)
+        np.testing.assert_allclose(fd, s.jacobian(frame, "world")[:3] @ dq, atol=1e-7)
+    sole = robot.profile.feet[foot].frame
+    np.testing.assert_allclose(plus.position(sole), s.position(sole), atol=1e-12)
+
+
+def test_integration_keeps_the_support_sole_over_large_steps(robot):
+    q = robot.q_reference
+    s0 = KinematicState(robot, q, "right")
+    q1 = integrate_support_fixed(robot, q, np.full(30, 0.5), 0.4, "right")
+    s1 = KinematicState(robot, q1, "right")
+    np.testing.assert_allclose(s1.position("right_sole"), s0.position("right_sole"), atol=1e-12)
+    np.testing.assert_allclose(s1.rotation("right_sole"), s0.rotation("right_sole"), atol=1e-12)
+    assert np.linalg.norm(s1.position("left_sole") - s0.position("left_sole")) > 0.05
+
+
+def test_bad_inputs(robot):
+    with pytest.raises(ProfileError, match="feet: left, right"):
+        KinematicState(robot, robot.q_reference, "middle")  # type: ignore[arg-type]
+    with pytest.raises(ProfileError, match="nq = 39"):
+        KinematicState(robot, np.zeros(3), "left")

@@ -1,0 +1,139 @@
+"""What each task kind means: its error at known configurations, its rank, its errors."""
+
+import numpy as np
+import pytest
+
+from runtime.robots.state import KinematicState
+from runtime.tasks import TASK_KINDS, StaticWorld, TaskError, make_task
+from runtime.tasks.vertical import Vertical
+from runtime.walking import LegReference
+
+LANGUAGE_KINDS = {
+    "walk",
+    "posture",
+    "position",
+    "orientation",
+    "com",
+    "center",
+    "gripper_axis",
+    "vertical",
+}
+
+
+@pytest.fixture(scope="module")
+def state(robot):
+    return KinematicState(robot, robot.q_reference, "right")
+
+
+def test_registry_has_exactly_the_language_kinds():
+    assert set(TASK_KINDS) == LANGUAGE_KINDS
+    for name, cls in TASK_KINDS.items():
+        assert cls.kind == name
+
+
+def test_center_error_is_the_pinhole_projection(robot, state):
+    cam = state.placement("left")
+    spec = robot.profile.cameras["left"]
+    ball = cam.translation + cam.rotation @ np.array([0.2, -0.1, 1.6])
+    e = make_task("center", robot, object="ball", camera="left").error(
+        state, StaticWorld({"ball": ball})
+    )
+    np.testing.assert_allclose(e, [0.2 / 1.6, -0.1 / 1.6], atol=1e-12)
+    u = spec.width / 2 + spec.focal_px * e[0]  # pixel column, right of centre
+    assert u > spec.width / 2
+    on_axis = cam.translation + cam.rotation @ np.array([0.0, 0.0, 2.0])
+    task = make_task("center", robot, object="ball", camera="left")
+    np.testing.assert_allclose(task.error(state, StaticWorld({"ball": on_axis})), 0.0, atol=1e-12)
+
+
+def test_center_refuses_an_object_behind_the_camera(robot, state):
+    cam = state.placement("left")
+    behind = cam.translation - cam.rotation[:, 2]
+    task = make_task("center", robot, object="ball", camera="left")
+    with pytest.raises(TaskError, match="in front of the camera"):
+        task.error(state, StaticWorld({"ball": behind}))
+
+
+def test_gripper_axis_and_e3d_in_the_grip_frame(robot, state):
+    grip = state.placement("right_gripper")
+    ball = grip.translation + grip.rotation @ np.array([0.0, 0.0, 0.3])  # on the opening axis
+    world = StaticWorld({"ball": ball})
+    axis = make_task("gripper_axis", robot, gripper="right_gripper", object="ball")
+    np.testing.assert_allclose(axis.error(state, world), 0.0, atol=1e-12)
+    e3d = make_task("position", robot, frame="right_gripper", target="ball")
+    assert e3d.in_gripper_frame
+    np.testing.assert_allclose(e3d.error(state, world), [0.0, 0.0, -0.3], atol=1e-12)
+    # at the goal the Jacobian is the paper's L_3D = [I 0] times the grip-frame Jacobian
+    at_goal = StaticWorld({"ball": grip.translation})
+    np.testing.assert_allclose(
+        e3d.jacobian(state, at_goal), state.jacobian("right_gripper", "local")[:3], atol=1e-12
+    )
+
+
+def test_position_of_a_plain_frame_is_in_world_axes(robot, state):
+    task = make_task("position", robot, frame="head", target=(1.0, 0.0, 1.0))
+    assert not task.in_gripper_frame
+    np.testing.assert_allclose(task.error(state, StaticWorld()), state.position("head") - [1, 0, 1])
+
+
+def test_vertical_error_rank_and_sign(robot, state):
+    task = make_task("vertical", robot, gripper="right_gripper")
+    world = StaticWorld()
+    J = task.jacobian(state, world)
+    assert np.linalg.matrix_rank(J, tol=1e-9) == 2
+    R = state.rotation("right_gripper")
+    e = task.error(state, world)
+    y_ref = R[:, 1] - e
+    assert np.linalg.norm(y_ref) == pytest.approx(1.0)
+    assert abs(y_ref @ R[:, 2]) < 1e-12  # the reference plane contains the opening axis
+    assert abs(y_ref @ [0.0, 0.0, 1.0]) < 1e-12  # ... and the vertical
+    assert y_ref @ R[:, 1] > 0  # the normal closest to the gripper's own
+    frozen = task.frozen(state, world)
+    assert isinstance(frozen, Vertical)
+    np.testing.assert_allclose(frozen.reference, y_ref)
+
+
+def test_walk_reference_has_the_pattern_feed_forward(robot, state):
+    q_ref = state.group_positions("legs") + 0.01
+    qdot_ref = np.linspace(-1, 1, 12)
+    world = StaticWorld(legs={"p": LegReference(q_ref, qdot_ref, "right", "right")})
+    task = make_task("walk", robot, plan="p")
+    e = task.error(state, world)
+    np.testing.assert_allclose(e, -0.01)
+    np.testing.assert_allclose(task.reference(state, world, 10.0, e), qdot_ref + 0.1)
+    J = task.jacobian(state, world)
+    np.testing.assert_array_equal(J[:, :12], np.eye(12))  # eq. (6)
+    np.testing.assert_array_equal(J[:, 12:], 0.0)
+
+
+def test_default_reference_is_minus_gain_times_error(robot, state):
+    task = make_task("posture", robot, group="torso", target=0.0)
+    e = task.error(state, StaticWorld())
+    np.testing.assert_allclose(task.reference(state, StaticWorld(), 5.0, e), -5.0 * e)
+
+
+@pytest.mark.parametrize(
+    ("kind", "args", "message"),
+    [
+        ("postur", {"group": "torso"}, "did you mean 'posture'"),
+        ("posture", {"group": "torsoo"}, "did you mean 'torso'"),
+        ("posture", {"group": "torso", "target": (0.0, 1.0, 2.0)}, "expected a finite number or 2"),
+        ("position", {"frame": "right_griper", "target": "ball"}, "did you mean 'right_gripper'"),
+        ("gripper_axis", {"gripper": "head", "object": "ball"}, "unknown gripper 'head'"),
+        ("center", {"object": "ball", "camera": "middle"}, "cameras: left, right"),
+        ("com", {"target": (1.0,)}, "2 or 3 finite numbers"),
+        ("vertical", {"gripper": "right_gripper", "axis": (0, 0, 0)}, "non-zero"),
+        ("walk", {"path": "p"}, "task kind 'walk'"),
+    ],
+)
+def test_bad_arguments_name_the_choices(robot, kind, args, message):
+    with pytest.raises(TaskError, match=message):
+        make_task(kind, robot, **args)
+
+
+def test_unknown_world_names_are_reported(robot, state):
+    from runtime.tasks import UnknownWorldName
+
+    task = make_task("gripper_axis", robot, gripper="right_gripper", object="ball")
+    with pytest.raises(UnknownWorldName, match="objects: cube"):
+        task.error(state, StaticWorld({"cube": np.zeros(3)}))
