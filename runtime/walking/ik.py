@@ -1,0 +1,165 @@
+"""Leg inverse kinematics with the centre of mass as a task (Pinocchio, Newton, warm-started).
+
+The model is the robot with every joint but the 12 leg joints locked at the initial posture
+(``pin.buildReducedModel``): configuration q = (base pose, q_leg) (19,), velocity v = (base
+twist in the base frame, q̇_leg) (18,). Its centre of mass is the full model's with the upper body
+at that posture. Given the sole poses M*_L, M*_R, the CoM c* (3,) and the waist orientation R*
+(level, yaw along the path), the IK solves the square system of 18 equations in 18 unknowns::
+
+    r(q) = [ log₆(M*_Lᵀ M_L(q)),  log₆(M*_Rᵀ M_R(q)),  c(q) − c*,  log₃(R*ᵀ R_base(q)) ] = 0
+    J(q) = [ Jlog₆ ·  ᴸJ_L,        Jlog₆ · ᴸJ_R,         J_com,      Jlog₃ · [0 I 0] ]
+
+by Newton steps q ← q ⊕ (−J⁻¹ r) (damped when J is near singular, as at a stretched knee),
+warm-started from the previous sample. So the waist position is whatever puts the full-model CoM
+on the preview CoM: the upper-body mass is accounted for exactly, not by a pendulum. Velocities
+solve the same Jacobian for the task velocities at the solution: ᴸJ v = [ᴸν_L, ᴸν_R, ċ*, ᴮω*].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.robots.model import RobotModel
+from runtime.walking.errors import IKError
+from runtime.walking.plans import SIDES
+
+__all__ = ["IKTarget", "LegIK"]
+
+
+@dataclass(frozen=True)
+class IKTarget:
+    """Sole poses (world), CoM (3,) (m) and waist rotation (3, 3), with their velocities: sole
+    twists (linear, angular) (6,) in the world frame, CoM velocity (3,), waist angular velocity
+    (3,) in the world frame."""
+
+    feet: Mapping[str, pin.SE3]
+    com: np.ndarray
+    waist: np.ndarray
+    feet_velocity: Mapping[str, np.ndarray]
+    com_velocity: np.ndarray
+    waist_velocity: np.ndarray
+
+
+class LegIK:
+    """Inverse kinematics of the legs, CoM and waist, upper body locked at ``q0`` (nq,)."""
+
+    def __init__(
+        self, robot: RobotModel, q0: np.ndarray, tol: float = 1e-9, max_iter: int = 30
+    ) -> None:
+        legs = robot.profile.joint_groups["legs"]
+        full = robot.model
+        locked = [j for j in range(2, full.njoints) if full.names[j] not in legs]
+        self.robot, self.tol, self.max_iter = robot, tol, max_iter
+        self.model = pin.buildReducedModel(full, locked, np.asarray(q0, dtype=float))
+        self.data = self.model.createData()
+        self.sole = {s: self.model.getFrameId(robot.profile.feet[s].frame) for s in SIDES}
+        jq = {self.model.names[j]: self.model.joints[j] for j in range(2, self.model.njoints)}
+        self.leg_q = np.array([jq[n].idx_q for n in legs])  # (12,) profile order in reduced q
+        self.leg_v = np.array([jq[n].idx_v for n in legs])  # (12,)
+        self.leg_names = tuple(legs)
+        lo, hi = full.lowerPositionLimit, full.upperPositionLimit
+        full_q = robot.group_q("legs")
+        self.lower, self.upper = lo[full_q], hi[full_q]  # (12,)
+        self.velocity_limit = full.velocityLimit[robot.group_v("legs")]  # (12,)
+        self.full_q_legs = full_q
+        self.q0 = np.asarray(q0, dtype=float).copy()
+
+    def reduced(self, q_full: np.ndarray) -> np.ndarray:
+        """The reduced configuration (19,) of a full one (nq,)."""
+        q = np.empty(self.model.nq)
+        q[:7] = q_full[:7]
+        q[self.leg_q] = q_full[self.full_q_legs]
+        return q
+
+    def full(self, q: np.ndarray) -> np.ndarray:
+        """The full configuration (nq,): base and legs from q (19,), the rest from q0."""
+        out = self.q0.copy()
+        out[:7] = q[:7]
+        out[self.full_q_legs] = q[self.leg_q]
+        return out
+
+    def solve(
+        self, target: IKTarget, guess: np.ndarray, t: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The configuration q (19,) meeting ``target``, by Newton from ``guess`` (19,), and the
+        velocity v (18,) that realises the target's velocities there."""
+        q = np.array(guess, dtype=float)
+        for _ in range(self.max_iter):
+            J = self._jacobian(q)  # (18, 18) local frames; the kinematics are now at q
+            r, Jr = self._residual(target, J)
+            if float(np.max(np.abs(r))) < self.tol:
+                self._check_limits(q, t)
+                return q, _damped_solve(J, self._task_velocity(target))
+            q = pin.integrate(self.model, q, _damped_solve(Jr, -r))
+        raise IKError(
+            f"leg IK did not converge at t = {t:.3f} s: residual {np.max(np.abs(r)):.2e} after "
+            f"{self.max_iter} iterations (feet {_fmt(target.feet)}, CoM {np.round(target.com, 4)})"
+        )
+
+    def legs(self, q: np.ndarray) -> np.ndarray:
+        """Leg joint angles (12,) of q (19,), or velocities of v (18,), in profile order."""
+        return q[self.leg_q] if q.size == self.model.nq else q[self.leg_v]
+
+    def _task_velocity(self, target: IKTarget) -> np.ndarray:
+        """[ᴸν_L, ᴸν_R, ċ*, ᴮω*] (18,): the target velocities in the frames of the Jacobian."""
+        rhs = np.empty(18)
+        for i, side in enumerate(SIDES):
+            R = self.data.oMf[self.sole[side]].rotation
+            nu = target.feet_velocity[side]
+            rhs[6 * i : 6 * i + 3] = R.T @ nu[:3]
+            rhs[6 * i + 3 : 6 * i + 6] = R.T @ nu[3:]
+        rhs[12:15] = target.com_velocity
+        rhs[15:18] = self.data.oMi[1].rotation.T @ target.waist_velocity
+        return rhs
+
+    def _jacobian(self, q: np.ndarray) -> np.ndarray:
+        m, d = self.model, self.data
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        J = np.zeros((18, m.nv))
+        for i, side in enumerate(SIDES):
+            J[6 * i : 6 * i + 6] = pin.getFrameJacobian(m, d, self.sole[side], pin.LOCAL)
+        J[12:15] = pin.jacobianCenterOfMass(m, d, False)
+        J[15:18, 3:6] = np.eye(3)
+        return J
+
+    def _residual(self, target: IKTarget, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """r (18,) and its Jacobian (18, 18) from the local Jacobian J at the current q."""
+        Jr = J.copy()
+        r = np.empty(18)
+        for i, side in enumerate(SIDES):
+            dM = target.feet[side].actInv(self.data.oMf[self.sole[side]])
+            r[6 * i : 6 * i + 6] = pin.log6(dM).vector
+            Jr[6 * i : 6 * i + 6] = pin.Jlog6(dM) @ J[6 * i : 6 * i + 6]
+        r[12:15] = self.data.com[0] - target.com
+        dR = target.waist.T @ self.data.oMi[1].rotation
+        r[15:18] = pin.log3(dR)
+        Jr[15:18] = pin.Jlog3(dR) @ J[15:18]
+        return r, Jr
+
+    def _check_limits(self, q: np.ndarray, t: float) -> None:
+        legs = q[self.leg_q]
+        bad = np.flatnonzero((legs < self.lower) | (legs > self.upper))
+        if bad.size:
+            i = int(bad[0])
+            raise IKError(
+                f"leg IK at t = {t:.3f} s puts {self.leg_names[i]} at {legs[i]:.4f} rad, outside "
+                f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
+                "the CoM too high for this robot"
+            )
+
+
+def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.ndarray:
+    """J⁻¹ rhs, or the damped least squares Jᵀ(JJᵀ + μ²I)⁻¹ rhs when J is singular."""
+    try:
+        return np.linalg.solve(J, rhs)
+    except np.linalg.LinAlgError:
+        return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), rhs)
+
+
+def _fmt(feet: Mapping[str, pin.SE3]) -> str:
+    return ", ".join(f"{s} {np.round(M.translation, 3).tolist()}" for s, M in feet.items())

@@ -1,0 +1,250 @@
+"""The walking pattern: a plan turned into leg joint references for the walk task (paper §II-B).
+
+Built once from (robot, plan, q0), as the paper's pattern generator, which knows the footsteps
+1.6 s (3.2 s with the second stage) ahead; here the whole plan is known, so everything is
+precomputed at the control period ``dt`` and :meth:`WalkingPattern.leg_reference` only
+interpolates a table (cubic Hermite on q with q̇ as slopes; q̇ linear).
+
+1. Footsteps from the plan, in the start frame measured on the robot (soles at q0, their real
+   distance as the step width unless the plan sets one).
+2. ZMP reference (:mod:`zmp`) → first preview stage on the cart-table model (:mod:`preview`),
+   CoM height = the CoM of q0 above the soles (0.877 m on Talos at half-sitting).
+3. Swing feet (:mod:`swing`), waist heading, and the leg IK with the full-model CoM on the
+   preview CoM (:mod:`ik`) at every sample.
+4. Optional second stage (Kajita 2003, §IV): the multibody ZMP p_mb of that motion (RNEA,
+   :mod:`multibody`) and a second preview on Δp = p_cart − p_mb give a CoM correction Δc; the IK
+   is solved again on c + Δc, so that the multibody ZMP follows the planned one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.robots.model import RobotModel
+from runtime.walking.generator import (
+    FootTable,
+    foot_tables,
+    measure_start,
+    solve_motion,
+    waist_heading,
+    yaw_of,
+)
+from runtime.walking.ik import LegIK
+from runtime.walking.multibody import finite_difference_acceleration, multibody_zmp
+from runtime.walking.path import Pose2D
+from runtime.walking.plans import SIDES, Footstep, Side, WalkPlan, other_side
+from runtime.walking.preview import preview_gains, preview_states
+from runtime.walking.reference import LegReference, Support
+from runtime.walking.zmp import zmp_reference
+
+__all__ = ["Footprint", "PatternSample", "WalkingPattern", "ZmpError"]
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """Where a sole rests on the ground from ``t_land`` (s; 0 for the initial ones)."""
+
+    side: Side
+    pose: Pose2D
+    t_land: float
+    size: tuple[float, float]  # m, length along the sole's x, width along its y
+
+
+@dataclass(frozen=True)
+class ZmpError:
+    """Multibody ZMP minus the ZMP reference, rms and max over the plan (m)."""
+
+    rms: float
+    max: float
+
+
+@dataclass(frozen=True)
+class PatternSample:
+    """Everything the pattern plans at one instant (world frame, SI units)."""
+
+    t: float
+    zmp_ref: np.ndarray  # (2,)
+    zmp_model: np.ndarray  # (2,) cart-table ZMP of the preview
+    com: np.ndarray  # (3,) CoM reference, second stage included
+    com_velocity: np.ndarray  # (3,)
+    feet: dict[Side, pin.SE3]
+    support: Support
+    support_foot: Literal["left", "right"]
+    waist: pin.SE3
+    q_legs: np.ndarray  # (12,) profile "legs" order
+    qdot_legs: np.ndarray  # (12,)
+
+
+class WalkingPattern:
+    """Leg references for a plan; implements :class:`runtime.walking.LegReferenceProvider`."""
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        plan: WalkPlan,
+        q0: np.ndarray | None = None,
+        *,
+        dt: float = 0.005,
+        horizon: float = 1.6,
+        com_height: float | None = None,
+        second_stage: bool = True,
+    ) -> None:
+        self.robot, self.plan, self.dt, self.horizon = robot, plan, dt, horizon
+        q0 = np.array(robot.q_reference if q0 is None else q0, dtype=float)
+        self.ik = ik = LegIK(robot, q0)
+        start = measure_start(ik, q0)
+        self.com_height = com_height if com_height is not None else start.com[2] - start.ground_z
+        self.steps: tuple[Footstep, ...] = plan.footsteps(plan.width or start.width, start.frame)
+        n = round(plan.duration / dt) + 1
+        self.t = np.arange(n) * dt  # (T,)
+        initial = {
+            s: (start.feet[s].translation[:2], yaw_of(start.feet[s].rotation)) for s in SIDES
+        }
+        self.rest_offset = _to_frame(start.frame, start.com[:2])  # (2,) CoM at rest, feet frame
+        self.zmp_ref = zmp_reference(
+            self.t, initial, self.steps, plan.t_double, self.rest_offset
+        )  # (T, 2)
+        gains = preview_gains(dt, self.com_height, horizon)
+        x, self.zmp_model = preview_states(
+            self.zmp_ref, dt, self.com_height, horizon, com0=start.com[:2], gains=gains
+        )
+        self.com_preview = x[:, 0, :]  # (T, 2) first stage
+        self.feet: dict[Side, FootTable] = foot_tables(start, self.steps, plan.step_height, self.t)
+        self.waist_yaw, yaw_rate = waist_heading(self.feet)
+        com, com_vel = self._com3(x, start.com[2])
+        q, v = solve_motion(ik, self.feet, com, com_vel, self.waist_yaw, yaw_rate, q0, dt)
+        self.zmp_multibody_first = self._multibody(q, v, start.ground_z)  # (T, 2)
+        self.zmp_multibody = self.zmp_multibody_first
+        if second_stage:
+            dp = self.zmp_model - self.zmp_multibody_first
+            dx, _ = preview_states(dp, dt, self.com_height, horizon, com0=np.zeros(2), gains=gains)
+            com, com_vel = self._com3(x + dx, start.com[2])
+            q, v = solve_motion(ik, self.feet, com, com_vel, self.waist_yaw, yaw_rate, q0, dt)
+            self.zmp_multibody = self._multibody(q, v, start.ground_z)
+        self.com, self.com_velocity = com, com_vel  # (T, 3) each
+        self.q, self.v = q, v  # (T, 19), (T, 18) base and legs
+        self.q_legs, self.qdot_legs = q[:, ik.leg_q], v[:, ik.leg_v]  # (T, 12) each
+        self.support, self.support_foot = _support_tables(self.t, self.steps, plan.first_side())
+        self.footprints = self._footprints()
+
+    # -- LegReferenceProvider -------------------------------------------------------------
+    def leg_reference(self, t: float) -> LegReference:
+        """q_leg*, q̇_leg* (12,) and the support phase at t (s); held at the ends."""
+        k, f = self._index(t)
+        if f == 0.0:
+            q, qd = self.q_legs[k].copy(), self.qdot_legs[k].copy()
+        else:
+            h = self.dt
+            q0, q1, v0, v1 = (
+                self.q_legs[k],
+                self.q_legs[k + 1],
+                self.qdot_legs[k],
+                self.qdot_legs[k + 1],
+            )
+            f2, f3 = f * f, f * f * f
+            q = (2 * f3 - 3 * f2 + 1) * q0 + (f3 - 2 * f2 + f) * h * v0
+            q += (-2 * f3 + 3 * f2) * q1 + (f3 - f2) * h * v1
+            qd = (1.0 - f) * v0 + f * v1
+        if t > self.t[-1]:
+            qd = np.zeros_like(qd)
+        return LegReference(q, qd, self.support[k], self.support_foot[k])
+
+    def finished(self, t: float) -> bool:
+        return self.plan.finished(t)
+
+    # -- lookups --------------------------------------------------------------------------
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    def at(self, t: float) -> PatternSample:
+        """The planned state at the sample at or just before t (s)."""
+        k, _ = self._index(t)
+        feet = {s: pin.SE3(self.feet[s].rotation[k], self.feet[s].position[k]) for s in SIDES}
+        base = self.q[k, :7]
+        return PatternSample(
+            float(self.t[k]),
+            self.zmp_ref[k].copy(),
+            self.zmp_model[k].copy(),
+            self.com[k].copy(),
+            self.com_velocity[k].copy(),
+            feet,
+            self.support[k],
+            self.support_foot[k],
+            pin.XYZQUATToSE3(base),
+            self.q_legs[k].copy(),
+            self.qdot_legs[k].copy(),
+        )
+
+    def q_full(self, k: int) -> np.ndarray:
+        """Full configuration (nq,) of sample k: base and legs planned, the rest as q0."""
+        return self.ik.full(self.q[k])
+
+    def zmp_error(self, second_stage: bool = True) -> ZmpError:
+        """Multibody ZMP error against the reference, with or without the second stage."""
+        p = self.zmp_multibody if second_stage else self.zmp_multibody_first
+        e = np.linalg.norm(p - self.zmp_ref, axis=1)
+        return ZmpError(float(np.sqrt(np.mean(e**2))), float(e.max()))
+
+    def peak_joint_velocity(self) -> dict[str, float]:
+        """Largest |q̇| (rad/s) of each leg joint over the plan."""
+        peaks = np.max(np.abs(self.qdot_legs), axis=0)
+        return dict(zip(self.ik.leg_names, map(float, peaks), strict=True))
+
+    # -- helpers --------------------------------------------------------------------------
+    def _index(self, t: float) -> tuple[int, float]:
+        u = min(max(t / self.dt, 0.0), self.t.size - 1.0)
+        k = int(np.floor(u + 1e-9))
+        f = u - k
+        if k >= self.t.size - 1:
+            return self.t.size - 1, 0.0
+        return k, (0.0 if f < 1e-9 else f)
+
+    def _com3(self, x: np.ndarray, z: float) -> tuple[np.ndarray, np.ndarray]:
+        T = x.shape[0]
+        com = np.column_stack((x[:, 0, :], np.full(T, z)))
+        vel = np.column_stack((x[:, 1, :], np.zeros(T)))
+        return com, vel
+
+    def _multibody(self, q: np.ndarray, v: np.ndarray, ground_z: float) -> np.ndarray:
+        a = finite_difference_acceleration(v, self.dt)
+        return multibody_zmp(self.ik.model, q, v, a, ground_z)
+
+    def _footprints(self) -> tuple[Footprint, ...]:
+        feet = self.robot.profile.feet
+        out = []
+        for s in SIDES:
+            x, y = (float(v) for v in self.feet[s].position[0, :2])
+            pose = Pose2D(x, y, yaw_of(self.feet[s].rotation[0]))
+            out.append(Footprint(s, pose, 0.0, feet[s].size))
+        for st in self.steps:
+            out.append(Footprint(st.side, st.pose, st.t_land, feet[st.side].size))
+        return tuple(out)
+
+
+def _to_frame(frame: Pose2D, xy: np.ndarray) -> np.ndarray:
+    """World point xy (2,) in the frame's coordinates."""
+    c, s = np.cos(frame.yaw), np.sin(frame.yaw)
+    d = np.asarray(xy, dtype=float) - frame.xy
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+
+def _support_tables(
+    t: np.ndarray, steps: tuple[Footstep, ...], first: Side
+) -> tuple[np.ndarray, np.ndarray]:
+    """Support (T,) ("left", "right", "double") and support foot (T,) per sample: in double
+    support, the foot that stays down during the next swing (after the last step: the foot
+    that landed last)."""
+    support = np.full(t.size, "double", dtype=object)
+    foot = np.full(t.size, other_side(first), dtype=object)
+    for st in steps:
+        stance = other_side(st.side)
+        swing = (t >= st.t_lift - 1e-9) & (t < st.t_land - 1e-9)
+        support[swing] = stance
+        foot[t >= st.t_land - 1e-9] = st.side
+        foot[swing] = stance
+    return support, foot
