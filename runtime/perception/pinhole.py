@@ -1,0 +1,178 @@
+"""The pinhole camera shared with the simulation, and the image of a sphere.
+
+Convention (the simulation renders with the same one): the optical frame has Z forward, X right,
+Y down. A point (X, Y, Z) of that frame has normalised coordinates x = X/Z, y = Y/Z and pixel
+
+    u = cx + f·x,   v = cy + f·y,   f = (h/2) / tan(fovy/2),   cx = w/2,   cy = h/2,
+
+with (0, 0) the top-left corner of the top-left pixel, so that the centre of pixel (i, j) is
+(i + 0.5, j + 0.5). These normalised coordinates are the ones the centring task e_G = p_left uses
+(paper eq. (16); interaction matrix of the point, DESIGN §6).
+
+**The image of a sphere is not centred on the projection of its centre.** The rays tangent to a
+sphere of centre C = (X, Y, Z) and radius r form the cone (x·C)² = |x|²(|C|² − r²); in normalised
+coordinates x = (x, y, 1) it is the conic xᵀ(CCᵀ − kI)x = 0 with k = |C|² − r². The centre of
+that ellipse, −[[X²−k, XY], [XY, Y²−k]]⁻¹ (XZ, YZ), simplifies to
+
+    (x_e, y_e) = (X, Y) · Z / (Z² − r²),
+
+the centre projection pushed outward by 1/(1 − r²/Z²). A segmented blob's centroid estimates this
+ellipse centre, so triangulation and the oracle both use it (0.1 px at the image edge for a 4 cm
+ball at 1.4 m: small, but a bias, not noise).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from runtime.perception.errors import PerceptionError
+from runtime.robots.profile import CameraSpec
+
+__all__ = [
+    "CameraView",
+    "intrinsics",
+    "sphere_center_jacobian",
+    "sphere_image_center",
+    "sphere_image_radius",
+]
+
+
+def intrinsics(spec: CameraSpec) -> np.ndarray:
+    """K (3, 3): [[f, 0, w/2], [0, f, h/2], [0, 0, 1]], f in pixels."""
+    f = spec.focal_px
+    return np.array([[f, 0.0, 0.5 * spec.width], [0.0, f, 0.5 * spec.height], [0.0, 0.0, 1.0]])
+
+
+def sphere_image_center(p_cam: np.ndarray, radius: float) -> np.ndarray:
+    """Normalised centre (2,) of the image of a sphere at ``p_cam`` (3,), optical frame (m).
+
+    (X, Y)·Z/(Z² − r²); r = 0 gives the pinhole projection (X/Z, Y/Z). Needs Z > r.
+    """
+    X, Y, Z = p_cam
+    s = Z / (Z * Z - radius * radius)
+    return np.array([X * s, Y * s])
+
+
+def sphere_center_jacobian(p_cam: np.ndarray, radius: float) -> np.ndarray:
+    """∂(x_e, y_e)/∂(X, Y, Z) (2, 3) of :func:`sphere_image_center`.
+
+    With D = Z² − r²: ∂x_e/∂X = Z/D, ∂x_e/∂Z = −X(Z² + r²)/D² (likewise for y_e).
+    """
+    X, Y, Z = p_cam
+    r2 = radius * radius
+    D = Z * Z - r2
+    a = Z / D
+    c = -(Z * Z + r2) / (D * D)
+    return np.array([[a, 0.0, X * c], [0.0, a, Y * c]])
+
+
+def sphere_image_radius(p_cam: np.ndarray, radius: float) -> float:
+    """Half-extent (normalised units) of a sphere's image along its longer (radial) axis.
+
+    The tangent cone has half-angle α = asin(r/|C|) around a direction at angle θ from the
+    optical axis; the image spans tan(θ−α) … tan(θ+α) radially, so the half-extent is
+    (tan(θ+α) − tan(θ−α))/2 (= tan α on the axis). Infinite when θ + α ≥ 90°.
+    """
+    d = float(np.linalg.norm(p_cam))
+    if d <= radius:
+        return math.inf
+    alpha = math.asin(radius / d)
+    theta = math.acos(max(-1.0, min(1.0, float(p_cam[2]) / d)))
+    if theta + alpha >= 0.5 * math.pi:
+        return math.inf
+    return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))
+
+
+@dataclass(frozen=True)
+class CameraView:
+    """One camera at one capture instant: its spec, its optical-frame pose in the world, its image.
+
+    ``rotation`` (3, 3) maps optical-frame vectors to the world (its columns are the X right,
+    Y down, Z forward axes in world coordinates); ``position`` (3,) is the optical centre in the
+    world (m). ``image`` is the rendered RGB frame (h, w, 3) uint8, or None (oracle perception).
+    """
+
+    name: str
+    spec: CameraSpec
+    rotation: np.ndarray  # (3, 3) optical frame -> world
+    position: np.ndarray  # (3,) m, world
+    image: np.ndarray | None = None  # (h, w, 3) uint8 RGB
+    K: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
+
+    def __post_init__(self) -> None:
+        R = np.asarray(self.rotation, dtype=float)
+        p = np.asarray(self.position, dtype=float).reshape(-1)
+        if R.shape != (3, 3) or p.shape != (3,):
+            raise PerceptionError(
+                f"camera {self.name!r}: rotation must be (3, 3) and position (3,), "
+                f"got {R.shape} and {p.shape}"
+            )
+        if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0.0:
+            raise PerceptionError(f"camera {self.name!r}: rotation is not a rotation matrix: {R}")
+        if self.image is not None:
+            expected = (self.spec.height, self.spec.width, 3)
+            if self.image.shape != expected or self.image.dtype != np.uint8:
+                raise PerceptionError(
+                    f"camera {self.name!r}: image must be {expected} uint8 RGB, "
+                    f"got {self.image.shape} {self.image.dtype}"
+                )
+        object.__setattr__(self, "rotation", R)
+        object.__setattr__(self, "position", p)
+        object.__setattr__(self, "K", intrinsics(self.spec))
+
+    @property
+    def focal_px(self) -> float:
+        return self.spec.focal_px
+
+    def to_camera(self, p_world: np.ndarray) -> np.ndarray:
+        """The world point ``p_world`` (3,) in the optical frame (3,): Rᵀ(p − c)."""
+        return self.rotation.T @ (np.asarray(p_world, dtype=float) - self.position)
+
+    def projection_matrix(self) -> np.ndarray:
+        """P (3, 4) = K [Rᵀ | −Rᵀc]: homogeneous world point -> homogeneous pixel."""
+        Rt = self.rotation.T
+        return self.K @ np.hstack([Rt, (-Rt @ self.position)[:, None]])
+
+    def pixel_of_normalized(self, xy: np.ndarray) -> np.ndarray:
+        """Pixel (2,) of normalised coordinates ``xy`` (2,)."""
+        return self.focal_px * np.asarray(xy) + self.K[:2, 2]
+
+    def normalized_of_pixel(self, uv: np.ndarray) -> np.ndarray:
+        """Normalised coordinates (2,) of pixel ``uv`` (2,)."""
+        return (np.asarray(uv, dtype=float) - self.K[:2, 2]) / self.focal_px
+
+    def project(self, p_world: np.ndarray, radius: float = 0.0) -> np.ndarray:
+        """Pixel (2,) of the centre of the image of a sphere (a point when radius = 0).
+
+        NaN when the centre is not in front of the camera (Z ≤ r).
+        """
+        pc = self.to_camera(p_world)
+        if pc[2] <= radius or pc[2] <= 0.0:
+            return np.full(2, np.nan)
+        return self.pixel_of_normalized(sphere_image_center(pc, radius))
+
+    def project_jacobian(self, p_world: np.ndarray, radius: float = 0.0) -> np.ndarray:
+        """∂pixel/∂p_world (2, 3) of :meth:`project`: f · ∂(x_e, y_e)/∂p_cam · Rᵀ."""
+        pc = self.to_camera(p_world)
+        return self.focal_px * sphere_center_jacobian(pc, radius) @ self.rotation.T
+
+    def visibility(self, p_world: np.ndarray, radius: float, margin_px: float = 1.0) -> str:
+        """Whether a sphere's image lies in this camera's image.
+
+        "behind" (not in front: Z ≤ r + 1 cm), "outside" (centre off the image), "partial"
+        (the image crosses the border band of ``margin_px``) or "visible". Occlusion by other
+        bodies is not modelled (no pixels).
+        """
+        pc = self.to_camera(p_world)
+        if pc[2] <= radius + 0.01:
+            return "behind"
+        uv = self.pixel_of_normalized(sphere_image_center(pc, radius))
+        w, h = self.spec.width, self.spec.height
+        if not (0.0 <= uv[0] < w and 0.0 <= uv[1] < h):
+            return "outside"
+        rho = self.focal_px * sphere_image_radius(pc, radius) + margin_px
+        inside = rho <= uv[0] <= w - rho and rho <= uv[1] <= h - rho
+        return "visible" if inside else "partial"

@@ -1,0 +1,205 @@
+"""Two-view triangulation of a sphere's centre, with its covariance and consistency tests.
+
+Given the centroid of the ball in each image and each camera's pose at capture time:
+
+1. **Linear triangulation (DLT).** Each view with projection matrix P = K[Rᵀ | −Rᵀc] and pixel
+   (u, v) gives two rows u·P₃ − P₁ and v·P₃ − P₂ of A X̃ = 0 (Hartley & Zisserman, *Multiple
+   View Geometry*, §12.2); X̃ is the right singular vector of A of smallest singular value. No
+   rectification is assumed: any two poses work.
+2. **Gauss–Newton on the reprojection error**, with the sphere's image centre as the measurement
+   model h_i(X) = K·(X, Y)·Z/(Z² − r²) of the point in camera i (see :mod:`pinhole`): this is the
+   maximum-likelihood point for Gaussian pixel noise, and its first-order covariance is
+
+       R = σ² (JᵀJ)⁻¹,   J = ∂h/∂X  (2n, 3),
+
+   with σ the pixel standard deviation. For a rectified pair of focal f and baseline b this is
+   the textbook σ_Z = Z²/(f·b)·√2·σ along the depth and Z·σ/f across it.
+3. **Tests.** Depth Z > ``min_depth`` in every camera ("behind"); the epipolar distance (the
+   right pixel to the epipolar line l = F·ũ_left, F = K⁻ᵀ[t]ₓR K⁻¹, averaged with the converse)
+   within ``max_epipolar_px`` + ``epipolar_sigmas``·√2·σ ("epipolar": the two blobs are not the
+   same point); when blob radii are given, the distance implied by the blob size (a sphere of
+   radius r spans a half-angle asin(r/d), so d ≈ r·√(1 + (f/ρ)²) for an image radius ρ) within a
+   factor 1 + ``size_tolerance`` of the triangulated one ("size": a different object, or a blob
+   cut by an occluder).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from runtime.perception.errors import PerceptionError
+from runtime.perception.pinhole import CameraView
+
+__all__ = [
+    "STEREO_STATUSES",
+    "StereoConfig",
+    "StereoPoint",
+    "epipolar_distance",
+    "linear_triangulation",
+    "triangulate",
+    "triangulation_covariance",
+]
+
+STEREO_STATUSES = ("ok", "behind", "epipolar", "size", "degenerate")
+
+
+@dataclass(frozen=True)
+class StereoConfig:
+    """Thresholds of :func:`triangulate` (metres, pixels)."""
+
+    min_depth: float = 0.1  # m
+    max_epipolar_px: float = 1.5  # px, allowance for segmentation bias
+    epipolar_sigmas: float = 4.0  # plus this many √2·σ of pixel noise
+    size_tolerance: float = 0.6  # accepted blob-size distance within ×(1 ± tol)
+    iterations: int = 3  # Gauss–Newton steps
+
+    def __post_init__(self) -> None:
+        if not (
+            self.min_depth > 0.0
+            and self.max_epipolar_px > 0.0
+            and self.epipolar_sigmas >= 0.0
+            and self.size_tolerance > 0.0
+            and self.iterations >= 0
+        ):
+            raise PerceptionError(
+                f"stereo: invalid {self!r}; expected min_depth > 0, max_epipolar_px > 0, "
+                "epipolar_sigmas ≥ 0, size_tolerance > 0, iterations ≥ 0"
+            )
+
+
+@dataclass(frozen=True)
+class StereoPoint:
+    """A triangulated sphere centre in the world (m) with its covariance (m²)."""
+
+    status: str  # one of STEREO_STATUSES
+    position: np.ndarray  # (3,) m, world
+    covariance: np.ndarray  # (3, 3) m²
+    depths: np.ndarray  # (n,) m, Z in each camera
+    epipolar_px: float
+    size_ratio: float  # blob-size distance / triangulated distance (NaN without radii)
+    views: tuple[CameraView, ...] = ()  # the views it was triangulated from
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
+def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarray]) -> np.ndarray:
+    """DLT point (3,) (world) from n ≥ 2 views and their pixels (2,); NaN if at infinity."""
+    rows = []
+    for view, uv in zip(views, pixels, strict=True):
+        P = view.projection_matrix()  # (3, 4)
+        rows.append(uv[0] * P[2] - P[0])
+        rows.append(uv[1] * P[2] - P[1])
+    A = np.array(rows)  # (2n, 4)
+    A /= np.linalg.norm(A, axis=1, keepdims=True)
+    X = np.linalg.svd(A)[2][-1]
+    if abs(X[3]) < 1e-12:
+        return np.full(3, np.nan)
+    return X[:3] / X[3]
+
+
+def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.ndarray) -> float:
+    """Symmetric epipolar distance (px) between pixel ``uv_a`` in ``a`` and ``uv_b`` in ``b``."""
+    R_ba = b.rotation.T @ a.rotation  # a's optical frame -> b's
+    t_ba = b.rotation.T @ (a.position - b.position)
+    tx = np.array([[0.0, -t_ba[2], t_ba[1]], [t_ba[2], 0.0, -t_ba[0]], [-t_ba[1], t_ba[0], 0.0]])
+    F = np.linalg.inv(b.K).T @ tx @ R_ba @ np.linalg.inv(a.K)  # (3, 3)
+    xa, xb = np.append(uv_a, 1.0), np.append(uv_b, 1.0)
+    line_b, line_a = F @ xa, F.T @ xb
+    e = float(xb @ F @ xa)
+    return 0.5 * abs(e) * (1.0 / math.hypot(*line_b[:2]) + 1.0 / math.hypot(*line_a[:2]))
+
+
+def triangulate(
+    views: Sequence[CameraView],
+    pixels: Sequence[np.ndarray],
+    radius: float,
+    sigma_px: float,
+    config: StereoConfig = StereoConfig(),
+    radii_px: Sequence[float] | None = None,
+) -> StereoPoint:
+    """The sphere centre seen at ``pixels`` (each (2,), px) in ``views``, with its covariance.
+
+    ``radius`` (m) is the sphere's, ``sigma_px`` the standard deviation of each pixel coordinate,
+    ``radii_px`` the blobs' equivalent radii for the size test (optional).
+    """
+    if len(views) < 2 or len(views) != len(pixels):
+        raise PerceptionError(
+            f"triangulate: need ≥ 2 views with one pixel each, got "
+            f"{len(views)} views and {len(pixels)} pixels"
+        )
+    sigma = max(float(sigma_px), 1e-3)
+    X = linear_triangulation(views, pixels)
+    nan3 = np.full(3, np.nan)
+    if not np.all(np.isfinite(X)):
+        return StereoPoint(
+            "degenerate",
+            nan3,
+            np.full((3, 3), np.nan),
+            np.full(len(views), np.nan),
+            math.nan,
+            math.nan,
+            tuple(views),
+        )
+    depths = np.array([v.to_camera(X)[2] for v in views])
+    epi = epipolar_distance(views[0], views[1], pixels[0], pixels[1])
+    if np.any(depths <= max(config.min_depth, radius)):
+        return StereoPoint(
+            "behind", X, np.full((3, 3), np.nan), depths, epi, math.nan, tuple(views)
+        )
+    z = np.concatenate(pixels)  # (2n,)
+    for _ in range(config.iterations):
+        J = np.vstack([v.project_jacobian(X, radius) for v in views])  # (2n, 3)
+        r = z - np.concatenate([v.project(X, radius) for v in views])  # (2n,)
+        X = X + np.linalg.lstsq(J, r, rcond=None)[0]
+    cov = triangulation_covariance(views, X, radius, sigma)
+    if not np.all(np.isfinite(cov)):
+        return StereoPoint("degenerate", X, cov, depths, epi, math.nan, tuple(views))
+    depths = np.array([v.to_camera(X)[2] for v in views])
+    ratio = _size_ratio(views, X, radius, radii_px)
+    status = "ok"
+    if np.any(depths <= max(config.min_depth, radius)):
+        status = "behind"
+    elif epi > config.max_epipolar_px + config.epipolar_sigmas * math.sqrt(2.0) * sigma:
+        status = "epipolar"
+    elif math.isfinite(ratio) and not (
+        1.0 / (1.0 + config.size_tolerance) <= ratio <= 1.0 + config.size_tolerance
+    ):
+        status = "size"
+    return StereoPoint(status, X, cov, depths, epi, ratio, tuple(views))
+
+
+def triangulation_covariance(
+    views: Sequence[CameraView], X: np.ndarray, radius: float, sigma_px: float
+) -> np.ndarray:
+    """σ²(JᵀJ)⁻¹ (3, 3), J (2n, 3) the projection Jacobians at the world point X (3,).
+
+    NaN when the views do not constrain X (parallel rays). The track evaluates this at its
+    *predicted* position rather than at the noisy triangulated one: R grows as Z⁴, so weighting
+    each frame by R at its own (noisy) depth would favour the frames that came out too close.
+    """
+    J = np.vstack([v.project_jacobian(X, radius) for v in views])  # (2n, 3)
+    JtJ = J.T @ J
+    if np.linalg.cond(JtJ) > 1e12:
+        return np.full((3, 3), np.nan)
+    cov = max(float(sigma_px), 1e-3) ** 2 * np.linalg.inv(JtJ)
+    return 0.5 * (cov + cov.T)
+
+
+def _size_ratio(
+    views: Sequence[CameraView], X: np.ndarray, radius: float, radii_px: Sequence[float] | None
+) -> float:
+    """Mean over views of (distance from blob size) / (triangulated distance); NaN if unknown."""
+    if radii_px is None or radius <= 0.0:
+        return math.nan
+    ratios = [
+        radius * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / float(np.linalg.norm(v.to_camera(X)))
+        for v, rho in zip(views, radii_px, strict=True)
+        if math.isfinite(rho) and rho > 0.0
+    ]
+    return float(np.mean(ratios)) if ratios else math.nan
