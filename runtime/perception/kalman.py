@@ -1,0 +1,125 @@
+"""Constant-velocity Kalman filter of a point in the world frame.
+
+State x = (p, v) (6,): position (m) and velocity (m/s) in the **world** frame. The robot's own
+motion never enters the model: measurements are expressed in the world with the camera's pose at
+capture time, so the estimate stays still when the robot moves and the object does not, and its
+expression in a moving camera frame (paper §IV, Fig. 3: "the filter is able to properly filter
+the object inner motion by integrating the robot joint velocities") follows the robot's
+kinematics between frames at the control rate.
+
+Model (continuous white-noise acceleration of spectral density q, m²/s³; Bar-Shalom, Li and
+Kirubarajan, *Estimation with Applications to Tracking and Navigation*, §6.2.2):
+
+    F(dt) = [[I, dt·I], [0, I]],   Q(dt) = q·[[dt³/3·I, dt²/2·I], [dt²/2·I, dt·I]].
+
+This discretisation is exact, so F(a)F(b) = F(a+b) and predicting in 200 Hz steps or in one
+jump gives the same result. Measurement z = p + w, w ~ N(0, R) (H = [I 0]), with R the
+triangulation covariance. Update in Joseph form, P⁺ = (I − KH)P(I − KH)ᵀ + KRKᵀ, which stays
+symmetric positive definite. The innovation ν = z − Hx̂ and its covariance S = HPHᵀ + R give the
+squared Mahalanobis distance d² = νᵀS⁻¹ν used for gating (χ² with 3 degrees of freedom).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from runtime.perception.errors import PerceptionError
+
+__all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
+
+_I3 = np.eye(3)
+
+
+@dataclass(frozen=True)
+class GaussianState:
+    """Estimate at time ``t`` (s): mean ``x`` (6,) = (p, v) and covariance ``P`` (6, 6)."""
+
+    t: float
+    x: np.ndarray  # (6,) m, m/s
+    P: np.ndarray  # (6, 6)
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.x[:3]
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return self.x[3:]
+
+
+@dataclass(frozen=True)
+class Innovation:
+    """ν (3,), S (3, 3) and d² = νᵀS⁻¹ν of a measurement against a prediction."""
+
+    nu: np.ndarray
+    S: np.ndarray
+    d2: float
+
+
+@dataclass(frozen=True)
+class ConstantVelocityModel:
+    """The filter's model; ``accel_density`` q in m²/s³ (white acceleration noise)."""
+
+    accel_density: float
+
+    def __post_init__(self) -> None:
+        if not self.accel_density > 0.0:
+            raise PerceptionError(
+                f"Kalman filter: accel_density must be > 0 m²/s³, got {self.accel_density!r}"
+            )
+
+    def transition(self, dt: float) -> np.ndarray:
+        """F(dt) (6, 6)."""
+        F = np.eye(6)
+        F[:3, 3:] = dt * _I3
+        return F
+
+    def process_noise(self, dt: float) -> np.ndarray:
+        """Q(dt) (6, 6) of the continuous white-noise acceleration model."""
+        q = self.accel_density
+        Q = np.empty((6, 6))
+        Q[:3, :3] = (q * dt**3 / 3.0) * _I3
+        Q[:3, 3:] = Q[3:, :3] = (q * dt**2 / 2.0) * _I3
+        Q[3:, 3:] = (q * dt) * _I3
+        return Q
+
+    def initial(
+        self, t: float, z: np.ndarray, R: np.ndarray, velocity_sigma: float
+    ) -> GaussianState:
+        """A state started from one position measurement z (3,), R (3, 3); velocity 0 ± σ_v."""
+        P = np.zeros((6, 6))
+        P[:3, :3] = R
+        P[3:, 3:] = velocity_sigma**2 * _I3
+        return GaussianState(t, np.concatenate([z, np.zeros(3)]), P)
+
+    def predict(self, s: GaussianState, dt: float) -> GaussianState:
+        """x⁻ = F x, P⁻ = F P Fᵀ + Q, at time t + dt (dt ≥ 0, s)."""
+        if dt < 0.0:
+            raise PerceptionError(f"Kalman filter: cannot predict backwards (dt = {dt!r} s)")
+        if dt == 0.0:
+            return s
+        F = self.transition(dt)
+        return GaussianState(s.t + dt, F @ s.x, F @ s.P @ F.T + self.process_noise(dt))
+
+    def predict_to(self, s: GaussianState, t: float) -> GaussianState:
+        return self.predict(s, t - s.t)
+
+    @staticmethod
+    def innovation(s: GaussianState, z: np.ndarray, R: np.ndarray) -> Innovation:
+        """ν = z − p̂, S = P_pp + R, d² = νᵀS⁻¹ν."""
+        nu = z - s.x[:3]
+        S = s.P[:3, :3] + R
+        return Innovation(nu, S, float(nu @ np.linalg.solve(S, nu)))
+
+    @staticmethod
+    def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:
+        """Posterior after a position measurement z (3,) with covariance R (3, 3)."""
+        nu = z - s.x[:3]
+        S = s.P[:3, :3] + R
+        K = np.linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
+        IKH = np.eye(6)
+        IKH[:, :3] -= K
+        P = IKH @ s.P @ IKH.T + K @ R @ K.T
+        return GaussianState(s.t, s.x + K @ nu, 0.5 * (P + P.T))

@@ -1,0 +1,78 @@
+"""The constant-velocity Kalman filter in the world frame."""
+
+import numpy as np
+import pytest
+
+from runtime.perception.errors import PerceptionError
+from runtime.perception.kalman import ConstantVelocityModel, GaussianState
+
+MODEL = ConstantVelocityModel(0.05)
+
+
+def _state(t=0.0):
+    rng = np.random.default_rng(0)
+    A = rng.normal(size=(6, 6))
+    return GaussianState(t, rng.normal(size=6), A @ A.T + 0.1 * np.eye(6))
+
+
+def test_prediction_composes_exactly():
+    """F(a)F(b) = F(a+b) and F(b)Q(a)F(b)ᵀ + Q(b) = Q(a+b): 200 Hz steps equal one jump."""
+    s = _state()
+    stepped = s
+    for _ in range(7):
+        stepped = MODEL.predict(stepped, 0.005)
+    jumped = MODEL.predict(s, 0.035)
+    assert stepped.t == pytest.approx(0.035)
+    assert stepped.x == pytest.approx(jumped.x, abs=1e-12)
+    assert pytest.approx(jumped.P, abs=1e-12) == stepped.P
+
+
+def test_process_noise_is_the_white_acceleration_integral():
+    dt, q = 0.1, 0.05
+    Q = MODEL.process_noise(dt)
+    assert Q[0, 0] == pytest.approx(q * dt**3 / 3)
+    assert Q[0, 3] == pytest.approx(q * dt**2 / 2)
+    assert Q[3, 3] == pytest.approx(q * dt)
+    assert Q[0, 1] == 0.0
+    assert np.all(np.linalg.eigvalsh(Q) > -1e-15)
+
+
+def test_update_fuses_like_the_information_form():
+    s = _state()
+    z, R = np.array([0.3, -0.1, 1.2]), np.diag([1e-3, 2e-3, 5e-3])
+    post = MODEL.update(s, z, R)
+    H = np.hstack([np.eye(3), np.zeros((3, 3))])
+    info = np.linalg.inv(s.P) + H.T @ np.linalg.inv(R) @ H
+    P = np.linalg.inv(info)
+    x = P @ (np.linalg.solve(s.P, s.x) + H.T @ np.linalg.solve(R, z))
+    assert pytest.approx(P, abs=1e-10) == post.P
+    assert post.x == pytest.approx(x, abs=1e-9)
+    assert np.all(np.linalg.eigvalsh(post.P) > 0.0)
+
+
+def test_innovation_distance():
+    s = GaussianState(0.0, np.zeros(6), np.eye(6) * 0.01)
+    inn = MODEL.innovation(s, np.array([0.3, 0.0, 0.0]), np.eye(3) * 0.08)
+    assert inn.d2 == pytest.approx(0.09 / 0.09)
+    assert inn.nu == pytest.approx([0.3, 0.0, 0.0])
+
+
+def test_tracks_a_constant_velocity_point():
+    """With little process noise the filter becomes a least-squares line fit."""
+    model = ConstantVelocityModel(1e-3)
+    rng = np.random.default_rng(2)
+    v = np.array([0.1, -0.05, 0.02])
+    R = np.eye(3) * 1e-4
+    s = model.initial(0.0, rng.normal(0, 0.01, 3), R, 0.3)
+    for k in range(1, 120):
+        s = model.predict_to(s, k / 30)
+        s = model.update(s, v * k / 30 + rng.normal(0, 0.01, 3), R)
+    assert s.velocity == pytest.approx(v, abs=0.02)
+    assert s.position == pytest.approx(v * 119 / 30, abs=0.01)
+
+
+def test_rejects_bad_parameters():
+    with pytest.raises(PerceptionError, match="accel_density must be > 0"):
+        ConstantVelocityModel(0.0)
+    with pytest.raises(PerceptionError, match="backwards"):
+        MODEL.predict(_state(1.0), -0.01)

@@ -1,0 +1,145 @@
+"""A track: late and out-of-order measurements, gating, re-initialisation, priors."""
+
+import numpy as np
+import pytest
+
+from runtime.perception.errors import PerceptionError
+from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
+
+R = np.eye(3) * 1e-4  # 1 cm per axis
+V = np.array([0.3, -0.1, 0.05])  # m/s
+
+
+def _measurements(n=60, rate=30.0, seed=0):
+    rng = np.random.default_rng(seed)
+    p0 = np.array([1.5, -0.3, 1.0])
+    return [Measurement(k / rate, p0 + V * k / rate + rng.normal(0, 0.01, 3), R) for k in range(n)]
+
+
+def _in_time(ms):
+    track = ObjectTrack(TrackerConfig(accel_density=0.05))
+    for m in ms:
+        track.deliver(m, m.t)
+    return track
+
+
+def test_late_measurements_give_the_filter_that_had_them_in_time():
+    """With 0.1 s of latency, once everything has arrived, the estimate is the in-time one."""
+    ms = _measurements()
+    late = ObjectTrack(TrackerConfig(accel_density=0.05))
+    for m in ms:
+        late.deliver(m, m.t + 0.1)
+    t = ms[-1].t + 0.1
+    a, b = late.at(t), _in_time(ms).at(t)
+    assert a.x == pytest.approx(b.x, abs=1e-12)
+    assert pytest.approx(b.P, abs=1e-12) == a.P
+
+
+def test_latency_handling_removes_the_lag():
+    """A late measurement applied at its arrival lags by v·latency; at its capture, it does not."""
+    ms = _measurements(90)
+    proper = ObjectTrack(TrackerConfig(accel_density=0.05))
+    naive = ObjectTrack(TrackerConfig(accel_density=0.05))
+    latency, errors_proper, errors_naive = 0.1, [], []
+    for m in ms:
+        now = m.t + latency
+        proper.deliver(m, now)
+        naive.deliver(Measurement(now, m.z, m.R), now)  # pretends it was captured on arrival
+        truth = np.array([1.5, -0.3, 1.0]) + V * now
+        if m.t > 1.0:
+            along = V / np.linalg.norm(V)  # signed error along the motion
+            errors_proper.append(along @ (proper.at(now).position - truth))
+            errors_naive.append(along @ (naive.at(now).position - truth))
+    lag = np.linalg.norm(V) * latency  # 3.2 cm
+    assert np.mean(errors_naive) < -0.7 * lag
+    assert abs(np.mean(errors_proper)) < 0.2 * lag
+
+
+def test_out_of_order_delivery_equals_in_order():
+    ms = _measurements(40)
+    rng = np.random.default_rng(4)
+    shuffled = ObjectTrack(TrackerConfig(accel_density=0.05, history=1.0))
+    order = list(range(len(ms)))
+    for i in range(0, len(order), 5):  # shuffle within blocks of 5 frames (0.17 s)
+        block = order[i : i + 5]
+        rng.shuffle(block)
+        order[i : i + 5] = block
+    now = 0.0
+    for i in order:
+        now = max(now, ms[i].t)
+        shuffled.deliver(ms[i], now + 0.2)
+    t = ms[-1].t + 0.2
+    assert shuffled.at(t).x == pytest.approx(_in_time(ms).at(t).x, abs=1e-12)
+    assert shuffled.counts()["accepted"] == len(ms) - 1
+
+
+def test_a_measurement_older_than_the_history_is_too_late():
+    ms = _measurements(40)
+    track = ObjectTrack(TrackerConfig(history=0.2))
+    for m in ms[1:]:
+        track.deliver(m, m.t)
+    before = track.at(ms[-1].t)
+    assert track.deliver(ms[0], ms[-1].t) == "too_late"
+    assert track.at(ms[-1].t).x == pytest.approx(before.x)
+    assert track.counts()["too_late"] == 1
+
+
+def test_outliers_are_gated_then_a_persistent_jump_restarts_the_track():
+    ms = _measurements(30)
+    track = _in_time(ms)
+    t = ms[-1].t
+    p = track.at(t).position.copy()
+    jump = np.array([0.0, 0.5, 0.0])
+    outcomes = []
+    for k in range(1, 4):
+        tk = t + k / 30
+        outcomes.append(track.deliver(Measurement(tk, track.at(tk).position + jump, R), tk))
+        if k == 1:
+            assert track.at(tk).position == pytest.approx(p + V / 30, abs=0.02)  # ignored
+    assert outcomes == ["gated", "gated", "reinit"]
+    assert track.at(t + 0.1).position == pytest.approx(p + jump + 0.1 * V, abs=0.03)
+    assert track.at(t + 0.1).velocity == pytest.approx(np.zeros(3))  # restarted at rest
+
+
+def test_a_lost_object_restarts_on_its_next_measurement():
+    ms = _measurements(30)
+    track = _in_time(ms)
+    t = ms[-1].t
+    assert not track.lost(t + 0.4) and track.lost(t + 0.6)
+    far = Measurement(t + 1.0, np.array([0.0, 2.0, 1.0]), R)
+    assert track.deliver(far, t + 1.0) == "init"
+    assert track.at(t + 1.0).position == pytest.approx(far.z)
+
+
+def test_prior_until_the_first_measurement():
+    track = ObjectTrack(TrackerConfig(prior_sigma=0.2), prior=np.array([1.4, -0.35, 1.0]))
+    assert not track.measured
+    assert track.at(0.5).position == pytest.approx([1.4, -0.35, 1.0])
+    assert track.at(0.0).P[0, 0] == pytest.approx(0.04)
+    assert track.at(0.5).P[0, 0] > 0.04  # and grows with the velocity uncertainty
+    assert ObjectTrack().at(0.5) is None
+    z = np.array([1.5, -0.3, 1.05])
+    assert track.deliver(Measurement(0.6, z, R), 0.6) == "init"  # the prior is not averaged in
+    assert track.measured and track.at(0.6).position == pytest.approx(z)
+
+
+def test_covariance_is_evaluated_at_the_prediction():
+    """Measurements built with ``covariance_at`` use R at the predicted position."""
+    seen = []
+
+    def at(p):
+        seen.append(p.copy())
+        return np.eye(3) * 4e-4
+
+    ms = _measurements(5)
+    track = ObjectTrack()
+    track.deliver(ms[0], 0.0)
+    m = Measurement(ms[1].t, ms[1].z, R, at)
+    track.deliver(m, m.t)
+    assert len(seen) == 1
+    assert seen[0] == pytest.approx(track.model.predict_to(_in_time(ms[:1]).at(0.0), m.t).x[:3])
+
+
+def test_config_is_checked():
+    with pytest.raises(PerceptionError, match=r"lost_after=0\.0"):
+        TrackerConfig(lost_after=0.0)
