@@ -1,0 +1,71 @@
+"""The path of the person's hand that holds an object: a smooth, bounded random motion.
+
+``drift(speed, within)`` is realised as a band-limited random motion around the start x₀ (m):
+
+    x(t) = x₀ + Σ_k a_k ⊙ (sin(ω_k t + φ_k) − sin φ_k),      k = 1..K, per axis,
+
+with random phases φ_k, amplitudes a_k ≥ 0 whose per-axis sum is ``within``/(2√3), and rates
+ω_k = s·u_k (u_k uniform in [0.5, 1.5]). Each axis then stays within ``within``/√3 of x₀, so
+‖x(t) − x₀‖ ≤ ``within`` for every t, and x(0) = x₀. The scale s makes the RMS speed over time,
+sqrt(Σ a²ω²/2), equal ``speed`` (m/s). The path is a closed-form function of t: the same seed gives
+the same path whatever the physics step, and it can be sampled at any time.
+"""
+
+from __future__ import annotations
+
+import math
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+
+from runtime.sim.objects import DriftSpec, Motion, StillSpec
+
+__all__ = ["HandPath", "hand_path"]
+
+_TERMS = 3  # sinusoids per axis
+
+
+@dataclass(frozen=True)
+class HandPath:
+    """x(t) = start + Σ amplitude ⊙ (sin(rate·t + phase) − sin(phase)); arrays (K, 3)."""
+
+    start: np.ndarray  # (3,) m
+    amplitude: np.ndarray  # (K, 3) m
+    rate: np.ndarray  # (K, 3) rad/s
+    phase: np.ndarray  # (K, 3) rad
+
+    def position(self, t: float) -> np.ndarray:
+        """Hand position (3,) at time ``t`` (s), world frame (m)."""
+        arg = self.rate * t + self.phase
+        return self.start + np.sum(self.amplitude * (np.sin(arg) - np.sin(self.phase)), axis=0)
+
+    def velocity(self, t: float) -> np.ndarray:
+        """Hand velocity (3,) at time ``t`` (s), m/s."""
+        return np.sum(self.amplitude * self.rate * np.cos(self.rate * t + self.phase), axis=0)
+
+    @property
+    def bound(self) -> float:
+        """Largest possible distance from the start (m)."""
+        return float(np.linalg.norm(2.0 * self.amplitude.sum(axis=0)))
+
+    @property
+    def rms_speed(self) -> float:
+        """RMS speed over time (m/s)."""
+        return float(math.sqrt(0.5 * np.sum((self.amplitude * self.rate) ** 2)))
+
+
+def hand_path(start: np.ndarray, motion: Motion, seed: int, name: str) -> HandPath:
+    """The hand's path for an object called ``name`` (its own random stream from ``seed``)."""
+    start = np.asarray(start, dtype=float).reshape(3)
+    zeros = np.zeros((_TERMS, 3))
+    if isinstance(motion, StillSpec) or motion.speed == 0.0 or motion.within == 0.0:
+        return HandPath(start, zeros, zeros.copy(), zeros.copy())
+    assert isinstance(motion, DriftSpec)
+    rng = np.random.default_rng([seed, zlib.crc32(name.encode())])
+    weights = rng.dirichlet(np.ones(_TERMS), size=3).T  # (K, 3), columns sum to 1
+    amplitude = weights * motion.within / (2.0 * math.sqrt(3.0))
+    u = rng.uniform(0.5, 1.5, size=(_TERMS, 3))
+    phase = rng.uniform(0.0, 2.0 * math.pi, size=(_TERMS, 3))
+    scale = motion.speed / math.sqrt(0.5 * float(np.sum((amplitude * u) ** 2)))
+    return HandPath(start, amplitude, scale * u, phase)

@@ -1,0 +1,148 @@
+"""Kinematic mode: MuJoCo as a kinematic world and renderer, no dynamics.
+
+The joint references are applied as they are, and the base is placed so that the support foot
+keeps its world pose: with ᵇT_s the support sole in the base frame (forward kinematics at the new
+joint angles) and ʷT_s the sole's stored world pose,
+
+    ʷT_b = ʷT_s · (ᵇT_s)⁻¹.
+
+When the support foot changes, the new one is anchored where it is. The finger joints follow
+their gripper joint through the same mimic relations as in the dynamic scene. The objects follow
+their hands; a gripper closing on an object stops when its jaws touch it on both sides, and the
+object is then attached to the grip frame (keeping its pose relative to it) until it opens.
+Velocities are finite differences over the tick, v = (q ⊖ q⁻)/T.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from runtime.sim.hand import HandPath
+from runtime.sim.truth import FootContact
+from runtime.sim.world import World
+
+__all__ = ["KinematicMode"]
+
+
+class KinematicMode:
+    """Joint references applied directly; the support foot stays fixed."""
+
+    name = "kinematic"
+
+    def __init__(self, world: World, hands: Mapping[str, HandPath], actuated_q: np.ndarray) -> None:
+        self.world = world
+        self.hands = dict(hands)
+        self.actuated_q = actuated_q  # (nu,) index in Pinocchio q of each actuated joint
+        self.pin_data = world.robot.create_data()
+        self.sole_frames = {
+            side: world.robot.frame_id(foot.frame)
+            for side, foot in world.robot.profile.feet.items()
+        }
+        self.grip_frames = {
+            name: world.robot.frame_id(g.frame) for name, g in world.robot.profile.grippers.items()
+        }
+        self.gripper_slot = {  # gripper -> index in the actuated vector
+            name: list(world.scene.actuated).index(g.joint)
+            for name, g in world.robot.profile.grippers.items()
+        }
+        self.closing: dict[str, bool] = {}
+        self.attached: dict[str, tuple[str, pin.SE3, float]] = {}  # gripper -> (obj, offset, q)
+        self.support_foot = "left"
+        self.support_pose = pin.SE3.Identity()
+        self.q = world.robot.q_reference.copy()
+        self.v = np.zeros(world.robot.nv)
+
+    def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
+        self.q = q0.copy()
+        self.v = np.zeros(self.world.robot.nv)
+        self.attached.clear()
+        self.support_pose = self._sole_pose(self.q, self.support_foot)
+        self._write(0.0)
+
+    def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
+        pin.framesForwardKinematics(self.world.robot.model, self.pin_data, q)
+        return self.pin_data.oMf[self.sole_frames[side]].copy()
+
+    def anchor(self, support_foot: str) -> None:
+        """Make ``support_foot`` the fixed foot, where it is now."""
+        if support_foot != self.support_foot:
+            self.support_foot = support_foot
+            self.support_pose = self._sole_pose(self.q, support_foot)
+
+    def advance(
+        self, actuated: np.ndarray, rates: np.ndarray | None, duration: float, t0: float
+    ) -> float:
+        q = self.q.copy()
+        targets = actuated.copy()
+        for gripper, (_, _, q_stop) in self.attached.items():
+            targets[self.gripper_slot[gripper]] = q_stop
+        q[self.actuated_q] = targets
+        q[:3], q[3:7] = 0.0, [0.0, 0.0, 0.0, 1.0]
+        sole_in_base = self._sole_pose(q, self.support_foot)
+        base = self.support_pose * sole_in_base.inverse()
+        q[:7] = pin.SE3ToXYZQUAT(base)
+        self.v = pin.difference(self.world.robot.model, self.q, q) / duration
+        self.q = q
+        self._write(t0 + duration)
+        self._attach_on_contact()
+        return duration
+
+    def _write(self, t: float) -> None:
+        """Robot, fingers and objects into MuJoCo; positions, CoM, cameras and contacts updated."""
+        w = self.world
+        w.set_q(self.q)
+        m, d = w.model, w.data
+        for e in range(m.neq):
+            if m.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT:
+                j1, j2 = m.eq_obj1id[e], m.eq_obj2id[e]
+                d.qpos[m.jnt_qposadr[j1]] = (
+                    m.eq_data[e, 0] + m.eq_data[e, 1] * d.qpos[m.jnt_qposadr[j2]]
+                )
+        held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
+        pin.framesForwardKinematics(w.robot.model, self.pin_data, self.q)  # world poses
+        for name in w.objects:
+            if name in held:
+                g, offset = held[name]
+                w.place_object(name, (self.pin_data.oMf[self.grip_frames[g]] * offset).translation)
+            else:
+                w.place_object(name, self.hands[name].position(t))
+        mujoco.mj_fwdPosition(m, d)
+
+    def _attach_on_contact(self) -> None:
+        w = self.world
+        for gripper, sides in w.jaws.items():
+            if not self.closing.get(gripper, False) or gripper in self.attached:
+                continue
+            for obj, s in w.objects.items():
+                touched = set()
+                for i in range(w.data.ncon):
+                    g1, g2 = (int(x) for x in w.data.contact.geom[i])
+                    other = g2 if g1 == s.geom else g1 if g2 == s.geom else None
+                    if other in sides and w.data.contact.dist[i] <= 0.0:
+                        touched.add(sides[other])
+                if touched == {1, -1}:
+                    grip = self.pin_data.oMf[self.grip_frames[gripper]]
+                    offset = grip.inverse() * pin.SE3(np.eye(3), w.object_position(obj))
+                    q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
+                    self.attached[gripper] = (obj, offset, q_stop)
+                    break
+
+    def set_closing(self, gripper: str, closing: bool) -> None:
+        self.closing[gripper] = closing
+        if not closing:
+            self.attached.pop(gripper, None)
+
+    def holding(self, gripper: str, obj: str) -> bool:
+        return gripper in self.attached and self.attached[gripper][0] == obj
+
+    def foot_contacts(self) -> dict[str, FootContact]:
+        """No forces in a kinematic world: NaN loads."""
+        nan = np.full(3, np.nan)
+        return {side: FootContact(nan, nan, nan) for side in self.sole_frames}
+
+    def zmp(self) -> np.ndarray:
+        return np.full(3, np.nan)

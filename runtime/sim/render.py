@@ -1,0 +1,95 @@
+"""Off-screen rendering of the scene's cameras into RGB images.
+
+One OpenGL context and one MuJoCo render context per simulation serve every camera: the
+off-screen buffer is as large as the largest camera, and each image is drawn in its own viewport
+and read back (rows flipped from OpenGL's bottom-up order, so that row 0 is the top of the image,
+as :mod:`runtime.sim.cameras` states). Lights cast no shadows; the robot's cameras also skip the
+skybox and reflections (:data:`ROBOT_STYLE`), which costs 5-10× on a software renderer.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from runtime.sim.gl import gl_context_class
+from runtime.sim.scene import COLLISION_GROUP, HIDDEN_GROUP
+
+__all__ = ["EXTERNAL_STYLE", "ROBOT_STYLE", "OffscreenRenderer", "RenderStyle"]
+
+
+@dataclass(frozen=True)
+class RenderStyle:
+    """Which costly effects a view draws, and which meshes show the robot.
+
+    ``detailed`` draws the URDF's visual meshes (159k triangles for Talos); otherwise its
+    collision meshes (26k triangles, same shapes and colours at a glance), 2-3× cheaper.
+    """
+
+    skybox: bool = False
+    reflection: bool = False
+    shadow: bool = False
+    detailed: bool = False
+
+
+ROBOT_STYLE = RenderStyle()
+EXTERNAL_STYLE = RenderStyle(skybox=True)
+_VISUAL_GROUP = 1  # where MuJoCo's URDF importer puts the visual meshes
+
+
+class OffscreenRenderer:
+    """Renders ``model``'s cameras from an :class:`mujoco.MjData` into (H, W, 3) uint8 arrays."""
+
+    def __init__(self, model: mujoco.MjModel, max_geom: int = 2000) -> None:
+        self._model = model
+        width = int(model.vis.global_.offwidth)
+        height = int(model.vis.global_.offheight)
+        self._gl = gl_context_class()(width, height)
+        self._gl.make_current()
+        self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
+        self._scene = mujoco.MjvScene(model, maxgeom=max_geom)
+        self._option = mujoco.MjvOption()
+        self._camera = mujoco.MjvCamera()
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._buffers: dict[tuple[int, int], np.ndarray] = {}
+
+    def render(
+        self, data: mujoco.MjData, camera_id: int, width: int, height: int, style: RenderStyle
+    ) -> np.ndarray:
+        """The image (height, width, 3) uint8 of camera ``camera_id``; row 0 is the top."""
+        self._gl.make_current()
+        self._camera.fixedcamid = camera_id
+        groups = self._option.geomgroup
+        groups[_VISUAL_GROUP] = style.detailed
+        groups[COLLISION_GROUP] = not style.detailed
+        groups[HIDDEN_GROUP] = False
+        mujoco.mjv_updateScene(
+            self._model,
+            data,
+            self._option,
+            None,
+            self._camera,
+            mujoco.mjtCatBit.mjCAT_ALL,
+            self._scene,
+        )
+        flags = self._scene.flags
+        flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = style.skybox
+        flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = style.reflection
+        flags[mujoco.mjtRndFlag.mjRND_SHADOW] = style.shadow
+        rect = mujoco.MjrRect(0, 0, width, height)
+        mujoco.mjr_render(rect, self._scene, self._context)
+        buffer = self._buffers.get((width, height))
+        if buffer is None:
+            buffer = self._buffers[(width, height)] = np.empty((height, width, 3), np.uint8)
+        mujoco.mjr_readPixels(buffer, None, rect, self._context)
+        return np.flipud(buffer).copy()
+
+    def close(self) -> None:
+        """Free the OpenGL resources (the renderer cannot be used afterwards)."""
+        if self._gl is not None:
+            self._context.free()
+            self._gl.free()
+            self._gl = None

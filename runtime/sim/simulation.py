@@ -1,0 +1,324 @@
+"""The simulated world the engine runs a mission in: one interface, two modes.
+
+>>> sim = Simulation("talos", objects=[sphere("ball", 0.04, "red", (1.4, -0.35, 1.0))],
+...                  motions={"ball": DriftSpec(0.02, 0.05)}, mode="dynamic", seed=7)
+>>> sim.reset()                                    # half-sitting, soles on the floor
+>>> sim.step(q_ref_30)                             # one control tick (5 ms): 5 physics steps
+>>> sim.close("right_gripper"); sim.holding("right_gripper", "ball")
+>>> image = sim.render("left")                     # (240, 320, 3) uint8, only when asked
+
+``step`` takes the references of the profile's ``controlled`` joints (30, rad, eq. (13) order) or
+a full Pinocchio configuration (nq,) whose joint part is used. Measurements (``q``, ``v``) follow
+Pinocchio's conventions (:mod:`runtime.robots.model`). Modes: ``dynamic`` (:mod:`.dynamic`, with
+the :mod:`.stabilizer` on the leg references) and ``kinematic`` (:mod:`.kinematic`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.robots.model import RobotModel, load_robot
+from runtime.sim.cameras import optical_pose
+from runtime.sim.dynamic import DynamicMode
+from runtime.sim.errors import SimulationError, unknown_name
+from runtime.sim.grasp import GraspCriteria, GripperDrive
+from runtime.sim.hand import hand_path
+from runtime.sim.kinematic import KinematicMode
+from runtime.sim.objects import Motion, ObjectSpec, StillSpec
+from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer
+from runtime.sim.scene import SceneConfig, build_scene
+from runtime.sim.servos import ServoBank
+from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGains
+from runtime.sim.truth import FallLimits, FootContact, has_fallen
+from runtime.sim.world import World
+
+__all__ = ["MODES", "GroundTruth", "Simulation"]
+
+Foot = Literal["left", "right"]
+SupportPhase = Literal["left", "right", "double"]
+
+
+@dataclass(frozen=True)
+class GroundTruth:
+    """What really happened at time ``t`` (s), for the log and for judging a run."""
+
+    t: float
+    base: pin.SE3
+    com: np.ndarray  # (3,) m
+    zmp: np.ndarray  # (3,) m on the floor; NaN in kinematic mode or in the air
+    foot_forces: Mapping[str, np.ndarray]  # side -> (3,) N, world frame
+    objects: Mapping[str, np.ndarray]  # name -> (3,) m
+    fell: bool
+
+
+def _dynamic(sim: Simulation) -> DynamicMode | KinematicMode:
+    servos = ServoBank(
+        sim.world.model, sim.scene.actuated, sim.robot.profile, sim.scene.config.gains
+    )
+    return DynamicMode(sim.world, servos, sim.hands, sim.grasp_criteria)
+
+
+def _kinematic(sim: Simulation) -> DynamicMode | KinematicMode:
+    return KinematicMode(sim.world, sim.hands, sim.actuated_q)
+
+
+MODES: dict[str, Callable[[Simulation], DynamicMode | KinematicMode]] = {
+    "dynamic": _dynamic,
+    "kinematic": _kinematic,
+}
+
+
+class Simulation:
+    """A robot, its objects and the hands moving them, in MuJoCo. Call :meth:`reset` first."""
+
+    def __init__(
+        self,
+        robot: RobotModel | str = "talos",
+        objects: Sequence[ObjectSpec] = (),
+        motions: Mapping[str, Motion] | None = None,
+        mode: str = "dynamic",
+        seed: int = 0,
+        physics_dt: float = 0.001,
+        control_dt: float = 0.005,
+        scene: SceneConfig | None = None,
+        grasp: GraspCriteria | None = None,
+        fall: FallLimits | None = None,
+        stabilizer: StabilizerGains | None = DEFAULT_STABILIZER,
+    ) -> None:
+        if mode not in MODES:
+            raise unknown_name("simulation mode", mode, MODES)
+        if not (physics_dt > 0.0 and control_dt >= physics_dt):
+            raise SimulationError(
+                f"need 0 < physics_dt <= control_dt, got physics_dt={physics_dt!r}, "
+                f"control_dt={control_dt!r}"
+            )
+        motions = dict(motions or {})
+        names = {o.name for o in objects}
+        if extra := set(motions) - names:
+            raise unknown_name("object in motions", sorted(extra)[0], names)
+        self.robot = load_robot(robot) if isinstance(robot, str) else robot
+        profile = self.robot.profile
+        config = scene or SceneConfig()
+        if config.physics_dt != physics_dt:
+            config = replace(config, physics_dt=physics_dt)
+        self.scene = build_scene(profile, objects, config)
+        self.world = World(self.scene, self.robot)
+        self.mode_name = mode
+        self.seed = seed
+        self.control_dt = control_dt
+        self.grasp_criteria = grasp or GraspCriteria()
+        self.fall_limits = fall or FallLimits()
+        self.hands = {
+            o.name: hand_path(np.array(o.position), motions.get(o.name, StillSpec()), seed, o.name)
+            for o in objects
+        }
+        self.controlled = profile.joint_groups["controlled"]
+        self.controlled_q = np.array([self.robot.joint(j).idx_q for j in self.controlled])
+        self.actuated_q = np.array([self.robot.joint(j).idx_q for j in self.scene.actuated])
+        velocity_limits = self.robot.velocity_limits
+        self.grippers = {
+            name: GripperDrive(g, float(velocity_limits[self.robot.joint(g.joint).idx_v]))
+            for name, g in profile.grippers.items()
+        }
+        self.mode = MODES[mode](self)
+        self.stabilizer = (
+            Stabilizer(self.robot, stabilizer, control_dt)
+            if stabilizer is not None and mode == "dynamic"
+            else None
+        )
+        self._renderer: OffscreenRenderer | None = None
+        self.t = 0.0
+        self.support: SupportPhase = "double"
+        self.support_foot: Foot = "left"
+
+    # -- running -----------------------------------------------------------------------------------
+    def reset(self, q0: np.ndarray | None = None) -> None:
+        """Start again at ``q0`` (nq,; default the profile's posture), on the floor, at rest."""
+        q0 = np.array(self.robot.q_reference if q0 is None else q0, dtype=float)
+        if q0.shape != (self.robot.nq,):
+            raise SimulationError(f"q0 must have shape ({self.robot.nq},), got {q0.shape}")
+        data = self.robot.create_data()
+        pin.framesForwardKinematics(self.robot.model, data, q0)
+        lowest = min(
+            data.oMf[self.robot.frame_id(f.frame)].translation[2]
+            for f in self.robot.profile.feet.values()
+        )
+        q0[2] -= lowest
+        for name, drive in self.grippers.items():
+            drive.set("open", float(q0[self.robot.joint(drive.spec.joint).idx_q]))
+            self.mode.set_closing(name, False)
+        self.t = 0.0
+        self.support, self.support_foot = "double", "left"
+        if isinstance(self.mode, KinematicMode):
+            self.mode.support_foot = "left"
+        self.mode.reset(q0, q0[self.actuated_q])
+        if self.stabilizer is not None:
+            self.stabilizer.reset(q0)
+
+    def step(
+        self,
+        targets: np.ndarray,
+        grippers: Mapping[str, Literal["open", "close"]] | None = None,
+        duration: float | None = None,
+        velocities: np.ndarray | None = None,
+        support: SupportPhase = "double",
+        support_foot: Foot | None = None,
+    ) -> None:
+        """Advance one control tick (``duration``, default ``control_dt``) towards ``targets``.
+
+        ``targets``: (30,) references of the ``controlled`` joints, or (nq,) a configuration.
+        ``velocities``: their rates (30,) or (nv,) for the servos' feed-forward (default: the
+        change of target over the tick). ``support``/``support_foot``: the walking phase (as in
+        :class:`runtime.walking.LegReference`); the kinematic mode keeps ``support_foot`` fixed.
+        """
+        duration = self.control_dt if duration is None else float(duration)
+        if duration <= 0.0:
+            raise SimulationError(f"duration must be > 0 s, got {duration!r}")
+        controlled = self._controlled(targets, "targets", self.controlled_q)
+        rates = None
+        if velocities is not None:
+            idx_v = np.array([self.robot.joint(j).idx_v for j in self.controlled])
+            rates = self._controlled(velocities, "velocities", idx_v, self.robot.nv)
+        for name, command in (grippers or {}).items():
+            self.open(name) if command == "open" else self.close(name)
+        previous = np.array([d.reference for d in self.grippers.values()])
+        gripper_refs = np.array([d.advance(duration) for d in self.grippers.values()])
+        self.support = support
+        self.support_foot = support_foot or self.support_foot
+        if self.stabilizer is not None:
+            controlled = self.stabilizer.correct(self, controlled)
+        actuated = np.concatenate([controlled, gripper_refs])
+        if rates is not None:
+            rates = np.concatenate([rates, (gripper_refs - previous) / duration])
+        if isinstance(self.mode, KinematicMode):
+            self.mode.anchor(self.support_foot)
+        self.t += self.mode.advance(actuated, rates, duration, self.t)
+
+    def _controlled(
+        self, x: np.ndarray, label: str, full_idx: np.ndarray, full: int | None = None
+    ) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        full = self.robot.nq if full is None else full
+        if x.shape == (len(self.controlled),):
+            return x.copy()
+        if x.shape == (full,):
+            return x[full_idx]
+        raise SimulationError(
+            f"{label} must have shape ({len(self.controlled)},) (controlled joints) or ({full},), "
+            f"got {x.shape}"
+        )
+
+    # -- grippers ----------------------------------------------------------------------------------
+    def _drive(self, gripper: str) -> GripperDrive:
+        try:
+            return self.grippers[gripper]
+        except KeyError:
+            raise unknown_name("gripper", gripper, self.grippers) from None
+
+    def close(self, gripper: str) -> None:
+        """Start closing ``gripper`` (it closes at its joint's velocity limit)."""
+        self._drive(gripper).set("close")
+        self.mode.set_closing(gripper, True)
+
+    def open(self, gripper: str) -> None:
+        """Start opening ``gripper``; it lets go of what it held."""
+        self._drive(gripper).set("open")
+        self.mode.set_closing(gripper, False)
+
+    def holding(self, gripper: str, obj: str) -> bool:
+        """Whether ``gripper`` is closed on ``obj`` (see :mod:`runtime.sim.grasp`)."""
+        self._drive(gripper)
+        self.world.slots(obj)
+        return self.mode.holding(gripper, obj)
+
+    # -- measurements and ground truth ---------------------------------------------------------
+    @property
+    def q(self) -> np.ndarray:
+        """Measured configuration (nq,), Pinocchio convention."""
+        return self.world.q()
+
+    @property
+    def v(self) -> np.ndarray:
+        """Measured velocity (nv,), Pinocchio convention (base twist in the base frame)."""
+        return self.mode.v.copy() if isinstance(self.mode, KinematicMode) else self.world.v()
+
+    @property
+    def base_pose(self) -> pin.SE3:
+        return self.world.base_pose()
+
+    def object_position(self, name: str) -> np.ndarray:
+        """True position (3,) of an object's centre, world frame (m)."""
+        return self.world.object_position(name)
+
+    def hand_position(self, name: str) -> np.ndarray:
+        """Where the person's hand is for object ``name`` at the current time (m)."""
+        self.world.slots(name)
+        return self.hands[name].position(self.t)
+
+    def com(self) -> np.ndarray:
+        """Robot centre of mass (3,), world frame (m)."""
+        return self.world.com()
+
+    def foot_contacts(self) -> dict[str, FootContact]:
+        """Floor reaction on each sole (NaN in kinematic mode)."""
+        return self.mode.foot_contacts()
+
+    def zmp(self) -> np.ndarray:
+        """ZMP (3,) from the foot contact forces; NaN in kinematic mode or without contact."""
+        return self.mode.zmp()
+
+    def fell(self) -> bool:
+        """Whether the base is lower or more tilted than :class:`FallLimits` allow."""
+        pose = self.world.base_pose()
+        return has_fallen(pose.translation, pose.rotation, self.fall_limits)
+
+    def truth(self) -> GroundTruth:
+        """A snapshot of the ground truth now."""
+        return GroundTruth(
+            self.t,
+            self.base_pose,
+            self.com(),
+            self.zmp(),
+            {s: c.force.copy() for s, c in self.foot_contacts().items()},
+            {n: self.object_position(n) for n in self.world.objects},
+            self.fell(),
+        )
+
+    # -- cameras -----------------------------------------------------------------------------------
+    def camera_pose(self, camera: str) -> pin.SE3:
+        """World pose of ``camera``'s optical frame (Z forward, X right, Y down) now."""
+        if camera not in self.robot.profile.cameras and camera != "external":
+            raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
+        return optical_pose(self.world.data, self.world.cameras[camera])
+
+    def render(self, camera: str) -> np.ndarray:
+        """Image (height, width, 3) uint8 of a robot camera of the profile, now."""
+        try:
+            spec = self.robot.profile.cameras[camera]
+        except KeyError:
+            raise unknown_name("camera", camera, self.robot.profile.cameras) from None
+        return self._render(camera, spec.width, spec.height, False)
+
+    def render_external(self) -> np.ndarray:
+        """Image of the external camera that follows the robot (for the video)."""
+        w, h = self.scene.config.external.resolution
+        return self._render("external", w, h, True)
+
+    def _render(self, camera: str, width: int, height: int, external: bool) -> np.ndarray:
+        if self._renderer is None:
+            self._renderer = OffscreenRenderer(self.world.model)
+        style = EXTERNAL_STYLE if external else ROBOT_STYLE
+        return self._renderer.render(
+            self.world.data, self.world.cameras[camera], width, height, style
+        )
+
+    def close_renderer(self) -> None:
+        """Free the OpenGL context, if one was made."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
