@@ -25,7 +25,7 @@ import pinocchio as pin
 
 from runtime.robots.model import RobotModel
 from runtime.walking.errors import IKError
-from runtime.walking.plans import SIDES
+from runtime.walking.plans import SIDES, Side
 
 __all__ = ["IKTarget", "LegIK"]
 
@@ -36,10 +36,10 @@ class IKTarget:
     twists (linear, angular) (6,) in the world frame, CoM velocity (3,), waist angular velocity
     (3,) in the world frame."""
 
-    feet: Mapping[str, pin.SE3]
+    feet: Mapping[Side, pin.SE3]
     com: np.ndarray
     waist: np.ndarray
-    feet_velocity: Mapping[str, np.ndarray]
+    feet_velocity: Mapping[Side, np.ndarray]
     com_velocity: np.ndarray
     waist_velocity: np.ndarray
 
@@ -161,5 +161,5 @@ def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.n
         return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), rhs)
 
 
-def _fmt(feet: Mapping[str, pin.SE3]) -> str:
+def _fmt(feet: Mapping[Side, pin.SE3]) -> str:
     return ", ".join(f"{s} {np.round(M.translation, 3).tolist()}" for s, M in feet.items())

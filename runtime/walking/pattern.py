@@ -3,7 +3,8 @@
 Built once from (robot, plan, q0), as the paper's pattern generator, which knows the footsteps
 1.6 s (3.2 s with the second stage) ahead; here the whole plan is known, so everything is
 precomputed at the control period ``dt`` and :meth:`WalkingPattern.leg_reference` only
-interpolates a table (cubic Hermite on q with q̇ as slopes; q̇ linear).
+interpolates a table (cubic Hermite on q with the exact q̇ as slopes; its q̇ is the rate over
+the next control period, see there).
 
 1. Footsteps from the plan, in the start frame measured on the robot (soles at q0, their real
    distance as the step width unless the plan sets one).
@@ -36,7 +37,7 @@ from runtime.walking.generator import (
 from runtime.walking.ik import LegIK
 from runtime.walking.multibody import finite_difference_acceleration, multibody_zmp
 from runtime.walking.path import Pose2D
-from runtime.walking.plans import SIDES, Footstep, Side, WalkPlan, other_side
+from runtime.walking.plans import SIDES, TIME_EPS, Footstep, Side, WalkPlan, other_side
 from runtime.walking.preview import preview_gains, preview_states
 from runtime.walking.reference import LegReference, Support
 from runtime.walking.zmp import zmp_reference
@@ -133,25 +134,32 @@ class WalkingPattern:
 
     # -- LegReferenceProvider -------------------------------------------------------------
     def leg_reference(self, t: float) -> LegReference:
-        """q_leg*, q̇_leg* (12,) and the support phase at t (s); held at the ends."""
+        """q_leg*(t) (12,), its rate q̇_leg* (12,) and the support phase at t (s).
+
+        q̇_leg* is the rate that carries q_leg*(t) to q_leg*(t + dt) in one control period,
+        (q_leg*(t + dt) − q_leg*(t))/dt: an engine integrating q ← q + q̇·dt at the pattern's
+        rate then tracks the table exactly, instead of lagging by about q̈·dt/(2λ) (up to 5 mrad,
+        which, frozen into each new support foot, drifts the kinematic walk by 0.8 mm per step).
+        It differs from the instantaneous derivative (:attr:`qdot_legs`) by O(dt·q̈) < 0.15 rad/s.
+        After the end, the last posture is held with q̇ = 0.
+        """
+        k, _ = self._index(t)
+        q = self._q_at(t)
+        if t >= self.duration:
+            return LegReference(q, np.zeros_like(q), self.support[k], self.support_foot[k])
+        qd = (self._q_at(t + self.dt) - q) / self.dt
+        return LegReference(q, qd, self.support[k], self.support_foot[k])
+
+    def _q_at(self, t: float) -> np.ndarray:
+        """q_leg*(t) (12,): cubic Hermite between samples, with the exact q̇ as slopes."""
         k, f = self._index(t)
         if f == 0.0:
-            q, qd = self.q_legs[k].copy(), self.qdot_legs[k].copy()
-        else:
-            h = self.dt
-            q0, q1, v0, v1 = (
-                self.q_legs[k],
-                self.q_legs[k + 1],
-                self.qdot_legs[k],
-                self.qdot_legs[k + 1],
-            )
-            f2, f3 = f * f, f * f * f
-            q = (2 * f3 - 3 * f2 + 1) * q0 + (f3 - 2 * f2 + f) * h * v0
-            q += (-2 * f3 + 3 * f2) * q1 + (f3 - f2) * h * v1
-            qd = (1.0 - f) * v0 + f * v1
-        if t > self.t[-1]:
-            qd = np.zeros_like(qd)
-        return LegReference(q, qd, self.support[k], self.support_foot[k])
+            return self.q_legs[k].copy()
+        h, f2, f3 = self.dt, f * f, f * f * f
+        q0, q1 = self.q_legs[k], self.q_legs[k + 1]
+        v0, v1 = self.qdot_legs[k], self.qdot_legs[k + 1]
+        q = (2 * f3 - 3 * f2 + 1) * q0 + (f3 - 2 * f2 + f) * h * v0
+        return q + (-2 * f3 + 3 * f2) * q1 + (f3 - f2) * h * v1
 
     def finished(self, t: float) -> bool:
         return self.plan.finished(t)
@@ -243,8 +251,8 @@ def _support_tables(
     foot = np.full(t.size, other_side(first), dtype=object)
     for st in steps:
         stance = other_side(st.side)
-        swing = (t >= st.t_lift - 1e-9) & (t < st.t_land - 1e-9)
+        swing = (t >= st.t_lift - TIME_EPS) & (t < st.t_land - TIME_EPS)
         support[swing] = stance
-        foot[t >= st.t_land - 1e-9] = st.side
+        foot[t >= st.t_land - TIME_EPS] = st.side
         foot[swing] = stance
     return support, foot

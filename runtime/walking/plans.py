@@ -33,6 +33,7 @@ __all__ = [
     "DEFAULT_STEP_WIDTH",
     "PLANS",
     "SIDES",
+    "TIME_EPS",
     "ArcPlan",
     "Footstep",
     "GoalPlan",
@@ -50,6 +51,7 @@ SIDES: tuple[Side, Side] = ("left", "right")
 START = Pose2D()  # the plan's own start frame
 DEFAULT_STEP_WIDTH = 0.17  # m, Talos's soles at half-sitting; the pattern measures the real one
 MAX_TURN_PER_STEP = 0.5  # rad between successive footprints
+TIME_EPS = 1e-9  # s: an instant k·dt within this of an event counts as after it
 
 
 def other_side(side: Side) -> Side:
@@ -173,7 +175,7 @@ class WalkPlan:
 
     def support(self, t: float) -> Support:
         """Which foot is on the ground at time t (s), or ``"double"``."""
-        tau = t - self.hold + 1e-9  # s into the walk; the epsilon keeps k·period in step k
+        tau = t - self.hold + TIME_EPS  # s into the walk
         k = math.floor(tau / self.period)
         if k < 0 or k >= self.n_steps:
             return "double"

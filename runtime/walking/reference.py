@@ -7,7 +7,7 @@ support foot fixed to the ground (eq. (17)-(18)), so the engine needs to know wh
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -32,6 +32,7 @@ class LegReference:
     support_foot: Literal["left", "right"]
 
 
+@runtime_checkable
 class LegReferenceProvider(Protocol):
     """Anything that gives leg references over time (a walking pattern, a standing posture)."""
 

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from runtime.walking.plans import TIME_EPS
+
 __all__ = ["FootSample", "FootTrajectory", "SwingFoot", "lift_profile", "smoothstep5"]
 
 
@@ -92,4 +94,4 @@ class FootTrajectory:
         return FootSample(here.translation.copy(), here.rotation.copy(), zero, zero.copy())
 
     def in_contact(self, t: float) -> bool:
-        return not any(s.t_lift <= t < s.t_land for s in self.swings)
+        return not any(s.t_lift - TIME_EPS <= t < s.t_land - TIME_EPS for s in self.swings)

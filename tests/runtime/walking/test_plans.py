@@ -1,0 +1,121 @@
+"""Footstep plans: placement, timing, support phases, turning and validation."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from runtime.walking import PLANS, PlanError, Pose2D, arc, straight, to
+from runtime.walking.path import wrap_angle
+from runtime.walking.plans import other_side
+
+
+def test_straight_plan_places_alternating_steps_and_ends_feet_together() -> None:
+    plan = straight(2.4, 0.2, 0.8)
+    steps = plan.footsteps(width=0.17)
+    assert plan.n_steps == len(steps) == 13
+    assert [s.side for s in steps[:3]] == ["right", "left", "right"]
+    np.testing.assert_allclose([s.pose.x for s in steps], [*np.arange(1, 13) * 0.2, 2.4])
+    for s in steps:
+        assert s.pose.y == pytest.approx(0.085 if s.side == "left" else -0.085)
+        assert s.pose.yaw == 0.0
+    last_two = {s.side: s.pose for s in steps[-2:]}
+    assert last_two["left"].x == pytest.approx(last_two["right"].x) == pytest.approx(2.4)
+
+
+def test_timing_hold_double_support_and_finish() -> None:
+    plan = straight(1.0, 0.25, 1.0, double_support=0.25, hold=1.6, settle=1.5)
+    steps = plan.footsteps()
+    assert steps[0].t_lift == pytest.approx(1.6 + 0.25)
+    assert steps[0].t_land == pytest.approx(2.6)
+    for a, b in itertools.pairwise(steps):
+        assert b.t_lift - a.t_land == pytest.approx(0.25)  # double support between steps
+        assert b.t_land - a.t_land == pytest.approx(1.0)
+    assert plan.duration == pytest.approx(1.6 + 5 * 1.0 + 0.25 + 1.5)
+    assert not plan.finished(plan.duration - 0.01)
+    assert plan.finished(plan.duration)
+
+
+def test_support_phase_follows_the_steps() -> None:
+    plan = straight(1.0, 0.2, 0.8)
+    steps = plan.footsteps()
+    assert plan.support(0.0) == "double"
+    for s in steps:
+        mid = 0.5 * (s.t_lift + s.t_land)
+        assert plan.support(mid) == other_side(s.side)
+        assert plan.support(s.t_lift - 0.01) == "double"
+        assert plan.support(s.t_land) == "double"
+    assert plan.support(plan.duration + 1.0) == "double"
+
+
+def test_step_length_is_shortened_to_divide_the_path() -> None:
+    plan = straight(1.0, 0.3, 0.8)  # 4 pieces of 0.25 m
+    assert plan.ds == pytest.approx(0.25)
+    assert plan.n_steps == 5
+
+
+def test_arc_footsteps_lie_on_the_inner_and_outer_circles() -> None:
+    radius, angle, width = 1.2, math.pi / 2, 0.17
+    plan = arc(radius, angle, 0.2, 0.8)
+    assert plan.first_side() == "left"  # turning left: the left foot opens the turn
+    steps = plan.footsteps(width)
+    for s in steps:
+        r = math.hypot(s.pose.x, s.pose.y - radius)  # centre of the turn at (0, R)
+        expected = radius - width / 2 if s.side == "left" else radius + width / 2
+        assert r == pytest.approx(expected, abs=1e-9)
+    assert steps[-1].pose.yaw == pytest.approx(angle)
+    turns = np.diff([s.pose.yaw for s in steps[:-1]])
+    assert np.all(turns > 0) and np.all(turns < 0.5)
+
+
+def test_right_arc_starts_with_the_right_foot() -> None:
+    plan = arc(1.0, -1.0, 0.2, 0.8)
+    assert plan.first_side() == "right"
+    assert plan.footsteps()[-1].pose.yaw == pytest.approx(-1.0)
+
+
+def test_to_goal_ends_at_the_goal_with_the_heading() -> None:
+    goal, heading, width = (2.0, 1.0), 0.5, 0.17
+    plan = to(goal, heading, 0.2, 0.8)
+    last = {s.side: s.pose for s in plan.footsteps(width)[-2:]}
+    mid = 0.5 * (last["left"].xy + last["right"].xy)
+    np.testing.assert_allclose(mid, goal, atol=1e-9)
+    for p in last.values():
+        assert wrap_angle(p.yaw - heading) == pytest.approx(0.0, abs=1e-9)
+    assert np.hypot(*(last["left"].xy - last["right"].xy)) == pytest.approx(width)
+
+
+def test_footsteps_in_a_start_frame() -> None:
+    start = Pose2D(1.0, -2.0, math.pi / 2)
+    local = straight(0.4, 0.2, 0.8).footsteps(0.2)
+    world = straight(0.4, 0.2, 0.8).footsteps(0.2, start)
+    for a, b in zip(local, world, strict=True):
+        p = start.compose(a.pose)
+        assert (b.pose.x, b.pose.y, b.pose.yaw) == pytest.approx((p.x, p.y, p.yaw))
+
+
+def test_registry_names_the_language_keywords() -> None:
+    assert set(PLANS) == {"straight", "arc", "to"}
+    assert PLANS["straight"](length=1.0, step=0.2, period=0.8).kind == "straight"
+
+
+@pytest.mark.parametrize(
+    ("make", "word"),
+    [
+        (lambda: straight(1.0, 0.0, 0.8), "step"),
+        (lambda: straight(1.0, 0.2, 0.05), "period"),
+        (lambda: straight(-1.0, 0.2, 0.8), "length"),
+        (lambda: straight(1.0, 0.2, 0.8, double_support=1.5), "double_support"),
+        (lambda: straight(1.0, 0.2, 0.8, first="middle"), "first"),
+        (lambda: arc(0.3, 3.0, 0.2, 0.8), "rad per step"),
+        (lambda: arc(0.09, 3.0, 0.04, 0.8), "too tight"),
+        (lambda: arc(1.0, 0.0, 0.2, 0.8), "angle"),
+        (lambda: to((float("nan"), 0.0), 0.0, 0.2, 0.8), "goal"),
+    ],
+)
+def test_bad_plans_raise_plan_errors_that_name_the_parameter(make, word: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(PlanError, match=word):
+        make()
