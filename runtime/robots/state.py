@@ -37,7 +37,9 @@ __all__ = [
     "KinematicState",
     "SupportFoot",
     "controlled_v",
+    "frame_index",
     "group_columns",
+    "group_q",
 ]
 
 CONTROLLED_GROUP = "controlled"
@@ -50,11 +52,22 @@ _PIN_FRAMES = {"local": pin.LOCAL, "world": pin.LOCAL_WORLD_ALIGNED}
 class KinematicState:
     """Frame placements and support-fixed Jacobians at configuration ``q`` (nq,).
 
-    Owns its own ``pin.Data``; treat it as an immutable value once built (``q`` is read-only).
-    ``nc`` is the number of controlled joints (30 on Talos, paper eq. (13) order).
+    Treat it as an immutable value once built (``q`` is read-only). ``nc`` is the number of
+    controlled joints (30 on Talos, paper eq. (13) order).
+
+    ``data``: a ``pin.Data`` of the robot to compute into. Creating one costs ~0.2 ms, so a
+    control loop passes the same one every tick; the state then *borrows* it, and building
+    another state on the same ``data`` invalidates this one. Without it the state owns a fresh
+    Data (safe to keep several states alive, e.g. for finite differences).
     """
 
-    def __init__(self, robot: RobotModel, q: np.ndarray, support_foot: SupportFoot) -> None:
+    def __init__(
+        self,
+        robot: RobotModel,
+        q: np.ndarray,
+        support_foot: SupportFoot,
+        data: pin.Data | None = None,
+    ) -> None:
         feet = robot.profile.feet
         if support_foot not in feet:
             raise ProfileError(
@@ -70,10 +83,11 @@ class KinematicState:
         self.robot = robot
         self.q = q  # (nq,)
         self.support_foot: SupportFoot = support_foot
-        self.data = robot.create_data()
+        self.data = robot.create_data() if data is None else data
         pin.computeJointJacobians(robot.model, self.data, q)
         pin.updateFramePlacements(robot.model, self.data)
         self._jac: dict[tuple[str, str], np.ndarray] = {}
+        self._frame_ids = _FRAMES.setdefault(robot, {})
 
     # -- indices ---------------------------------------------------------------------------------
     @cached_property
@@ -91,12 +105,15 @@ class KinematicState:
 
     def group_positions(self, group: str) -> np.ndarray:
         """Joint positions (k,) of a group, rad."""
-        return self.q[self.robot.group_q(group)]
+        return self.q[group_q(self.robot, group)]
 
     # -- placements ------------------------------------------------------------------------------
     def placement(self, frame: str) -> pin.SE3:
         """World pose of a frame (a ``pin.SE3``: rotation (3, 3), translation (3,) in m)."""
-        return self.data.oMf[self.robot.frame_id(frame)]
+        fid = self._frame_ids.get(frame)
+        if fid is None:
+            fid = frame_index(self.robot, frame)
+        return self.data.oMf[fid]
 
     def position(self, frame: str) -> np.ndarray:
         """World position (3,) of a frame's origin, m."""
@@ -109,10 +126,24 @@ class KinematicState:
     # -- Jacobians -------------------------------------------------------------------------------
     @cached_property
     def base_map(self) -> np.ndarray:
-        """K (6, nc): base twist caused by the controlled joints with the support sole fixed."""
+        """K (6, nc): base twist caused by the controlled joints with the support sole fixed.
+
+        ``K = −J_sb⁻¹ J_sc`` where ``J_sb``, the sole's base block, is the adjoint of the
+        base-to-sole transform, so its inverse is the adjoint of the sole-to-base one.
+        """
         sole = self.robot.profile.feet[self.support_foot].frame
         Js = self._full_jacobian(sole, "local")  # (6, nv)
-        return -np.linalg.solve(Js[:, :6], Js[:, self.controlled_v])
+        base_in_world = self.data.oMi[1]  # the free flyer is joint 1
+        sole_to_base = (base_in_world.inverse() * self.placement(sole)).action  # (6, 6)
+        return -sole_to_base @ Js[:, self.controlled_v]
+
+    @cached_property
+    def _velocity_map(self) -> np.ndarray:
+        """T (nv, nc): full velocity v = T q̇_c (base from K, controlled joints, others 0)."""
+        T = np.zeros((self.robot.nv, self.nc))
+        T[:6] = self.base_map
+        T[self.controlled_v, np.arange(self.nc)] = 1.0
+        return T
 
     def jacobian(self, frame: str, reference: JacobianFrame = "local") -> np.ndarray:
         """Support-fixed Jacobian (6, nc) of a frame: rows (v, ω) in ``reference`` axes."""
@@ -126,7 +157,7 @@ class KinematicState:
 
     def support_fixed(self, J_full: np.ndarray) -> np.ndarray:
         """Eliminate the base from any Jacobian (m, nv) -> (m, nc): ``J_c + J_b K``."""
-        return J_full[:, self.controlled_v] + J_full[:, :6] @ self.base_map
+        return J_full @ self._velocity_map
 
     @cached_property
     def _com(self) -> tuple[np.ndarray, np.ndarray]:
@@ -152,15 +183,27 @@ class KinematicState:
             raise ProfileError(
                 f"unknown Jacobian reference {reference!r}; choices: {', '.join(_PIN_FRAMES)}"
             ) from None
-        fid = self.robot.frame_id(frame)
+        fid = self._frame_ids.get(frame)
+        if fid is None:
+            fid = frame_index(self.robot, frame)
         return pin.getFrameJacobian(self.robot.model, self.data, fid, rf)
 
 
 _CACHES: weakref.WeakKeyDictionary[RobotModel, dict[str, np.ndarray]] = weakref.WeakKeyDictionary()
+_FRAMES: weakref.WeakKeyDictionary[RobotModel, dict[str, int]] = weakref.WeakKeyDictionary()
 
 
 def _cache(robot: RobotModel) -> dict[str, np.ndarray]:
     return _CACHES.setdefault(robot, {})
+
+
+def frame_index(robot: RobotModel, frame: str) -> int:
+    """``robot.frame_id(frame)``, memoised (Pinocchio's name lookup costs microseconds)."""
+    ids = _FRAMES.setdefault(robot, {})
+    fid = ids.get(frame)
+    if fid is None:
+        fid = ids[frame] = robot.frame_id(frame)
+    return fid
 
 
 def controlled_v(robot: RobotModel) -> np.ndarray:
@@ -171,6 +214,18 @@ def controlled_v(robot: RobotModel) -> np.ndarray:
         out = robot.group_v(CONTROLLED_GROUP)
         out.setflags(write=False)
         cache[CONTROLLED_GROUP] = out
+    return out
+
+
+def group_q(robot: RobotModel, group: str) -> np.ndarray:
+    """``robot.group_q(group)``, memoised: configuration indices (k,) of a joint group."""
+    cache = _cache(robot)
+    key = "q:" + group
+    out = cache.get(key)
+    if out is None:
+        out = robot.group_q(group)
+        out.setflags(write=False)
+        cache[key] = out
     return out
 
 

@@ -39,7 +39,7 @@ _PARALLEL = 1e-9
 
 def vertical_reference(y_rh: np.ndarray, z_rh: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """y_ref (3,): unit normal of the plane (axis, z_rh), with the sign nearest to y_rh."""
-    n = np.cross(z_rh, axis)
+    n = pin.skew(z_rh) @ axis  # z_rh × a (np.cross is slow on 3-vectors)
     norm = float(np.linalg.norm(n))
     if norm < _PARALLEL:
         return np.array(y_rh, dtype=float)
@@ -53,7 +53,7 @@ class Vertical(Task):
     kind = "vertical"
     gripper: str
     axis: Any = (0.0, 0.0, 1.0)  # world axis a contained in the reference plane
-    reference: Any = None  # a fixed y_ref (3,), world; None: from the current z_rh each tick
+    normal: Any = None  # a fixed y_ref (3,), world; None: from the current z_rh each tick
     _frame: str = field(init=False, repr=False, compare=False)
     _axis: np.ndarray = field(init=False, repr=False, compare=False)
     _ref: np.ndarray | None = field(init=False, repr=False, compare=False)
@@ -63,8 +63,8 @@ class Vertical(Task):
         if np.linalg.norm(a) < 1e-12:
             raise TaskError(f"vertical({self.gripper}): axis must be a non-zero vector, got {a}")
         ref = None
-        if self.reference is not None:
-            ref = as_vector(f"vertical({self.gripper}) reference", self.reference, 3)
+        if self.normal is not None:
+            ref = as_vector(f"vertical({self.gripper}) normal", self.normal, 3)
         object.__setattr__(self, "_frame", gripper_frame(self.robot, self.gripper))
         object.__setattr__(self, "_axis", a / np.linalg.norm(a))
         object.__setattr__(self, "_ref", ref)

@@ -90,7 +90,7 @@ def test_vertical_error_rank_and_sign(robot, state):
     assert y_ref @ R[:, 1] > 0  # the normal closest to the gripper's own
     frozen = task.frozen(state, world)
     assert isinstance(frozen, Vertical)
-    np.testing.assert_allclose(frozen.reference, y_ref)
+    np.testing.assert_allclose(frozen.normal, y_ref)
 
 
 def test_walk_reference_has_the_pattern_feed_forward(robot, state):

@@ -1,0 +1,151 @@
+"""Recursive null-space projection, paper eq. (1) (Siciliano & Slotine 1991).
+
+    q̇₀ = 0,    q̇ᵢ = q̇ᵢ₋₁ + (JᵢPᵢ₋₁)⁺ (vᵢ − Jᵢq̇ᵢ₋₁),    q̇ = q̇ₙ
+
+with Pᵢ the projector onto the null space of the augmented Jacobian (J₁ … Jᵢ).
+
+**How it is computed.** The projector is kept as an orthonormal basis Z of the remaining null
+space (Pᵢ = ZᵢZᵢᵀ, Z₀ = I) instead of an n×n matrix. Since (JZZᵀ)⁺ = Z(JZ)⁺ for orthonormal Z,
+each level needs one SVD of the small projected Jacobian Aᵢ = JᵢZᵢ₋₁ (mᵢ, kᵢ), kᵢ = DoF left:
+
+    Aᵢ = U S Vᵀ,   r = #{σ > tol},   q̇ += Zᵢ₋₁ V_r S_r⁻¹ U_rᵀ (vᵢ − Jᵢq̇),   Zᵢ = Zᵢ₋₁ V_{r:}
+
+Directions with σ ≤ tol = rcond·max(1, σ₁) are truncated, so a level with no DoF left (k = 0) or
+a singular level stays finite. With ``damping`` δ > 0, the kept directions use the damped inverse
+σ/(σ² + δ²) (damped least squares); the null space is still the exact complement of the kept
+directions, so lower levels never disturb higher ones.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import lapack
+
+from runtime.solvers.levels import Level, SolverError, check_levels
+
+__all__ = ["NullspaceSolution", "nullspace_decompose", "nullspace_solve"]
+
+RCOND = 1e-10
+
+
+@dataclass(frozen=True)
+class NullspaceSolution:
+    """Eq. (1) in detail.
+
+    ``qdot`` (n,) is the solution; ``parts`` (L, n) the contribution of each level (they sum to
+    qdot); ``ranks`` the rank each level used; ``null_basis`` (n, k) an orthonormal basis of the
+    null space left after the last level (P_n = Z Zᵀ, for eq. (4)).
+    """
+
+    qdot: np.ndarray
+    parts: np.ndarray
+    ranks: tuple[int, ...]
+    null_basis: np.ndarray
+
+    def project(self, g: np.ndarray) -> np.ndarray:
+        """P_n g (n,): a joint-space vector projected into the last null space."""
+        Z = self.null_basis
+        return Z @ (Z.T @ g)
+
+
+def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
+    if info != 0:  # divide-and-conquer did not converge: fall back to the QR-iteration SVD
+        U, s, Vt, info = lapack.dgesvd(A, compute_uv=1, full_matrices=1)
+        if info != 0:
+            raise SolverError(f"SVD of a {A.shape} projected Jacobian failed (LAPACK info {info})")
+    return U, s, Vt
+
+
+def _solve(
+    levels: Sequence[Level], damping: float, rcond: float, n: int, keep: bool
+) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
+    # Written for few numpy calls per level: at this size each call costs more than its flops.
+    qdot = np.zeros(n)
+    parts: list[np.ndarray] = []
+    ranks: list[int] = []
+    Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
+    k = n
+    d2 = damping * damping
+    for J, v in levels:
+        if k == 0:  # no DoF left: this level (and every lower one) gets nothing
+            ranks.append(0)
+            if keep:
+                parts.append(np.zeros(n))
+            continue
+        A = J if Z is None else J @ Z  # (m, k)
+        U, s, Vt = _svd(A)
+        sv = s.tolist()
+        if not math.isfinite(sum(sv)):
+            raise SolverError("non-finite singular values")  # _checked_solve names the level
+        tol = rcond * max(1.0, sv[0]) if sv else 0.0
+        r = 0
+        while r < len(sv) and sv[r] > tol:
+            r += 1
+        W = Vt.T if Z is None else Z @ Vt.T  # (n, k): kept directions, then the new null space
+        if r:
+            residual = v if Z is None else v - J @ qdot  # (m,); q̇ = 0 before the first level
+            c = U[:, :r].T @ residual  # (r,)
+            sr = s[:r]
+            c = c * (sr / (sr * sr + d2)) if d2 else c / sr
+            dq = W[:, :r] @ c  # (n,)
+            qdot += dq
+        else:
+            dq = np.zeros(n)
+        if keep:
+            parts.append(dq)
+        ranks.append(r)
+        Z = W[:, r:]  # (n, k - r)
+        k -= r
+    return qdot, parts, ranks, Z
+
+
+def _checked_solve(
+    levels: Sequence[Level], damping: float, rcond: float, n: int, keep: bool
+) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
+    """_solve, checking finiteness once at the end (cheap) and naming the culprit level only if
+    something is not finite (a NaN may also make LAPACK fail on the way)."""
+    try:
+        out = _solve(levels, damping, rcond, n, keep)
+        if np.isfinite(out[0].sum()):
+            return out
+    except SolverError:
+        pass
+    for i, (J, v) in enumerate(levels):
+        if not (np.isfinite(J).all() and np.isfinite(v).all()):
+            raise SolverError(f"level {i}: J or v has a NaN or an infinity")
+    raise SolverError("eq. (1) produced a non-finite q̇; raise `damping` or `rcond`")
+
+
+def nullspace_solve(
+    levels: Sequence[Level], damping: float = 0.0, *, rcond: float = RCOND
+) -> np.ndarray:
+    """q̇ (n,) of eq. (1) for levels ``[(J_i (m_i, n), v_i (m_i,)), ...]``, highest first.
+
+    ``damping`` δ (same unit as J's singular values) damps the pseudo-inverses: σ/(σ² + δ²).
+    ``rcond`` truncates singular values below rcond·max(1, σ₁) of each projected Jacobian.
+    """
+    if damping < 0:
+        raise SolverError(f"damping must be ≥ 0, got {damping}")
+    checked, n = check_levels(levels, finite=False)
+    return _checked_solve(checked, damping, rcond, n, keep=False)[0]
+
+
+def nullspace_decompose(
+    levels: Sequence[Level], damping: float = 0.0, *, rcond: float = RCOND, n: int | None = None
+) -> NullspaceSolution:
+    """Eq. (1) with each level's contribution and the last null space (see NullspaceSolution).
+
+    ``n`` is needed only when ``levels`` is empty (then q̇ = 0 and the null space is everything).
+    """
+    if damping < 0:
+        raise SolverError(f"damping must be ≥ 0, got {damping}")
+    checked, n = check_levels(levels, n, finite=False)
+    qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, keep=True)
+    basis = np.eye(n) if Z is None else Z
+    stacked = np.array(parts) if parts else np.zeros((0, n))
+    return NullspaceSolution(qdot, stacked, tuple(ranks), basis)

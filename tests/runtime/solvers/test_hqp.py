@@ -1,0 +1,90 @@
+"""hqp_solve: equals eq. (1) when bounds are slack, never violates them, keeps strict priority."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import lsq_linear
+
+from runtime.solvers import SolverError, available_qp_solvers, hqp_solve, nullspace_solve
+
+
+def random_stack(seed, n, dims):
+    rng = np.random.default_rng(seed)
+    return [(rng.normal(size=(m, n)), rng.normal(size=m)) for m in dims]
+
+
+stacks = st.tuples(
+    st.integers(0, 2**32 - 1),
+    st.integers(4, 16),
+    st.lists(st.integers(1, 5), min_size=1, max_size=4),
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(stacks)
+def test_equals_nullspace_when_bounds_are_slack(stack):
+    seed, n, dims = stack
+    levels = random_stack(seed, n, dims)
+    ref = nullspace_solve(levels)
+    margin = np.abs(ref) + 1.0
+    np.testing.assert_allclose(hqp_solve(levels, -margin, margin), ref, atol=1e-10)
+
+
+@settings(max_examples=25, deadline=None)
+@given(stacks, st.floats(0.05, 0.5), st.floats(-0.05, 0.3))
+def test_never_violates_bounds(stack, width, offset):
+    """Also bounds that exclude q̇ = 0 (a joint pushed back inside its limits)."""
+    seed, n, dims = stack
+    levels = random_stack(seed, n, dims)
+    lower = np.full(n, offset - width)
+    upper = np.full(n, offset + width)
+    lower[0] = 0.01  # the first joint must move up
+    upper[0] = max(upper[0], 0.02)
+    x = hqp_solve(levels, lower, upper)
+    assert np.all(x >= lower) and np.all(x <= upper)
+
+
+@settings(max_examples=25, deadline=None)
+@given(stacks)
+def test_strict_priority_when_bounds_bind(stack):
+    seed, n, dims = stack
+    levels = random_stack(seed, n, dims)
+    bound = 0.5 * np.abs(nullspace_solve(levels)).max() + 1e-3  # binds
+    lower, upper = np.full(n, -bound), np.full(n, bound)
+    x = hqp_solve(levels, lower, upper)
+    J1, v1 = levels[0]
+    best = lsq_linear(J1, v1, bounds=(lower, upper), method="bvls", tol=1e-14).x
+    assert np.linalg.norm(J1 @ x - v1) == pytest.approx(np.linalg.norm(J1 @ best - v1), abs=1e-7)
+    for i in range(1, len(levels)):
+        prefix = hqp_solve(levels[:i], lower, upper)
+        for J, v in levels[:i]:
+            assert np.linalg.norm(J @ x - v) == pytest.approx(
+                np.linalg.norm(J @ prefix - v), abs=1e-6
+            )
+
+
+def test_a_bound_makes_the_next_level_give_way():
+    """Two joints, level 1 wants x0 + x1 = 2 with x0 ≤ 0.5; level 2 wants x0 = x1."""
+    levels = [(np.array([[1.0, 1.0]]), np.array([2.0])), (np.array([[1.0, -1.0]]), np.zeros(1))]
+    x = hqp_solve(levels, np.array([-1.0, -5.0]), np.array([0.5, 5.0]))
+    np.testing.assert_allclose(x, [0.5, 1.5], atol=1e-7)  # level 1 met, level 2 gives way
+
+
+@pytest.mark.skipif("daqp" not in available_qp_solvers(), reason="daqp not installed")
+def test_another_backend_by_name():
+    levels = random_stack(3, 10, [3, 2, 4])
+    bounds = (np.full(10, -0.2), np.full(10, 0.2))
+    np.testing.assert_allclose(
+        hqp_solve(levels, *bounds, solver="daqp"), hqp_solve(levels, *bounds), atol=1e-6
+    )
+
+
+def test_unknown_solver_lists_the_installed_ones():
+    with pytest.raises(SolverError, match="installed: .*osqp"):
+        hqp_solve([(np.eye(2), np.zeros(2))], solver="gurobi")
+
+
+def test_empty_bounds_are_refused():
+    with pytest.raises(SolverError, match="lower 1.0 > upper 0.0"):
+        hqp_solve([(np.eye(2), np.zeros(2))], np.array([0.0, 1.0]), np.array([1.0, 0.0]))
