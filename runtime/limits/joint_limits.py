@@ -1,0 +1,144 @@
+"""Joint limits of the controlled joints, the avoidance cost of eq. (26) and its prediction.
+
+Paper §III-D (after Chaumette & Marchand 2001). For joint i with limits [q̄ᵢᵐⁱⁿ, q̄ᵢᵐᵃˣ] and range
+Δq̄ᵢ = q̄ᵢᵐᵃˣ − q̄ᵢᵐⁱⁿ, the activation thresholds are q̄ℓᵢᵐⁱⁿ = q̄ᵢᵐⁱⁿ + ρΔq̄ᵢ and
+q̄ℓᵢᵐᵃˣ = q̄ᵢᵐᵃˣ − ρΔq̄ᵢ (ρ ∈ [0, ½), typically 0.1) and
+
+    V(q) = ½ Σᵢ δᵢ² / Δq̄ᵢ,    δᵢ = qᵢ − q̄ℓᵢᵐⁱⁿ below, q̄ℓᵢᵐᵃˣ − qᵢ above, 0 between   (26)
+    g(q) = ∂V/∂q = (q − clip(q, q̄ℓᵐⁱⁿ, q̄ℓᵐᵃˣ)) / Δq̄
+
+V and g are zero inside the thresholds; −g points away from the nearer limit. The execution
+controller (§II-D) predicts a crossing linearly: q + q̇·T beyond a threshold.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from runtime.errors import RuntimeFault
+from runtime.robots.model import RobotModel
+from runtime.robots.state import CONTROLLED_GROUP, group_columns
+
+__all__ = [
+    "JointLimitError",
+    "JointLimits",
+    "LimitPrediction",
+    "approaching_limit",
+    "controlled_limits",
+]
+
+
+class JointLimitError(RuntimeFault):
+    """A bad margin ρ, horizon or vector shape given to the joint-limit functions."""
+
+
+@dataclass(frozen=True)
+class LimitPrediction:
+    """Which joints are predicted to cross their activation threshold within the horizon."""
+
+    joints: tuple[str, ...]  # names of the joints predicted to cross
+    predicted: tuple[float, ...]  # their predicted positions q + q̇·T, rad
+    thresholds: tuple[float, ...]  # the threshold each one crosses, rad
+    horizon: float  # T, s
+
+    def __bool__(self) -> bool:
+        return bool(self.joints)
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Position limits (rad), velocity limits (rad/s) and threshold margin ρ of the controlled
+    joints, in the controlled order (nc,)."""
+
+    names: tuple[str, ...]
+    lower: np.ndarray  # (nc,) rad
+    upper: np.ndarray  # (nc,) rad
+    velocity: np.ndarray  # (nc,) rad/s
+    rho: float = 0.1
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.rho < 0.5:
+            raise JointLimitError(f"joint-limit margin ρ must be in [0, 0.5), got {self.rho}")
+        n = len(self.names)
+        for what, arr in (
+            ("lower", self.lower),
+            ("upper", self.upper),
+            ("velocity", self.velocity),
+        ):
+            if np.shape(arr) != (n,):
+                raise JointLimitError(f"{what} has shape {np.shape(arr)}, expected ({n},)")
+
+    def with_margin(self, rho: float) -> JointLimits:
+        """The same limits with another threshold margin ρ."""
+        return JointLimits(self.names, self.lower, self.upper, self.velocity, rho)
+
+    @cached_property
+    def span(self) -> np.ndarray:
+        """Δq̄ (nc,): the length of each joint's domain, rad."""
+        return self.upper - self.lower
+
+    @cached_property
+    def thresholds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Activation thresholds (q̄ℓᵐⁱⁿ, q̄ℓᵐᵃˣ), each (nc,) rad."""
+        return self.lower + self.rho * self.span, self.upper - self.rho * self.span
+
+    def cost(self, q: np.ndarray) -> float:
+        """V(q) of eq. (26) (rad), for controlled-joint positions q (nc,)."""
+        d = self._excess(q)
+        return 0.5 * float(np.sum(d * d / self.span))
+
+    def gradient(self, q: np.ndarray) -> np.ndarray:
+        """g(q) = ∂V/∂q (nc,): zero inside the thresholds, positive above, negative below."""
+        return self._excess(q) / self.span
+
+    def predict(
+        self, q: np.ndarray, qdot: np.ndarray, horizon: float, columns: np.ndarray | None = None
+    ) -> LimitPrediction:
+        """Joints (among ``columns``, default all) with q + q̇·T beyond a threshold."""
+        if horizon < 0:
+            raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
+        idx = np.arange(len(self.names)) if columns is None else np.asarray(columns)
+        q_pred = np.asarray(q)[idx] + horizon * np.asarray(qdot)[idx]
+        lo, hi = self.thresholds[0][idx], self.thresholds[1][idx]
+        below, above = q_pred < lo, q_pred > hi
+        hit = np.flatnonzero(below | above)
+        return LimitPrediction(
+            tuple(self.names[int(idx[i])] for i in hit),
+            tuple(float(q_pred[i]) for i in hit),
+            tuple(float(lo[i] if below[i] else hi[i]) for i in hit),
+            float(horizon),
+        )
+
+    def _excess(self, q: np.ndarray) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        if q.shape != self.span.shape:
+            raise JointLimitError(f"q has shape {q.shape}, expected {self.span.shape}")
+        lo, hi = self.thresholds
+        return q - np.clip(q, lo, hi)
+
+
+def controlled_limits(robot: RobotModel, rho: float = 0.1) -> JointLimits:
+    """The URDF limits of the robot's controlled joints (nc,), in the controlled order."""
+    names = robot.profile.joint_groups[CONTROLLED_GROUP]
+    iq = robot.group_q(CONTROLLED_GROUP)
+    iv = robot.group_v(CONTROLLED_GROUP)
+    lo, hi = robot.position_limits
+    return JointLimits(
+        tuple(names), lo[iq].copy(), hi[iq].copy(), robot.velocity_limits[iv].copy(), rho
+    )
+
+
+def approaching_limit(
+    robot: RobotModel,
+    limits: JointLimits,
+    q: np.ndarray,
+    qdot: np.ndarray,
+    group: str,
+    within: float,
+) -> LimitPrediction:
+    """``approaching_limit(group, within: T)`` of the language: q + q̇·T of any joint of
+    ``group`` beyond its activation threshold (q, q̇ over the controlled joints, (nc,))."""
+    return limits.predict(q, qdot, within, group_columns(robot, group))

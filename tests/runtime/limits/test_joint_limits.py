@@ -1,0 +1,124 @@
+"""The joint-limit cost of eq. (26), its gradient, the crossing prediction, velocity bounds."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from runtime.limits import (
+    JointLimitError,
+    JointLimits,
+    approaching_limit,
+    controlled_limits,
+    velocity_bounds,
+)
+from runtime.robots.model import load_robot
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("talos")
+
+
+@pytest.fixture(scope="module")
+def limits(robot):
+    return controlled_limits(robot, rho=0.1)
+
+
+def test_controlled_limits_follow_the_urdf(robot, limits):
+    assert len(limits.names) == 30
+    i = limits.names.index("head_1_joint")
+    assert (limits.lower[i], limits.upper[i]) == pytest.approx((-0.2618, 0.7854), abs=1e-4)
+    assert limits.velocity[i] == pytest.approx(1.0)
+    lo, hi = limits.thresholds
+    assert lo[i] == pytest.approx(limits.lower[i] + 0.1 * limits.span[i])
+    assert hi[i] == pytest.approx(limits.upper[i] - 0.1 * limits.span[i])
+
+
+def test_half_sitting_is_inside_every_threshold_but_the_shoulder_rolls(robot, limits):
+    """Talos's half-sitting has arm_*_2 (shoulder roll, range 2.88 rad) 0.17 rad from its limit,
+    inside the 10 % activation band: the joint-limit term acts on it from the first tick."""
+    q = robot.q_reference[robot.group_q("controlled")]
+    g = limits.gradient(q)
+    outside = {limits.names[i] for i in np.flatnonzero(g)}
+    assert outside == {"arm_left_2_joint", "arm_right_2_joint"}
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(0.0, 0.45))
+def test_cost_is_zero_inside_and_the_gradient_points_away_from_the_nearer_limit(seed, rho):
+    rng = np.random.default_rng(seed)
+    n = 8
+    lower = rng.uniform(-3, 0, n)
+    upper = lower + rng.uniform(0.1, 4, n)
+    lim = JointLimits(tuple(f"j{i}" for i in range(n)), lower, upper, np.ones(n), rho)
+    lo, hi = lim.thresholds
+    inside = rng.uniform(lo, hi)
+    assert lim.cost(inside) == 0.0
+    np.testing.assert_array_equal(lim.gradient(inside), 0.0)
+    q = rng.uniform(lower - 0.1, upper + 0.1)
+    g = lim.gradient(q)
+    nearer_upper = (upper - q) < (q - lower)
+    active = (q < lo) | (q > hi)
+    assert np.all(np.sign(-g[active]) == np.where(nearer_upper[active], -1.0, 1.0))
+    # the gradient is the derivative of the cost
+    h = 1e-7
+    for i in range(n):
+        dq = np.zeros(n)
+        dq[i] = h
+        fd = (lim.cost(q + dq) - lim.cost(q - dq)) / (2 * h)
+        assert fd == pytest.approx(g[i], abs=1e-5)
+
+
+def test_cost_value_by_hand():
+    lim = JointLimits(("a", "b"), np.array([0.0, -1.0]), np.array([1.0, 1.0]), np.ones(2), 0.1)
+    q = np.array([0.95, -1.0])  # a: 0.05 above 0.9; b: 0.2 below -0.8
+    assert lim.cost(q) == pytest.approx(0.5 * (0.05**2 / 1.0 + 0.2**2 / 2.0))
+    np.testing.assert_allclose(lim.gradient(q), [0.05, -0.1])
+
+
+def test_prediction_of_a_group(robot, limits):
+    q = robot.q_reference[robot.group_q("controlled")].copy()
+    qdot = np.zeros(30)
+    neck = robot.profile.joint_groups["neck"].index("head_2_joint")
+    col = 14 + neck
+    hi = limits.thresholds[1][col]
+    q[col] = hi - 0.1
+    qdot[col] = 1.0  # reaches the threshold in 0.1 s
+    assert not approaching_limit(robot, limits, q, qdot, "neck", within=0.05)
+    pred = approaching_limit(robot, limits, q, qdot, "neck", within=0.2)
+    assert pred.joints == ("head_2_joint",)
+    assert pred.thresholds[0] == pytest.approx(hi)
+    assert pred.predicted[0] == pytest.approx(hi + 0.1)
+    assert not approaching_limit(robot, limits, q, qdot, "torso", within=0.2)
+
+
+def test_velocity_bounds_combine_speed_and_position(limits):
+    n = 30
+    q = (limits.lower + limits.upper) / 2
+    lo, hi = velocity_bounds(q, limits, dt=0.005)
+    np.testing.assert_allclose(lo, -limits.velocity)
+    np.testing.assert_allclose(hi, limits.velocity)
+    q = limits.upper - 0.001  # 1 mrad from the upper limit
+    lo, hi = velocity_bounds(q, limits, dt=0.005)
+    np.testing.assert_allclose(hi, np.minimum(limits.velocity, 0.2))
+    assert np.all(q + hi * 0.005 <= limits.upper + 1e-12)
+    beyond = limits.upper + 1.0  # far beyond: go back at full speed
+    lo, hi = velocity_bounds(beyond, limits, dt=0.005)
+    np.testing.assert_allclose(lo, -limits.velocity)
+    np.testing.assert_allclose(hi, -limits.velocity)
+    assert lo.shape == (n,)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda lim: lim.with_margin(0.5), "ρ must be in"),
+        (lambda lim: lim.cost(np.zeros(3)), "expected \\(30,\\)"),
+        (lambda lim: lim.predict(np.zeros(30), np.zeros(30), -1.0), "horizon must be"),
+        (lambda lim: velocity_bounds(np.zeros(30), lim, 0.0), "dt must be > 0"),
+    ],
+)
+def test_bad_inputs(limits, call, message):
+    with pytest.raises(JointLimitError, match=message):
+        call(limits)
