@@ -20,6 +20,11 @@ Each measurement is, against the prediction at its capture time:
 - **reinit** — the ``max_rejections``-th gated one in a row: the object really moved (a hand, a
   grasp), restart on it;
 - **accepted** — a Kalman update.
+
+The default acceleration density q = 0.01 m²/s³ fits a ball a hand moves at a few cm/s and turns
+within a second or so (q ≈ a²·τ with a ≈ 5 cm/s², τ ≈ 1 s, with margin for grasp motions and
+camera-pose errors). On the rendered walking test (2 cm/s drift, 1.3–1.9 m) the median error was
+1.3 / 1.6 / 2.1 mm for q = 0.002 / 0.01 / 0.05, and 4.7 / 5.5 / 5.5 cm with 2 px of pixel noise.
 """
 
 from __future__ import annotations
@@ -42,7 +47,7 @@ OUTCOMES = ("init", "accepted", "gated", "reinit", "too_late")
 class TrackerConfig:
     """Parameters of the filter and of the track's bookkeeping (SI units)."""
 
-    accel_density: float = 0.05  # q, m²/s³
+    accel_density: float = 0.01  # q, m²/s³ (see the module docstring)
     gate_d2: float = 16.27  # χ²₃ 99.9 %
     max_rejections: int = 3
     lost_after: float = 0.5  # s without an accepted measurement

@@ -181,6 +181,7 @@ class Trace:
     estimate: np.ndarray  # (T, 3)
     truth_cam: np.ndarray  # (T, 3) in the left camera frame at that tick
     estimate_cam: np.ndarray  # (T, 3)
+    covariance: np.ndarray  # (T, 6, 6)
     seen: np.ndarray  # (T,) bool
     status: list[str]
     camera_ticks: np.ndarray  # (F,) indices into t
@@ -204,7 +205,7 @@ def simulate(
     ``look_away = (t0, t1)`` turns the head away from the ball and back (see :func:`head_walk`).
     """
     n = round(duration / CONTROL_DT)
-    rows: dict[str, list] = {k: [] for k in ("t", "tr", "es", "trc", "esc", "seen", "st")}
+    rows: dict[str, list] = {k: [] for k in ("t", "tr", "es", "trc", "esc", "P", "seen", "st")}
     cam_ticks = []
     for k in range(n):
         t = k * CONTROL_DT
@@ -235,6 +236,7 @@ def simulate(
         rows["es"].append(est.position)
         rows["trc"].append(left.to_camera(p_ball))
         rows["esc"].append(est.position_in(left.rotation, left.position))
+        rows["P"].append(est.covariance)
         rows["seen"].append(est.seen)
         rows["st"].append(est.status)
     return Trace(
@@ -243,6 +245,7 @@ def simulate(
         np.array(rows["es"]),
         np.array(rows["trc"]),
         np.array(rows["esc"]),
+        np.array(rows["P"]),
         np.array(rows["seen"]),
         rows["st"],
         np.array(cam_ticks),

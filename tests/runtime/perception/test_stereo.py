@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from perception_scene import look_rotation
 from scipy.spatial.transform import Rotation
+from stereo_pair import stereo_pair
 
 from runtime.perception.errors import PerceptionError
 from runtime.perception.pinhole import CameraView
@@ -18,24 +19,13 @@ from runtime.perception.stereo import (
     linear_triangulation,
     triangulate,
 )
-from runtime.robots.profile import load_profile
 
-PROFILE = load_profile("talos")
-SPECS = PROFILE.cameras
 BASELINE = 0.144
-R_HEAD_OPTICAL = Rotation.from_euler("xyz", SPECS["left"].rpy).as_matrix()
 
 
-def _pair(head_rotation=None, head_position=(0.0, 0.0, 1.35)):
-    """The profile's stereo pair on a head at the given pose (no rendering)."""
-    R = np.eye(3) if head_rotation is None else head_rotation
-    out = []
-    for name in ("left", "right"):
-        spec = SPECS[name]
-        out.append(
-            CameraView(name, spec, R @ R_HEAD_OPTICAL, np.asarray(head_position) + R @ spec.xyz)
-        )
-    return out
+def _pair(head_rotation=None):
+    views = stereo_pair(head_rotation)
+    return [views["left"], views["right"]]
 
 
 def test_the_pair_has_the_profiles_baseline_along_optical_x():

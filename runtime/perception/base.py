@@ -1,0 +1,261 @@
+"""The interface both perceptions implement, and the pipeline they share after detection.
+
+Per camera tick (30 Hz in the paper, §IV) the engine calls :meth:`Perception.observe` with the
+capture time and the stereo pair (each :class:`CameraView` carrying its pose at capture time and,
+for ``camera``, the rendered image); per control tick (200 Hz) it calls :meth:`Perception.predict`
+and reads :meth:`Perception.estimate`. Between the two, for every frame:
+
+    detect (segmentation, or geometry for the oracle)  →  drop? (``drop_rate``)
+    → pixel noise (``pixel_sigma``)  →  stereo triangulation with covariance
+    →  delay line (``latency``)  →  track (gating, Kalman update at the capture time)
+
+A subclass only implements :meth:`Perception.detect`; ``kind`` labels every estimate.
+"""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+from runtime.perception.detection import Detection
+from runtime.perception.errors import PerceptionError
+from runtime.perception.estimate import ObjectEstimate, ObjectSpec
+from runtime.perception.noise import DelayLine, PerceptionNoise
+from runtime.perception.pinhole import CameraView
+from runtime.perception.stereo import (
+    StereoConfig,
+    StereoPoint,
+    triangulate,
+    triangulation_covariance,
+)
+from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
+
+__all__ = ["Perception", "Views"]
+
+Views = Mapping[str, CameraView] | Sequence[CameraView]
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """One camera tick's result for all objects, waiting in the delay line."""
+
+    t: float
+    dropped: bool
+    detections: Mapping[str, tuple[Detection, ...]] = field(default_factory=dict)
+    points: Mapping[str, StereoPoint | None] = field(default_factory=dict)
+
+
+class Perception(ABC):
+    """Estimates of the objects' world positions from camera frames, at the control rate."""
+
+    kind: ClassVar[str]
+    needs_images: ClassVar[bool]  # whether the engine must render the cameras
+    detector_sigma_px: ClassVar[float]  # the detector's own centroid error (px, per axis)
+
+    def __init__(
+        self,
+        objects: Sequence[ObjectSpec],
+        *,
+        cameras: Sequence[str] = ("left", "right"),
+        noise: PerceptionNoise | None = None,
+        tracker: TrackerConfig | None = None,
+        stereo: StereoConfig | None = None,
+        t0: float = 0.0,
+    ) -> None:
+        names = [o.name for o in objects]
+        if len(set(names)) != len(names):
+            raise PerceptionError(f"{self.kind} perception: duplicate object names in {names}")
+        if len(cameras) < 2:
+            raise PerceptionError(f"{self.kind} perception needs two cameras, got {cameras!r}")
+        self.objects: dict[str, ObjectSpec] = {o.name: o for o in objects}
+        self.cameras = tuple(cameras)
+        self.noise = noise or PerceptionNoise()
+        self.tracker_config = tracker or TrackerConfig()
+        self.stereo_config = stereo or StereoConfig()
+        self.sigma_px = math.hypot(self.detector_sigma_px, self.noise.pixel_sigma)
+        self._rng = np.random.default_rng(self.noise.seed)
+        self._tracks = {
+            o.name: ObjectTrack(self.tracker_config, _array(o.prior), t0) for o in objects
+        }
+        self._queue: DelayLine[_Frame] = DelayLine()
+        self._latest: dict[str, _Frame] = {}
+        self._now = t0
+        self._last_capture = -math.inf
+        self._frames = self._dropped = 0
+        self._stereo_counts = {n: dict.fromkeys(("both", "one", "none"), 0) for n in names}
+        self._rejections: dict[str, dict[str, int]] = {n: {} for n in names}
+
+    # --- what a subclass provides ----------------------------------------------------------
+    @abstractmethod
+    def detect(
+        self, views: Sequence[CameraView], truth: Mapping[str, np.ndarray] | None
+    ) -> dict[str, tuple[Detection, ...]]:
+        """Each object's detection in each view (in the order of ``self.cameras``)."""
+
+    # --- the engine's calls ----------------------------------------------------------------
+    def observe(
+        self, t: float, views: Views, truth: Mapping[str, np.ndarray] | None = None
+    ) -> None:
+        """A camera tick: the stereo pair captured at time ``t`` (s). ``truth`` maps object
+        names to true world positions (3,) (the oracle's input; ``camera`` ignores it)."""
+        if t < self._last_capture or t < self._now:
+            raise PerceptionError(
+                f"{self.kind} perception: frame captured at t = {t!r} s arrives after "
+                f"t = {max(self._last_capture, self._now)!r} s; time must not go backwards"
+            )
+        self._last_capture = t
+        self._frames += 1
+        ordered = self._ordered(views)
+        if self._rng.random() < self.noise.drop_rate:
+            self._dropped += 1
+            frame = _Frame(t, True)
+        else:
+            detections = self._noisy(self.detect(ordered, truth))
+            points = {n: self._triangulate(n, ordered, d) for n, d in detections.items()}
+            frame = _Frame(t, False, detections, points)
+        self._queue.push(t + self.noise.latency, frame)
+        self.predict(t)
+
+    def predict(self, t: float) -> None:
+        """A control tick at time ``t`` (s): deliver the frames due by then, predict to ``t``."""
+        if t < self._now:
+            raise PerceptionError(
+                f"{self.kind} perception: predict(t = {t!r} s) is before the current "
+                f"t = {self._now!r} s"
+            )
+        self._now = t
+        for frame in self._queue.pop_ready(t):
+            for name, track in self._tracks.items():
+                point = frame.points.get(name)
+                if point is not None and point.ok:
+                    track.deliver(self._measurement(name, frame.t, point), t)
+                self._latest[name] = frame
+
+    def estimate(self, name: str) -> ObjectEstimate:
+        """The estimate of object ``name`` at the current time."""
+        track = self._tracks.get(name)
+        if track is None:
+            raise PerceptionError(
+                f"{self.kind} perception: unknown object {name!r}; objects: "
+                f"{', '.join(self._tracks) or 'none'}"
+            )
+        state = track.at(self._now)
+        frame = self._latest.get(name)
+        seen = frame is not None and track.last_seen == frame.t  # its measurement was used
+        if state is None:
+            status = "unseen"
+        elif not track.measured:
+            status = "prior"
+        elif track.lost(self._now):
+            status = "lost"
+        else:
+            status = "tracking" if seen else "coasting"
+        dets = frame.detections.get(name) if frame is not None else None
+        pixels = {
+            c: (dets[i].pixel.copy() if dets is not None else np.full(2, np.nan))
+            for i, c in enumerate(self.cameras)
+        }
+        return ObjectEstimate(
+            kind=self.kind,
+            name=name,
+            t=self._now,
+            status=status,
+            seen=seen,
+            position=state.x[:3].copy() if state else np.full(3, np.nan),
+            velocity=state.x[3:].copy() if state else np.full(3, np.nan),
+            covariance=state.P.copy() if state else np.full((6, 6), np.nan),
+            pixels=pixels,
+            frame_t=frame.t if frame is not None else math.nan,
+            last_seen=track.last_seen,
+        )
+
+    def estimates(self) -> dict[str, ObjectEstimate]:
+        return {name: self.estimate(name) for name in self._tracks}
+
+    def summary(self) -> dict[str, Any]:
+        """Counts for a run's summary, labelled with ``kind``."""
+        return {
+            "kind": self.kind,
+            "frames": self._frames,
+            "dropped": self._dropped,
+            "noise": {
+                "pixel_sigma_px": self.noise.pixel_sigma,
+                "drop_rate": self.noise.drop_rate,
+                "latency_s": self.noise.latency,
+                "seed": self.noise.seed,
+            },
+            "objects": {
+                n: {
+                    "stereo": dict(self._stereo_counts[n]),
+                    "rejected": dict(self._rejections[n]),
+                    "track": self._tracks[n].counts(),
+                }
+                for n in self._tracks
+            },
+        }
+
+    # --- the shared pipeline ---------------------------------------------------------------
+    def _ordered(self, views: Views) -> tuple[CameraView, ...]:
+        by_name = dict(views) if isinstance(views, Mapping) else {v.name: v for v in views}
+        missing = [c for c in self.cameras if c not in by_name]
+        if missing:
+            raise PerceptionError(
+                f"{self.kind} perception: no view for camera(s) {missing}; got "
+                f"{sorted(by_name)}, expected {list(self.cameras)}"
+            )
+        return tuple(by_name[c] for c in self.cameras)
+
+    def _noisy(
+        self, detections: dict[str, tuple[Detection, ...]]
+    ) -> dict[str, tuple[Detection, ...]]:
+        s = self.noise.pixel_sigma
+        if s <= 0.0:
+            return detections
+        out = {}
+        for name in self.objects:
+            noisy = []
+            for d in detections[name]:
+                noise = self._rng.normal(0.0, s, 2)  # drawn even when unused: stable streams
+                noisy.append(d.with_pixel(d.pixel + noise) if d.ok else d)
+            out[name] = tuple(noisy)
+        return out
+
+    def _measurement(self, name: str, t: float, point: StereoPoint) -> Measurement:
+        views, radius, sigma = point.views, self.objects[name].radius, self.sigma_px
+        return Measurement(
+            t,
+            point.position,
+            point.covariance,
+            lambda p: triangulation_covariance(views, p, radius, sigma),
+        )
+
+    def _triangulate(
+        self, name: str, views: Sequence[CameraView], dets: tuple[Detection, ...]
+    ) -> StereoPoint | None:
+        counts = self._stereo_counts[name]
+        ok = [d.ok for d in dets]
+        if not all(ok):
+            counts["one" if any(ok) else "none"] += 1
+            return None
+        counts["both"] += 1
+        point = triangulate(
+            views,
+            [d.pixel for d in dets],
+            self.objects[name].radius,
+            self.sigma_px,
+            self.stereo_config,
+            [d.radius_px for d in dets],
+        )
+        if not point.ok:
+            rej = self._rejections[name]
+            rej[point.status] = rej.get(point.status, 0) + 1
+        return point
+
+
+def _array(v: tuple[float, float, float] | None) -> np.ndarray | None:
+    return None if v is None else np.asarray(v, dtype=float)

@@ -1,0 +1,126 @@
+"""The pipeline both perceptions share: timing, drops, noise, latency, summaries, errors.
+
+The oracle is used for speed; the pipeline after detection is the same for ``camera``.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from stereo_pair import stereo_pair
+
+from runtime.perception import (
+    ObjectSpec,
+    OraclePerception,
+    PerceptionError,
+    PerceptionNoise,
+    TrackerConfig,
+)
+
+BALL = [ObjectSpec("ball", "red", 0.04)]
+VIEWS = stereo_pair()
+LEFT = VIEWS["left"]
+V = np.array([0.05, 0.1, 0.0])  # m/s
+
+
+def _truth(t):
+    return LEFT.position + LEFT.rotation @ np.array([0.05, 0.05, 1.5]) + V * t
+
+
+def _run(perception, duration=3.0, rate=30.0):
+    """Camera ticks at ``rate``, control ticks at 200 Hz; returns (t, estimates)."""
+    out = []
+    frames = 0
+    for k in range(round(duration * 200)):
+        t = k * 0.005
+        if math.floor(t * rate + 1e-9) >= frames:
+            perception.observe(t, VIEWS, {"ball": _truth(t)})
+            frames += 1
+        perception.predict(t)
+        out.append((t, perception.estimate("ball")))
+    return out
+
+
+def test_dropped_frames_show_as_nan_pixels_and_are_reproducible():
+    noise = PerceptionNoise(drop_rate=0.3, seed=5)
+    a, b = OraclePerception(BALL, noise=noise), OraclePerception(BALL, noise=noise)
+    run_a, run_b = _run(a), _run(b)
+    s = a.summary()
+    assert s["frames"] == 90 and 15 <= s["dropped"] <= 40
+    unseen_frames = {e.frame_t for _, e in run_a if not e.detected("left")}
+    assert len(unseen_frames) == s["dropped"]
+    assert all(
+        np.array_equal(x.position, y.position) for (_, x), (_, y) in zip(run_a, run_b, strict=True)
+    )
+    other = _run(OraclePerception(BALL, noise=PerceptionNoise(drop_rate=0.3, seed=6)))
+    lost_a = {e.frame_t for _, e in run_a if not e.seen}
+    assert {e.frame_t for _, e in other if not e.seen} != lost_a
+    assert max(np.linalg.norm(e.position - _truth(t)) for t, e in run_a if t > 0.3) < 1e-3
+
+
+def test_latency_delays_the_frame_but_not_the_estimate():
+    """With 0.1 s of latency nothing is known for 0.1 s; then each frame arrives 0.1 s late,
+    is applied at its capture time and predicted forward: no v·latency lag."""
+    latency = 0.1
+    run = _run(OraclePerception(BALL, noise=PerceptionNoise(latency=latency)))
+    for t, e in run:
+        if t < latency - 1e-9:
+            assert e.status == "unseen" and math.isnan(e.frame_t)
+        elif t > 0.5:
+            # frames fall on 5 ms control ticks: 30 or 35 ms apart
+            assert t - latency - 0.035 - 1e-9 <= e.frame_t <= t - latency + 1e-9
+            assert np.linalg.norm(e.position - _truth(t)) < 0.002  # vs 1.1 cm of lag
+
+
+def test_pixel_noise_enters_the_measurement_covariance():
+    sigma = 1.0
+    p = OraclePerception(BALL, noise=PerceptionNoise(pixel_sigma=sigma, seed=1))
+    assert p.sigma_px == pytest.approx(math.hypot(OraclePerception.detector_sigma_px, sigma))
+    run = _run(p, duration=2.0)
+    t, e = run[-1]
+    residuals = [
+        ex.pixels["left"] - LEFT.project(_truth(ex.frame_t), 0.04)
+        for _, ex in run[::7]
+        if ex.detected("left")
+    ]
+    assert np.std(residuals) == pytest.approx(sigma, rel=0.3)
+    err = e.position - _truth(t)
+    assert err @ np.linalg.solve(e.covariance[:3, :3], err) < 16.3  # χ²₃ 99.9 %
+
+
+def test_prior_is_used_until_the_first_frame():
+    spec = ObjectSpec("ball", "red", 0.04, prior=(1.4, -0.35, 1.0))
+    p = OraclePerception([spec], tracker=TrackerConfig(prior_sigma=0.3))
+    p.predict(0.0)
+    e = p.estimate("ball")
+    assert e.status == "prior" and e.valid and not e.seen
+    assert e.position == pytest.approx([1.4, -0.35, 1.0])
+    p.observe(0.01, VIEWS, {"ball": _truth(0.01)})
+    assert p.estimate("ball").status == "tracking"
+
+
+def test_summary_counts_what_happened():
+    p = OraclePerception(BALL, noise=PerceptionNoise(drop_rate=0.2, seed=3))
+    _run(p, duration=1.0)
+    s = p.summary()
+    assert s["kind"] == "oracle" and s["noise"]["drop_rate"] == 0.2
+    ball = s["objects"]["ball"]
+    assert ball["stereo"]["both"] == s["frames"] - s["dropped"]
+    assert ball["track"]["init"] == 1 and ball["track"]["accepted"] == ball["stereo"]["both"] - 1
+
+
+def test_misuse_is_reported_with_the_facts():
+    p = OraclePerception(BALL)
+    p.observe(1.0, VIEWS, {"ball": _truth(1.0)})
+    with pytest.raises(PerceptionError, match=r"time must not go backwards"):
+        p.observe(0.5, VIEWS, {"ball": _truth(0.5)})
+    with pytest.raises(PerceptionError, match=r"predict\(t = 0.5 s\) is before"):
+        p.predict(0.5)
+    with pytest.raises(PerceptionError, match=r"unknown object 'cup'; objects: ball"):
+        p.estimate("cup")
+    with pytest.raises(PerceptionError, match=r"no view for camera\(s\) \['right'\]"):
+        p.observe(2.0, [LEFT], {"ball": _truth(2.0)})
+    with pytest.raises(PerceptionError, match="duplicate object names"):
+        OraclePerception(BALL + BALL)
+    with pytest.raises(PerceptionError, match=r"drop_rate=1\.0"):
+        PerceptionNoise(drop_rate=1.0)
