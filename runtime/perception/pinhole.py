@@ -101,6 +101,8 @@ class CameraView:
     position: np.ndarray  # (3,) m, world
     image: np.ndarray | None = None  # (h, w, 3) uint8 RGB
     K: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
+    K_inv: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
+    P: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 4) K [Rᵀ | −Rᵀc]
 
     def __post_init__(self) -> None:
         R = np.asarray(self.rotation, dtype=float)
@@ -121,11 +123,14 @@ class CameraView:
                 )
         object.__setattr__(self, "rotation", R)
         object.__setattr__(self, "position", p)
-        object.__setattr__(self, "K", intrinsics(self.spec))
+        K = intrinsics(self.spec)
+        object.__setattr__(self, "K", K)
+        object.__setattr__(self, "K_inv", np.linalg.inv(K))
+        object.__setattr__(self, "P", K @ np.hstack([R.T, (-R.T @ p)[:, None]]))
 
     @property
     def focal_px(self) -> float:
-        return self.spec.focal_px
+        return float(self.K[0, 0])
 
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
         """The world point ``p_world`` (3,) in the optical frame (3,): Rᵀ(p − c)."""
@@ -133,8 +138,7 @@ class CameraView:
 
     def projection_matrix(self) -> np.ndarray:
         """P (3, 4) = K [Rᵀ | −Rᵀc]: homogeneous world point -> homogeneous pixel."""
-        Rt = self.rotation.T
-        return self.K @ np.hstack([Rt, (-Rt @ self.position)[:, None]])
+        return self.P
 
     def pixel_of_normalized(self, xy: np.ndarray) -> np.ndarray:
         """Pixel (2,) of normalised coordinates ``xy`` (2,)."""
@@ -158,6 +162,20 @@ class CameraView:
         """∂pixel/∂p_world (2, 3) of :meth:`project`: f · ∂(x_e, y_e)/∂p_cam · Rᵀ."""
         pc = self.to_camera(p_world)
         return self.focal_px * sphere_center_jacobian(pc, radius) @ self.rotation.T
+
+    def project_with_jacobian(
+        self, p_world: np.ndarray, radius: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`project` (2,) and :meth:`project_jacobian` (2, 3) at once (Z > r assumed)."""
+        pc = self.rotation.T @ (p_world - self.position)
+        X, Y, Z = pc
+        r2 = radius * radius
+        D = Z * Z - r2
+        f = self.K[0, 0]
+        a, c = f * Z / D, -f * (Z * Z + r2) / (D * D)
+        uv = np.array([self.K[0, 2] + a * X, self.K[1, 2] + a * Y])
+        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]) @ self.rotation.T
+        return uv, J
 
     def visibility(self, p_world: np.ndarray, radius: float, margin_px: float = 1.0) -> str:
         """Whether a sphere's image lies in this camera's image.

@@ -108,7 +108,7 @@ def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.n
     R_ba = b.rotation.T @ a.rotation  # a's optical frame -> b's
     t_ba = b.rotation.T @ (a.position - b.position)
     tx = np.array([[0.0, -t_ba[2], t_ba[1]], [t_ba[2], 0.0, -t_ba[0]], [-t_ba[1], t_ba[0], 0.0]])
-    F = np.linalg.inv(b.K).T @ tx @ R_ba @ np.linalg.inv(a.K)  # (3, 3)
+    F = b.K_inv.T @ tx @ R_ba @ a.K_inv  # (3, 3)
     xa, xb = np.append(uv_a, 1.0), np.append(uv_b, 1.0)
     line_b, line_a = F @ xa, F.T @ xb
     e = float(xb @ F @ xa)
@@ -154,9 +154,11 @@ def triangulate(
         )
     z = np.concatenate(pixels)  # (2n,)
     for _ in range(config.iterations):
-        J = np.vstack([v.project_jacobian(X, radius) for v in views])  # (2n, 3)
-        r = z - np.concatenate([v.project(X, radius) for v in views])  # (2n,)
-        X = X + np.linalg.lstsq(J, r, rcond=None)[0]
+        h, J = _stack(views, X, radius)  # (2n,), (2n, 3)
+        step = np.linalg.solve(J.T @ J, J.T @ (z - h))
+        X = X + step
+        if float(step @ step) < 1e-16:  # converged to 10 nm
+            break
     cov = triangulation_covariance(views, X, radius, sigma)
     if not np.all(np.isfinite(cov)):
         return StereoPoint("degenerate", X, cov, depths, epi, math.nan, tuple(views))
@@ -183,12 +185,21 @@ def triangulation_covariance(
     *predicted* position rather than at the noisy triangulated one: R grows as Z⁴, so weighting
     each frame by R at its own (noisy) depth would favour the frames that came out too close.
     """
-    J = np.vstack([v.project_jacobian(X, radius) for v in views])  # (2n, 3)
+    J = _stack(views, X, radius)[1]  # (2n, 3)
     JtJ = J.T @ J
-    if np.linalg.cond(JtJ) > 1e12:
+    eig = np.linalg.eigvalsh(JtJ)
+    if not eig[0] > 1e-12 * eig[-1]:  # rays (nearly) parallel: depth unobservable
         return np.full((3, 3), np.nan)
     cov = max(float(sigma_px), 1e-3) ** 2 * np.linalg.inv(JtJ)
     return 0.5 * (cov + cov.T)
+
+
+def _stack(
+    views: Sequence[CameraView], X: np.ndarray, radius: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Predicted pixels (2n,) and their Jacobian (2n, 3) at the world point X."""
+    pairs = [v.project_with_jacobian(X, radius) for v in views]
+    return np.concatenate([p[0] for p in pairs]), np.vstack([p[1] for p in pairs])
 
 
 def _size_ratio(
