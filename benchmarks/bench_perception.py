@@ -1,11 +1,13 @@
 """Cost of perception per camera frame and per control tick, measured in one run.
 
-    MUJOCO_GL=egl python benchmarks/bench_perception.py [--frames 150]
+    MUJOCO_GL=egl python benchmarks/bench_perception.py [--frames 150] [--accuracy]
 
 A red 4 cm ball 1.2–2 m in front of the Talos stereo pair (320×240) in a small MuJoCo scene (the
 perception tests' scene: floor, light, ball; no robot). Reports the median wall time of each
 stage and, as ratios measured in this run, perception against rendering the stereo pair and the
-control tick's prediction against the 5 ms budget of a 200 Hz loop.
+control tick's prediction against the 5 ms budget of a 200 Hz loop. ``--accuracy`` also runs the
+tests' walking scenarios (head walking at 0.2 m/s with sway, ball drifting 1.3–1.9 m ahead) and
+prints the tracking errors under each noise setting.
 """
 
 from __future__ import annotations
@@ -22,10 +24,11 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "runtime" / "perception"))
 
 import numpy as np
-from perception_scene import Ball, StereoScene, look_rotation
+from perception_scene import Ball, StereoScene, look_rotation, simulate
 
 from runtime.perception import (
     ObjectSpec,
+    PerceptionNoise,
     SegmentationConfig,
     make_perception,
     segment,
@@ -46,9 +49,40 @@ def median_us(fn: Callable[[], object], repeat: int) -> float:
     return 1e6 * statistics.median(times)
 
 
+def accuracy() -> None:
+    """Tracking error of each perception under the tests' walking scenarios."""
+    scene = StereoScene([Ball("ball", "red", 0.04, (1.9, -0.35, 0.95))], occluder=True)
+    start = np.array([1.9, -0.35, 0.95])
+    cases = [
+        ("clean", PerceptionNoise(), {}),
+        ("20% drops + 0.1 s latency", PerceptionNoise(drop_rate=0.2, latency=0.1, seed=4), {}),
+        (
+            "2 px + 20% drops + 0.1 s latency",
+            PerceptionNoise(pixel_sigma=2.0, drop_rate=0.2, latency=0.1, seed=11),
+            {},
+        ),
+        ("0.5 s occlusion at 1.0 s", PerceptionNoise(), {"occlude": (1.0, 1.5)}),
+        ("looks away 0.8-2.2 s", PerceptionNoise(), {"look_away": (0.8, 2.2)}),
+    ]
+    print("tracking error, 4 s walk, after 0.5 s (cm): median / p95 / bearing median")
+    for kind in ("camera", "oracle"):
+        for label, noise, extra in cases:
+            p = make_perception(kind, [ObjectSpec("ball", "red", 0.04)], noise=noise)
+            tr = simulate(scene, p, 4.0, start, **extra)
+            late = tr.t > 0.5
+            e = tr.error()[late]
+            bearing = np.linalg.norm((tr.estimate_cam - tr.truth_cam)[late, :2], axis=1)
+            print(
+                f"  {kind:<7}{label:<36}{100 * np.median(e):7.2f}{100 * np.percentile(e, 95):7.2f}"
+                f"{100 * np.median(bearing):7.2f}"
+            )
+    scene.close()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=150, help="camera frames to time")
+    parser.add_argument("--accuracy", action="store_true", help="also print tracking errors")
     args = parser.parse_args()
     n = args.frames
 
@@ -128,6 +162,8 @@ def main() -> None:
         f" = {per_second / 1e6:.4f} of real time (rendering excluded:"
         f" {30 * render_pair / 1e3:.0f} ms)"
     )
+    if args.accuracy:
+        accuracy()
 
 
 if __name__ == "__main__":

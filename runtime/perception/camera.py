@@ -50,6 +50,16 @@ class CameraPerception(Perception):
                 + ", ".join(_segmentable())
                 + "; or use perception 'oracle'"
             )
+        by_color: dict[str, list[str]] = {}
+        for o in objects:
+            by_color.setdefault(o.color, []).append(o.name)
+        shared = {c: names for c, names in by_color.items() if len(names) > 1}
+        if shared:
+            raise PerceptionError(
+                "camera perception finds one blob per colour; these objects share one: "
+                + "; ".join(f"{c}: {', '.join(n)}" for c, n in shared.items())
+                + " (give them different colours, or use perception 'oracle')"
+            )
         self.segmentation = segmentation or SegmentationConfig()
         super().__init__(objects, **options)
 

@@ -97,7 +97,19 @@ def test_recovers_after_the_ball_leaves_the_view_and_returns(red_scene):
     assert trace.perception.summary()["objects"]["ball"]["track"]["init"] == 2
 
 
-def test_needs_images_and_segmentable_colours():
+@pytest.mark.slow
+def test_drops_and_latency_alone_keep_the_centimetre(red_scene):
+    """Without pixel noise, 20 % dropped frames and 0.1 s of latency cost little accuracy."""
+    noise = PerceptionNoise(drop_rate=0.2, latency=0.1, seed=4)
+    trace = simulate(red_scene, _camera(noise=noise), 3.0, START)
+    late = trace.t > 0.5
+    assert np.median(trace.error()[late]) < 0.01
+    assert _statuses(trace, late) <= {"tracking", "coasting"}
+
+
+def test_needs_images_and_segmentable_distinct_colours():
     with pytest.raises(PerceptionError, match=r"cannot segment 'cup' \(white\).*oracle"):
         CameraPerception([ObjectSpec("cup", "white", 0.05)])
+    with pytest.raises(PerceptionError, match=r"share one: red: a, b"):
+        CameraPerception([ObjectSpec("a", "red", 0.04), ObjectSpec("b", "red", 0.05)])
     assert CameraPerception.needs_images
