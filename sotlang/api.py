@@ -1,0 +1,163 @@
+"""The Python API (DESIGN.md §5.2).
+
+>>> import sotlang
+>>> diags = sotlang.lint_text(text, path="<string>")  # any str: diagnostics, never raises
+>>> mission = sotlang.load("missions/grasp_while_walking.sot", overrides={"d_max": "0.7 m"})
+>>> summary = sotlang.run(mission, out="runs/x", mode="dynamic", perception="camera")
+
+``load`` raises :class:`~sotlang.errors.MissionError` (with ``.diagnostics``) when the mission
+has errors; warnings do not stop it.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+from sotlang import codes
+from sotlang.checked import CheckedMission
+from sotlang.checker import CheckResult, check
+from sotlang.diagnostics import Diagnostic, attach_source, has_errors, sort_diagnostics
+from sotlang.errors import MissionError
+from sotlang.lint import LintContext, ModelContext, run_rules
+from sotlang.parser import ParseResult, parse
+from sotlang.source import decode, text_problem
+from sotlang.spans import SourceSpan
+
+__all__ = [
+    "check_text",
+    "format_text",
+    "lint_file",
+    "lint_text",
+    "load",
+    "loads",
+    "parse_text",
+    "run",
+]
+
+Overrides = Mapping[str, str] | None
+PathLike = str | os.PathLike[str]
+
+
+def parse_text(text: str, path: str = "<string>") -> ParseResult:
+    """The syntax tree and the syntax errors."""
+    return parse(text, path)
+
+
+def check_text(text: str, path: str = "<string>", overrides: Overrides = None) -> CheckResult:
+    """Parse and check (names, units, types): the checked mission and its diagnostics."""
+    return check(parse(text, path), overrides)
+
+
+def _model(model: bool | ModelContext) -> ModelContext | None:
+    if model is True:
+        from sotlang.lint.model import default_model_context
+
+        return default_model_context
+    return model or None
+
+
+def _lint(
+    text: str, path: str, overrides: Overrides, model: bool | ModelContext
+) -> tuple[list[Diagnostic], CheckResult | None]:
+    problem = text_problem(text, path)
+    if problem is not None:
+        return [problem], None
+    parsed = parse(text, path)
+    result = check(parsed, overrides)
+    ctx = LintContext(parsed.module, result.mission, result.ok, _model(model))
+    found = [*result.diagnostics, *run_rules(ctx)]
+    return sort_diagnostics(attach_source(found, text, path)), result
+
+
+def lint_text(
+    text: str | bytes,
+    path: str = "<string>",
+    *,
+    overrides: Overrides = None,
+    model: bool | ModelContext = False,
+) -> list[Diagnostic]:
+    """Every diagnostic of a mission text. Never raises, whatever the text.
+
+    ``overrides`` replace constants (``{"d_max": "0.7 m"}``); ``model`` runs the model-aware
+    checks (True: the runtime's analysis; or a :data:`~sotlang.lint.base.ModelContext`).
+    """
+    try:
+        if isinstance(text, bytes):
+            decoded, problem = decode(text, path)
+            if decoded is None:
+                return [problem] if problem else []
+            text = decoded
+        return _lint(text, path, overrides, model)[0]
+    except Exception as exc:  # includes RecursionError and MemoryError: lint never raises
+        return [
+            codes.INTERNAL(
+                SourceSpan.point(path),
+                f"sotlang failed on this file: {type(exc).__name__}: {exc}",
+                help="this is a bug in sotlang; please report it with the file",
+            )
+        ]
+
+
+def lint_file(
+    path: PathLike, *, overrides: Overrides = None, model: bool | ModelContext = False
+) -> list[Diagnostic]:
+    """Every diagnostic of a mission file; raises OSError only if it cannot be read."""
+    data = Path(path).read_bytes()
+    return lint_text(data, str(path), overrides=overrides, model=model)
+
+
+def loads(text: str, path: str = "<string>", overrides: Overrides = None) -> CheckedMission:
+    """The checked mission of a text; raises MissionError if it has errors."""
+    diags, result = _lint(text, path, overrides, False)
+    if result is None or has_errors(diags):
+        raise MissionError(path, diags)
+    return result.mission
+
+
+def load(path: PathLike, overrides: Overrides = None) -> CheckedMission:
+    """The checked mission of a file.
+
+    Raises MissionError if it has errors, OSError if it cannot be read.
+    """
+    name = str(path)
+    data = Path(path).read_bytes()
+    text, problem = decode(data, name)
+    if text is None:
+        raise MissionError(name, [problem] if problem else [])
+    return loads(text, name, overrides)
+
+
+def format_text(text: str, path: str = "<string>") -> str:
+    """The canonical layout of a mission; raises MissionError if it has syntax errors."""
+    from sotlang.fmt import format_module
+
+    problem = text_problem(text, path)
+    parsed = parse(text, path)
+    if problem is not None or parsed.diagnostics:
+        diags = [problem] if problem else list(parsed.diagnostics)
+        raise MissionError(path, attach_source(diags, text, path))
+    return format_module(parsed.module)
+
+
+def run(
+    mission: CheckedMission | PathLike,
+    *,
+    out: PathLike | None = None,
+    mode: str = "dynamic",
+    perception: str = "camera",
+    seed: int | None = None,
+    overrides: Overrides = None,
+    video: bool = True,
+    view: bool = False,
+) -> Mapping[str, object]:
+    """Run a mission (checked, or a path to load) and return its summary (DESIGN.md §5.3)."""
+    from sotlang.execution import RunOptions, execute
+
+    options = RunOptions(
+        Path(out) if out is not None else None, mode, perception, seed, video, view
+    )
+    if not isinstance(mission, CheckedMission):
+        mission = load(mission, overrides)
+    return execute(mission, options)

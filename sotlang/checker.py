@@ -1,0 +1,322 @@
+"""The checker: a parsed mission -> a :class:`~sotlang.checked.CheckedMission` and diagnostics.
+
+One pass over the statements in file order, after a first pass that declares every name
+(so tasks, objects and plans may be used before their declaration; constants may not, E207).
+Names resolve against the mission, the robot profile (``runtime.robots.profile``, PyYAML
+only) and the registries (:mod:`sotlang.signatures`); units are checked and converted to SI
+once. Every problem is collected. The mission is returned even when there are errors (with
+the parts that did not check left out), so that the lint rules can still look at the rest;
+``CheckResult.ok`` says whether it is complete and valid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any
+
+from runtime.errors import ProfileError
+from runtime.robots.profile import RobotProfile, available_robots, load_profile
+from sotlang import ast, checked, codes
+from sotlang.calls import Binder
+from sotlang.declarations import (
+    check_avoid,
+    check_motion,
+    check_object,
+    check_plan,
+    check_stack,
+    check_task,
+)
+from sotlang.diagnostics import Diagnostic, has_errors
+from sotlang.expressions import Expressions
+from sotlang.overrides import apply_override, parse_overrides
+from sotlang.parser import ParseResult
+from sotlang.rule_check import check_rule
+from sotlang.scope import Scope, suggest
+from sotlang.signatures import TASK_KINDS
+from sotlang.spans import SourceSpan
+from sotlang.state import CheckState
+from sotlang.types import Range, Ref
+from sotlang.units import FREQUENCY, NUMBER, RATE
+
+__all__ = ["CheckResult", "check"]
+
+_ONCE = (
+    ast.MissionStmt,
+    ast.RobotStmt,
+    ast.ControlStmt,
+    ast.CameraStmt,
+    ast.SeedStmt,
+    ast.StackStmt,
+    ast.SmoothStmt,
+)
+_KEYWORD = {
+    ast.MissionStmt: "mission",
+    ast.RobotStmt: "robot",
+    ast.ControlStmt: "control",
+    ast.CameraStmt: "camera",
+    ast.SeedStmt: "seed",
+    ast.StackStmt: "stack",
+    ast.SmoothStmt: "smooth",
+}
+_DECLARES = {
+    ast.ConstStmt: "const",
+    ast.ObjectStmt: "object",
+    ast.PlanStmt: "plan",
+    ast.TaskStmt: "task",
+}
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    mission: checked.CheckedMission
+    diagnostics: tuple[Diagnostic, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not has_errors(self.diagnostics)
+
+
+def check(parsed: ParseResult, overrides: Mapping[str, str] | None = None) -> CheckResult:
+    """Check a parsed mission; ``overrides`` replace constants (``{"d_max": "0.7 m"}``)."""
+    module = parsed.module
+    diags: list[Diagnostic] = list(parsed.diagnostics)
+    header = [s for s in module.statements if isinstance(s, ast.MissionStmt | ast.RobotStmt)]
+    _structure(module, parsed, diags)
+    profile, robot = _robot(module, parsed, diags)
+    scope = Scope(profile, parsed.broken)
+    exprs = Expressions(scope, diags)
+    binder = Binder(scope, exprs, diags)
+    exprs.bind_call = lambda fn, call: _bind_signal(binder, fn, call)
+    st = CheckState(module, profile, scope, diags, exprs, binder, robot=robot)
+    for h in header:
+        if isinstance(h, ast.MissionStmt):
+            st.name = st.name or h.name.text
+    _declare(st)
+    for name, (stmt, text) in parse_overrides(overrides or {}, diags).items():
+        st.overrides[name] = (stmt, text)
+    _unknown_overrides(st)
+    for s in module.statements:
+        handler = _HANDLERS.get(type(s))
+        if handler is not None:
+            handler(st, s)
+    mission = checked.CheckedMission(
+        name=st.name,
+        robot=st.robot,
+        control_hz=st.control_hz,
+        cameras=st.cameras,
+        camera_hz=st.camera_hz,
+        seed=st.seed,
+        consts=MappingProxyType(st.consts),
+        objects=MappingProxyType(st.objects),
+        motions=MappingProxyType(st.motions),
+        plans=MappingProxyType(st.plans),
+        tasks=MappingProxyType(st.tasks),
+        stack=st.stack,
+        smooth_rate=st.smooth_rate,
+        constraints=tuple(st.constraints),
+        rules=tuple(st.rules),
+        source=module.source,
+        path=module.path,
+    )
+    return CheckResult(mission, tuple(diags))
+
+
+def _bind_signal(binder: Binder, fn: Any, call: ast.Call) -> dict[str, checked.Value] | None:
+    args, ok = binder.bind(fn, call)
+    return args if ok else None
+
+
+def _structure(module: ast.Module, parsed: ParseResult, diags: list[Diagnostic]) -> None:
+    """The header comes first; singletons appear once; the file is not empty."""
+    statements = module.statements
+    start = SourceSpan.point(module.path)
+    if not statements:
+        if not parsed.diagnostics:
+            diags.append(
+                codes.EMPTY(
+                    start,
+                    "the file has no statements",
+                    help="a mission starts with 'mission NAME' and 'robot NAME'",
+                )
+            )
+        return
+    missions = [s for s in statements if isinstance(s, ast.MissionStmt)]
+    if not missions and "mission" not in parsed.broken_headers:
+        first = statements[0].span
+        diags.append(
+            codes.NO_HEADER(
+                SourceSpan.point(module.path, first.line, first.column, first.start),
+                "the mission has no 'mission NAME' statement",
+                help="start the file with 'mission <name>'",
+            )
+        )
+    elif missions and not isinstance(statements[0], ast.MissionStmt):
+        diags.append(
+            codes.MISPLACED(
+                missions[0].span,
+                "'mission' must be the first statement",
+                note=f"the first statement is at line {statements[0].span.line}",
+            )
+        )
+    seen: dict[type, ast.Statement] = {}
+    for s in statements:
+        if isinstance(s, _ONCE):
+            first_stmt = seen.get(type(s))
+            if first_stmt is not None:
+                kw = _KEYWORD[type(s)]
+                diags.append(
+                    codes.REPEATED(
+                        s.span,
+                        f"'{kw}' is given twice",
+                        note=f"first given at line {first_stmt.span.line}",
+                    )
+                )
+            else:
+                seen[type(s)] = s
+
+
+def _robot(
+    module: ast.Module, parsed: ParseResult, diags: list[Diagnostic]
+) -> tuple[RobotProfile | None, str]:
+    robots = [s for s in module.statements if isinstance(s, ast.RobotStmt)]
+    known = available_robots()
+    if not robots:
+        if module.statements and "robot" not in parsed.broken_headers:
+            first = module.statements[0].span
+            diags.append(
+                codes.NO_ROBOT(
+                    first,
+                    "the mission does not say which robot it runs on",
+                    help=f"add 'robot NAME'; known robots: {', '.join(known)}",
+                )
+            )
+        return None, ""
+    name = robots[0].name
+    if name.text not in known:
+        diags.append(
+            codes.UNKNOWN_ROBOT(
+                name.span,
+                f"unknown robot '{name.text}'; known robots: {', '.join(known) or 'none'}",
+                help=suggest(name.text, known),
+            )
+        )
+        return None, name.text
+    try:
+        return load_profile(name.text), name.text
+    except ProfileError as exc:
+        diags.append(
+            codes.UNKNOWN_ROBOT(
+                name.span, f"the profile of robot '{name.text}' cannot be read: {exc}"
+            )
+        )
+        return None, name.text
+
+
+def _declare(st: CheckState) -> None:
+    for s in st.module.statements:
+        kind = _DECLARES.get(type(s))
+        if kind is None:
+            continue
+        name: ast.Name = s.name  # type: ignore[union-attr]
+        if st.scope.declare(kind, name, st.diags):
+            if isinstance(s, ast.ConstStmt):
+                st.exprs.later_consts[name.text] = name.span.line
+            elif isinstance(s, ast.TaskStmt) and s.kind.func.text in TASK_KINDS:
+                st.exprs.task_errors[name.text] = TASK_KINDS[s.kind.func.text].error
+
+
+def _unknown_overrides(st: CheckState) -> None:
+    consts = st.exprs.later_consts
+    for name, (stmt, text) in list(st.overrides.items()):
+        if name not in consts:
+            st.diags.append(
+                codes.UNKNOWN_OVERRIDE(
+                    stmt.name.span,
+                    f"--set names unknown constant '{name}'",
+                    help=suggest(name, consts),
+                    source_line=text,
+                )
+            )
+            del st.overrides[name]
+
+
+def _const(st: CheckState, s: ast.ConstStmt) -> None:
+    name = s.name.text
+    if st.exprs.later_consts.get(name) != s.name.span.line or name in st.consts:
+        return  # not declared (duplicate or reserved): reported already
+    t = st.exprs.check(s.value)
+    del st.exprs.later_consts[name]
+    if t is None:
+        return
+    if t.dim is None or not t.constant:
+        what = "a signal" if not t.constant else t.describe()
+        st.diags.append(
+            codes.NOT_CONSTANT(
+                s.value.span, f"a constant must be a number or a quantity, not {what}"
+            )
+        )
+        return
+    value, overridden = t.value, False
+    if name in st.overrides:
+        ovr = apply_override(st, name, st.overrides[name], t)
+        if ovr is not None:
+            value, overridden = ovr, True
+    if not isinstance(value, float | tuple):
+        return
+    st.consts[name] = checked.Const(name, value, t.dim, overridden, s.span)
+    st.exprs.consts[name] = st.consts[name]
+
+
+def _control(st: CheckState, s: ast.ControlStmt) -> None:
+    v = st.constant(s.rate, FREQUENCY, "the control rate")
+    if v is not None and _first(st, s):
+        st.control_hz = v
+
+
+def _camera(st: CheckState, s: ast.CameraStmt) -> None:
+    refs = [st.scope.resolve(n, Ref(("camera",)), st.diags) for n in s.cameras]
+    v = st.constant(s.rate, FREQUENCY, "the camera rate")
+    if _first(st, s):
+        st.cameras = tuple(r.name for r in refs if r is not None)
+        st.camera_hz = v
+
+
+def _seed(st: CheckState, s: ast.SeedStmt) -> None:
+    v = st.constant(s.value, NUMBER, "the seed")
+    if v is None:
+        return
+    if not Range(low=0.0, integer=True).contains(v) or v >= 2**63:
+        st.diags.append(
+            codes.OUT_OF_RANGE(s.value.span, f"the seed must be a whole number ≥ 0, got {v:g}")
+        )
+    elif _first(st, s):
+        st.seed = int(v)
+
+
+def _smooth(st: CheckState, s: ast.SmoothStmt) -> None:
+    v = st.constant(s.rate, RATE, "the smoothing rate μ")
+    if v is not None and _first(st, s):
+        st.smooth_rate = v
+
+
+def _first(st: CheckState, s: ast.Statement) -> bool:
+    """True for the first statement of its kind (a repeated one is reported, not used)."""
+    return st.firsts.setdefault(type(s), s) is s
+
+
+_HANDLERS: dict[type, Callable[[CheckState, Any], None]] = {
+    ast.ConstStmt: _const,
+    ast.ControlStmt: _control,
+    ast.CameraStmt: _camera,
+    ast.SeedStmt: _seed,
+    ast.SmoothStmt: _smooth,
+    ast.ObjectStmt: check_object,
+    ast.MotionStmt: check_motion,
+    ast.PlanStmt: check_plan,
+    ast.TaskStmt: check_task,
+    ast.AvoidStmt: check_avoid,
+    ast.StackStmt: lambda st, s: check_stack(st, s) if _first(st, s) else None,
+    ast.Rule: check_rule,
+}

@@ -1,0 +1,304 @@
+"""The command line: ``sotlang lint``, ``sotlang fmt``, ``sotlang run`` (DESIGN.md §5.1).
+
+Exit codes:
+
+* ``lint`` — 0 no errors (warnings allowed), 1 some file has errors, 2 misuse (bad option,
+  unreadable file);
+* ``fmt`` — 0 done, 1 with ``--check`` some file would change, or some file cannot be parsed,
+  2 misuse;
+* ``run`` — 0 the mission succeeded, 1 it failed, 2 the mission is invalid or the command is
+  misused (and, until the runtime lands, "execution is not available yet"), 3 internal fault.
+
+Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TextIO
+
+from sotlang.diagnostics import (
+    Diagnostic,
+    Severity,
+    count_by_severity,
+    has_errors,
+    render_json,
+    render_text,
+)
+
+__all__ = ["main"]
+
+
+def _colour(choice: str, stream: TextIO) -> bool:
+    if choice != "auto":
+        return choice == "always"
+    if os.environ.get("NO_COLOR") or os.environ.get("TERM") == "dumb":
+        return False
+    return hasattr(stream, "isatty") and stream.isatty()
+
+
+def _overrides(items: Sequence[str]) -> dict[str, str]:
+    from sotlang.overrides import split_assignment
+
+    out = {}
+    for item in items:
+        try:
+            name, value = split_assignment(item)
+        except ValueError as exc:
+            raise SystemExit(_misuse(str(exc))) from None
+        out[name] = value
+    return out
+
+
+def _misuse(message: str) -> int:
+    print(f"sotlang: error: {message}", file=sys.stderr)
+    return 2
+
+
+def _summary(diags: Sequence[Diagnostic], files: int) -> str:
+    counts = count_by_severity(diags)
+    parts = []
+    for sev, word in (
+        (Severity.ERROR, "error"),
+        (Severity.WARNING, "warning"),
+        (Severity.INFO, "note"),
+    ):
+        n = counts[sev]
+        if n:
+            parts.append(f"{n} {word}{'s' if n != 1 else ''}")
+    noun = f"{files} file{'s' if files != 1 else ''}"
+    if not parts:
+        return f"All checks passed ({noun})."
+    return f"Found {' and '.join(parts)} in {noun}."
+
+
+def _read(path: str) -> bytes | None:
+    try:
+        return sys.stdin.buffer.read() if path == "-" else Path(path).read_bytes()
+    except OSError as exc:
+        _misuse(f"cannot read {path}: {exc.strerror or exc}")
+        return None
+
+
+# --- lint -----------------------------------------------------------------------------------
+
+
+def _lint(args: argparse.Namespace) -> int:
+    from sotlang.api import lint_text
+
+    overrides = _overrides(args.set)
+    found: list[Diagnostic] = []
+    misuse = False
+    for path in args.files:
+        data = _read(path)
+        if data is None:
+            misuse = True
+            continue
+        found.extend(
+            lint_text(
+                data, "<stdin>" if path == "-" else path, overrides=overrides, model=args.model
+            )
+        )
+    if args.format == "json":
+        print(render_json(found))
+    else:
+        if found:
+            print(render_text(found, _colour(args.color, sys.stdout)))
+            print()
+        print(_summary(found, len(args.files)))
+    if misuse:
+        return 2
+    return 1 if has_errors(found) else 0
+
+
+# --- fmt ------------------------------------------------------------------------------------
+
+
+def _fmt(args: argparse.Namespace) -> int:
+    import difflib
+
+    from sotlang.api import format_text
+    from sotlang.errors import MissionError
+    from sotlang.source import decode
+
+    status = 0
+    changed = unchanged = 0
+    colour = _colour(args.color, sys.stderr)
+    for path in args.files:
+        data = _read(path)
+        if data is None:
+            status = 2
+            continue
+        name = "<stdin>" if path == "-" else path
+        text, problem = decode(data, name)
+        try:
+            if text is None:
+                raise MissionError(name, [problem] if problem else [])
+            crlf = "\r\n" in text
+            formatted = format_text(text.replace("\r\n", "\n"), name)
+            if crlf:
+                formatted = formatted.replace("\n", "\r\n")
+        except MissionError as exc:
+            print(render_text(exc.diagnostics, colour), file=sys.stderr)
+            print(f"error: cannot format {name}: it does not parse", file=sys.stderr)
+            status = max(status, 1)
+            continue
+        if path == "-":
+            sys.stdout.write(formatted)
+            continue
+        if formatted == text:
+            unchanged += 1
+            continue
+        changed += 1
+        if args.diff:
+            sys.stdout.writelines(
+                difflib.unified_diff(
+                    text.splitlines(keepends=True), formatted.splitlines(keepends=True), name, name
+                )
+            )
+        if args.check or args.diff:
+            print(f"would reformat {name}", file=sys.stderr)
+            status = max(status, 1) if args.check else status
+        else:
+            Path(path).write_bytes(formatted.encode("utf-8"))
+            print(f"reformatted {name}", file=sys.stderr)
+    verb = "would be reformatted" if args.check or args.diff else "reformatted"
+    print(
+        f"{changed} file{'s' if changed != 1 else ''} {verb}, {unchanged} left unchanged.",
+        file=sys.stderr,
+    )
+    return status
+
+
+# --- run ------------------------------------------------------------------------------------
+
+
+def _run(args: argparse.Namespace) -> int:
+    from sotlang.api import lint_text, run
+    from sotlang.errors import ExecutionUnavailable, MissionError
+
+    overrides = _overrides(args.set)
+    data = _read(args.mission)
+    if data is None:
+        return 2
+    diags = lint_text(data, args.mission, overrides=overrides)
+    colour = _colour(args.color, sys.stderr)
+    if diags:
+        print(render_text(diags, colour), file=sys.stderr)
+    if has_errors(diags):
+        print(f"error: {args.mission} is not a valid mission; nothing was run", file=sys.stderr)
+        return 2
+    try:
+        summary = run(
+            Path(args.mission),
+            out=args.out,
+            mode=args.mode,
+            perception=args.perception,
+            seed=args.seed,
+            overrides=overrides,
+            video=not args.no_video,
+            view=args.view,
+        )
+    except ExecutionUnavailable as exc:
+        print(f"sotlang run: {exc}", file=sys.stderr)
+        return 2
+    except MissionError as exc:
+        print(render_text(exc.diagnostics, colour), file=sys.stderr)
+        return 2
+    except Exception as exc:  # a fault of the runtime: exit 3, the run directory says more
+        print(f"sotlang run: internal fault: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 3
+    outcome = summary.get("outcome")
+    return {"success": 0, "failure": 1}.get(str(outcome), 3)
+
+
+# --- parser ---------------------------------------------------------------------------------
+
+
+def _parser() -> argparse.ArgumentParser:
+    from sotlang.execution import MODES, PERCEPTIONS
+
+    top = argparse.ArgumentParser(
+        prog="sotlang", description="Stack-of-tasks missions: check, format, run."
+    )
+    top.add_argument("--version", action="version", version=f"sotlang {_version()}")
+    sub = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def common(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--color",
+            choices=("auto", "always", "never"),
+            default="auto",
+            help="colour the diagnostics (default: on a terminal, unless NO_COLOR)",
+        )
+
+    def sets(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--set",
+            action="append",
+            default=[],
+            metavar="NAME=VALUE",
+            help="override a 'const' of the mission, units checked (e.g. d_max=0.7m)",
+        )
+
+    lint = sub.add_parser("lint", help="check missions and report every problem")
+    lint.add_argument("files", nargs="+", metavar="FILE", help="mission files ('-' for stdin)")
+    lint.add_argument("--format", choices=("text", "json"), default="text")
+    lint.add_argument(
+        "--model",
+        action="store_true",
+        help="also run the model-aware checks (loads the robot's kinematics)",
+    )
+    sets(lint)
+    common(lint)
+    lint.set_defaults(handler=_lint)
+
+    fmt = sub.add_parser("fmt", help="rewrite missions in the canonical layout")
+    fmt.add_argument(
+        "files", nargs="+", metavar="FILE", help="mission files ('-': stdin to stdout)"
+    )
+    fmt.add_argument(
+        "--check", action="store_true", help="change nothing; exit 1 if a file would change"
+    )
+    fmt.add_argument("--diff", action="store_true", help="change nothing; print what would change")
+    common(fmt)
+    fmt.set_defaults(handler=_fmt)
+
+    run = sub.add_parser("run", help="run a mission in simulation")
+    run.add_argument("mission", metavar="MISSION")
+    run.add_argument("--out", type=Path, metavar="DIR", help="run directory (default: under runs/)")
+    run.add_argument("--mode", choices=MODES, default="dynamic")
+    run.add_argument("--perception", choices=PERCEPTIONS, default="camera")
+    run.add_argument("--seed", type=int, metavar="N", help="override the mission's seed")
+    sets(run)
+    run.add_argument("--no-video", action="store_true", help="do not write video.mp4")
+    run.add_argument("--view", action="store_true", help="open MuJoCo's viewer (needs a display)")
+    common(run)
+    run.set_defaults(handler=_run)
+    return top
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("sotlang")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``sotlang`` console script and of ``python -m sotlang``."""
+    args = _parser().parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except SystemExit as exc:
+        return int(exc.code) if isinstance(exc.code, int) else 2
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        return 0

@@ -1,0 +1,420 @@
+"""The registry of diagnostic codes: stable strings, each with a severity and its documentation.
+
+Families (the first digit):
+
+* ``E0xx`` the input itself (not text, not UTF-8, empty) and internal errors;
+* ``E1xx`` syntax and file structure;
+* ``E2xx`` names: unknown, duplicate, reserved;
+* ``E3xx`` units, types and call signatures;
+* ``E4xx``/``W4xx`` gains and rates, the stack, rules (lint rules in :mod:`sotlang.lint`);
+* ``W5xx``/``I5xx`` model-aware checks at the initial posture (``--model``);
+* ``E6xx``/``W6xx`` cameras and perception.
+
+Codes of the parser and the checker are defined here; lint rules define theirs next to the
+rule (:class:`sotlang.lint.base.LintRule`). ``docs/lint-codes.md`` is generated from this
+registry (``python -m sotlang.docgen``) and a test keeps it current. A code never changes
+meaning once released; retired codes stay reserved.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from sotlang.diagnostics import Diagnostic, Note, Severity
+from sotlang.spans import SourceSpan
+
+__all__ = ["CODES", "Code", "define"]
+
+CODES: dict[str, Code] = {}
+
+
+@dataclass(frozen=True)
+class Code:
+    """One diagnostic code; calling it makes a :class:`Diagnostic` of that code."""
+
+    code: str
+    name: str  # kebab-case, e.g. "unknown-name"
+    severity: Severity
+    summary: str  # one line, for the docs table
+    explanation: str  # a paragraph: what it means, why it matters, how to fix it
+
+    def __call__(
+        self,
+        span: SourceSpan,
+        message: str,
+        *,
+        help: str | None = None,
+        note: str | None = None,
+        source_line: str | None = None,
+    ) -> Diagnostic:
+        notes = []
+        if note:
+            notes.append(Note(note, "note"))
+        if help:
+            notes.append(Note(help, "help"))
+        return Diagnostic(self.code, self.severity, message, span, tuple(notes), source_line)
+
+
+def define(code: str, name: str, severity: Severity, summary: str, explanation: str) -> Code:
+    """Register a code; codes and names are unique."""
+    if code in CODES:
+        raise ValueError(f"diagnostic code {code} is defined twice")
+    if any(c.name == name for c in CODES.values()):
+        raise ValueError(f"diagnostic name {name!r} is defined twice")
+    expected = {"E": Severity.ERROR, "W": Severity.WARNING, "I": Severity.INFO}[code[0]]
+    if severity is not expected:
+        raise ValueError(f"code {code} must have severity {expected}, not {severity}")
+    c = Code(code, name, severity, summary, " ".join(explanation.split()))
+    CODES[code] = c
+    return c
+
+
+E, W = Severity.ERROR, Severity.WARNING
+
+# --- E0xx: the input ------------------------------------------------------------------------
+
+INTERNAL = define(
+    "E000",
+    "internal-error",
+    E,
+    "sotlang itself failed (a bug)",
+    """
+    The checker raised an exception it did not expect. The message names it; please report
+    it with the mission that caused it. lint never lets such an error escape.""",
+)
+NOT_UTF8 = define(
+    "E001",
+    "not-utf8",
+    E,
+    "the file is not UTF-8 text",
+    """
+    Mission files are UTF-8. The diagnostic points at the first byte that does not decode.""",
+)
+BINARY = define(
+    "E002",
+    "binary-file",
+    E,
+    "the file contains NUL characters",
+    """
+    A NUL character means the file is binary data, not a mission; nothing else is checked.""",
+)
+EMPTY = define(
+    "E003",
+    "empty-file",
+    E,
+    "the file has no statements",
+    """
+    A mission needs at least `mission NAME` and `robot NAME`. An empty file (or one with
+    only comments and blank lines) is reported once, instead of one error per missing part.""",
+)
+
+# --- E1xx: syntax and structure -------------------------------------------------------------
+
+SYNTAX = define(
+    "E101",
+    "syntax-error",
+    E,
+    "the statement does not follow the grammar",
+    """
+    The message says what was expected where ("expected ':' after the condition of this
+    rule"). Each logical line is parsed on its own, so one error never hides another.""",
+)
+UNCLOSED = define(
+    "E102",
+    "unclosed-bracket",
+    E,
+    "a '(' is never closed",
+    """
+    Inside brackets a statement may continue on the next line; a '(' left open would swallow
+    the rest of the file, so the statement is cut where a line starts with a statement
+    keyword at the left margin, and the '(' is reported.""",
+)
+UNMATCHED = define(
+    "E103",
+    "unmatched-bracket",
+    E,
+    "a ')' has no '(' before it",
+    """
+    A closing bracket with no opening bracket in the same statement.""",
+)
+UNTERMINATED = define(
+    "E104",
+    "unterminated-string",
+    E,
+    "a string is not closed",
+    """
+    Strings are written between double quotes on one line; `\\"` and `\\\\` escape a quote
+    and a backslash.""",
+)
+BAD_CHARACTER = define(
+    "E105",
+    "invalid-character",
+    E,
+    "a character the language has no use for",
+    """
+    Names use ASCII letters, digits and `_`; strings use double quotes; statements end at the
+    end of the line (no `;`).""",
+)
+TOO_DEEP = define(
+    "E106",
+    "too-deeply-nested",
+    E,
+    "an expression is nested too deeply",
+    """
+    Expressions may nest up to a fixed depth (100). Deeper nesting is refused with this error
+    rather than exhausting the checker's stack: lint stays safe on untrusted input.""",
+)
+CHAINED = define(
+    "E107",
+    "chained-comparison",
+    E,
+    "comparisons do not chain",
+    """
+    `a < x < b` is not allowed: its meaning differs between languages. Write
+    `a < x and x < b`.""",
+)
+NO_HEADER = define(
+    "E110",
+    "missing-mission",
+    E,
+    "the file does not start with `mission NAME`",
+    """
+    Every mission file names itself on its first statement; the name appears in run
+    summaries and logs.""",
+)
+MISPLACED = define(
+    "E111",
+    "misplaced-mission",
+    E,
+    "`mission NAME` is not the first statement",
+    """
+    The header comes first so that a reader knows at once what the file is.""",
+)
+REPEATED = define(
+    "E112",
+    "repeated-statement",
+    E,
+    "a statement that may appear once appears twice",
+    """
+    `mission`, `robot`, `control`, `camera`, `seed`, `stack` and `smooth` are given once;
+    the second one is reported with a note pointing at the first.""",
+)
+NO_ROBOT = define(
+    "E113",
+    "missing-robot",
+    E,
+    "the mission does not say which robot it runs on",
+    """
+    Add `robot NAME`; the names a mission may use (joint groups, frames, cameras, grippers)
+    come from that robot's profile. The message lists the known robots.""",
+)
+
+# --- E2xx: names ----------------------------------------------------------------------------
+
+UNKNOWN_NAME = define(
+    "E201",
+    "unknown-name",
+    E,
+    "a name that is not declared and not the robot's",
+    """
+    Every reference is resolved by what the place expects: a task, an object, a plan, a
+    constant, or one of the robot's joint groups, frames, cameras or grippers. The help
+    suggests the closest name of the right kind.""",
+)
+UNKNOWN_KIND = define(
+    "E202",
+    "unknown-kind",
+    E,
+    "an unknown task kind, shape, motion, plan or constraint",
+    """
+    The right-hand side of `task`, `object`, `motion`, `plan` and `avoid` names an entry of
+    a registry (docs/signatures.md); the help suggests the closest one.""",
+)
+UNKNOWN_FUNCTION = define(
+    "E203",
+    "unknown-function",
+    E,
+    "a function that conditions do not have",
+    """
+    Conditions may call distance, norm, approaching_limit, holding, visible, finished and
+    active, and use the signal `time`.""",
+)
+UNKNOWN_ROBOT = define(
+    "E204",
+    "unknown-robot",
+    E,
+    "no profile for this robot",
+    """
+    A robot is a profile in runtime/robots/<name>.yaml; the message lists those that exist.""",
+)
+DUPLICATE = define(
+    "E205",
+    "duplicate-name",
+    E,
+    "a name is declared twice",
+    """
+    Constants, objects, plans and tasks share one namespace, so that every name means one
+    thing; an object has at most one `motion`.""",
+)
+RESERVED = define(
+    "E206",
+    "reserved-name",
+    E,
+    "a declared name is a keyword, a built-in or the robot's",
+    """
+    A declared name may not be a keyword (`when`, `gain`...), the signal `time`, a function,
+    or a name of the robot's profile (a joint group, frame, camera or gripper): each
+    reference must resolve to one thing.""",
+)
+USED_BEFORE = define(
+    "E207",
+    "const-before-declaration",
+    E,
+    "a constant is used before its declaration",
+    """
+    A constant can be used by any expression after its `const` statement; this keeps the
+    evaluation order obvious and rules out cycles.""",
+)
+UNKNOWN_OVERRIDE = define(
+    "E208",
+    "unknown-override",
+    E,
+    "`--set` names a constant the mission does not have",
+    """
+    `--set NAME=VALUE` replaces the value of `const NAME`; the help suggests the closest
+    constant.""",
+)
+
+# --- E3xx: units, types, signatures ---------------------------------------------------------
+
+UNKNOWN_UNIT = define(
+    "E301",
+    "unknown-unit",
+    E,
+    "a unit the language does not know",
+    """
+    Units: m, cm, mm (length); rad, deg (angle); s, ms, min (time); Hz, kHz (frequency);
+    /s, /ms (rate); m/s, cm/s, mm/s (speed); rad/s, deg/s. A name written right after a
+    number is read as a unit: write `0.8 * d_max`, not `0.8 d_max`.""",
+)
+DIMENSION = define(
+    "E302",
+    "dimension-mismatch",
+    E,
+    "a quantity of the wrong dimension",
+    """
+    Units are part of the language: a gain is a rate (`10 /s`), a distance is a length,
+    `distance(...) < 30 deg` compares a length with an angle. Values are converted to SI
+    once, by the checker.""",
+)
+WRONG_KIND = define(
+    "E303",
+    "wrong-kind",
+    E,
+    "an argument of the wrong kind",
+    """
+    A parameter expects a reference of one kind (a frame, an object, a task...) or a
+    quantity; the message says what was expected and what the name is.""",
+)
+MISSING_ARG = define(
+    "E304",
+    "missing-argument",
+    E,
+    "a required argument is missing",
+    """
+    The message lists the parameters of the call, with their types (docs/signatures.md).""",
+)
+TOO_MANY_ARGS = define(
+    "E305",
+    "too-many-arguments",
+    E,
+    "more positional arguments than parameters",
+    """
+    The extra arguments are reported; the message gives the signature.""",
+)
+UNKNOWN_KEYWORD = define(
+    "E306",
+    "unknown-keyword",
+    E,
+    "a keyword argument the call does not have",
+    """
+    The help suggests the closest parameter name.""",
+)
+REPEATED_ARG = define(
+    "E307",
+    "repeated-argument",
+    E,
+    "an argument is given twice",
+    """
+    A parameter was given twice, by position and by keyword or twice by keyword.""",
+)
+OUT_OF_RANGE = define(
+    "E308",
+    "out-of-range",
+    E,
+    "a value outside its valid range",
+    """
+    Some parameters have a range: a radius is positive, the joint-limit margin ρ is in
+    [0, 0.5] (paper §II-D), a seed is a whole number.""",
+)
+NOT_CONSTANT = define(
+    "E309",
+    "not-constant",
+    E,
+    "a signal where a constant is needed",
+    """
+    Gains, rates, arguments of declarations and durations are fixed when the mission is
+    loaded; only conditions may use signals such as `distance(...)` or `time`.""",
+)
+NOT_BOOLEAN = define(
+    "E310",
+    "not-a-condition",
+    E,
+    "a condition that is not true or false",
+    """
+    A rule's condition is a comparison, a truth-valued function (holding, visible...) or
+    such terms joined by and/or/not; `when distance(a, b): ...` compares nothing.""",
+)
+TUPLE_SIZE = define(
+    "E311",
+    "tuple-size",
+    E,
+    "a tuple with the wrong number of components",
+    """
+    A point in the world is `(x, y, z) m`; a goal on the ground is `(x, y) m`.""",
+)
+TUPLE_UNIT = define(
+    "E312",
+    "tuple-unit",
+    E,
+    "a unit inside a tuple that has a unit",
+    """
+    A tuple takes one unit for all its components: `(1.4, -0.35, 1.0) m`. Components may
+    be constants of the same dimension when the tuple has no unit.""",
+)
+BAD_OPERATION = define(
+    "E313",
+    "invalid-operation",
+    E,
+    "an operator on values it does not apply to",
+    """
+    Arithmetic applies to numbers and quantities, not to tuples, names of things, strings or
+    truth values; `and`/`or`/`not` apply to conditions.""",
+)
+NO_GAIN = define(
+    "E314",
+    "missing-gain",
+    E,
+    "a task or constraint without `gain`",
+    """
+    Each task's reference is ė* = −λe (paper §II-A); λ is written `gain 3 /s`. The joint-limit
+    constraint takes its gain κ (eq. 4) the same way.""",
+)
+POSITIONAL_AFTER = define(
+    "E315",
+    "positional-after-keyword",
+    E,
+    "a positional argument after a keyword one",
+    """
+    Positional arguments come first, then keyword arguments.""",
+)

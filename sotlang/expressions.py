@@ -1,0 +1,385 @@
+"""Types, units and constant folding of expressions.
+
+:meth:`Expressions.check` gives a :class:`Typed` for an AST expression, or ``None`` when it
+reported why it cannot. Constant sub-expressions are folded once, in SI (``0.8 * d_max`` is
+one :class:`~sotlang.checked.Literal` of 0.52 m whose span shows the text); signals
+(``distance(...)``, ``time``...) are allowed only when ``signals`` is on (rule conditions).
+Dimensions follow the algebra of :class:`~sotlang.units.Dimension`: ``+ -`` and comparisons
+need equal dimensions, ``* /`` multiply them.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from collections.abc import Callable
+from dataclasses import dataclass
+from types import MappingProxyType
+
+from sotlang import ast, checked, codes
+from sotlang.diagnostics import Diagnostic
+from sotlang.scope import Scope, a_kind, suggest
+from sotlang.signatures import BOOL, FUNCTIONS, TASK_ERROR, TASK_KINDS
+from sotlang.units import NUMBER, Dimension, UnitError, format_quantity, parse_unit
+
+__all__ = ["Expressions", "Typed", "article"]
+
+Number = float | tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Typed:
+    """A checked expression: a quantity (``dim``, tuple ``size``), a truth value, or a string.
+
+    ``value`` is the constant value when there is one; ``node`` the checked tree (conditions).
+    """
+
+    dim: Dimension | None  # None: a truth value or a string
+    size: int | None
+    value: Number | bool | str | None
+    node: checked.Condition | None
+    is_string: bool = False
+
+    @property
+    def is_bool(self) -> bool:
+        return self.dim is None and not self.is_string
+
+    @property
+    def constant(self) -> bool:
+        return self.value is not None
+
+    def describe(self) -> str:
+        if self.is_string:
+            return "a string"
+        if self.dim is None:
+            return "a truth value"
+        if self.size is not None:
+            return f"a tuple of {self.size} {self.dim.name}s"
+        return article(self.dim.name)
+
+
+def article(noun: str) -> str:
+    """``an angle``, ``a length``."""
+    return f"{'an' if noun[:1] in 'aeiou' else 'a'} {noun}"
+
+
+_ARITH: dict[str, Callable[[float, float], float]] = {
+    "+": operator.add,
+    "-": operator.sub,
+    "*": operator.mul,
+    "/": operator.truediv,
+}
+_COMPARE: dict[str, Callable[[float, float], bool]] = {
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+    "==": operator.eq,
+    "!=": operator.ne,
+}
+
+
+class Expressions:
+    """Checks expressions against one mission's scope and its constants (SI values)."""
+
+    def __init__(self, scope: Scope, diags: list[Diagnostic]) -> None:
+        self.scope = scope
+        self.diags = diags
+        self.consts: dict[str, checked.Const] = {}
+        self.later_consts: dict[str, int] = {}  # declared further down: name -> line
+        self.task_errors: dict[str, Dimension] = {}
+        self.signals = False
+        self.bind_call: Callable[..., dict[str, checked.Value] | None] | None = None
+
+    def check(self, e: ast.Expr, signals: bool = False) -> Typed | None:
+        previous, self.signals = self.signals, signals
+        try:
+            return _CHECKS[type(e)](self, e)
+        finally:
+            self.signals = previous
+
+    def sub(self, e: ast.Expr) -> Typed | None:
+        return _CHECKS[type(e)](self, e)
+
+    def error(
+        self, code: codes.Code, e: ast.Expr | ast.Unit, message: str, **kw: str | None
+    ) -> None:
+        self.diags.append(code(e.span, message, **kw))
+
+    # --- leaves -----------------------------------------------------------------------------
+
+    def unit(self, u: ast.Unit | None) -> tuple[Dimension, float] | None:
+        if u is None:
+            return NUMBER, 1.0
+        try:
+            return parse_unit(u.text)
+        except UnitError as err:
+            hint = f"did you mean '{err.suggestion}'?" if err.suggestion else None
+            if u.text in self.consts or u.text in self.later_consts:
+                hint = f"to multiply by the constant, write '* {u.text}'"
+            self.error(codes.UNKNOWN_UNIT, u, f"unknown unit '{err.atom}'", help=hint)
+            return None
+
+    def number(self, e: ast.Number) -> Typed | None:
+        u = self.unit(e.unit)
+        if u is None:
+            return None
+        dim, factor = u
+        v = e.value * factor
+        if not math.isfinite(v):
+            self.error(codes.OUT_OF_RANGE, e, f"the number {e.text} is too large")
+            return None
+        return Typed(dim, None, v, checked.Literal(v, dim, e.span))
+
+    def tuple_(self, e: ast.Tuple) -> Typed | None:
+        items = [self.sub(i) for i in e.items]
+        if any(i is None for i in items):
+            return None
+        typed = [i for i in items if i is not None]
+        for item, t in zip(e.items, typed, strict=True):
+            if t.dim is None or t.size is not None:
+                self.error(
+                    codes.BAD_OPERATION,
+                    item,
+                    f"a tuple holds numbers or quantities, not {t.describe()}",
+                )
+                return None
+            if not t.constant:
+                self.error(codes.NOT_CONSTANT, item, "the components of a tuple are constants")
+                return None
+        u = self.unit(e.unit)
+        if u is None:
+            return None
+        dim, factor = u
+        if e.unit is not None:
+            for item, t in zip(e.items, typed, strict=True):
+                if t.dim != NUMBER:
+                    self.error(
+                        codes.TUPLE_UNIT,
+                        item,
+                        f"this component is {t.describe()}, inside a tuple in '{e.unit.text}'",
+                        help="give the unit once, after the tuple, or on every component",
+                    )
+                    return None
+        else:
+            dims = {t.dim for t in typed}
+            if len(dims) > 1:
+                shown = ", ".join(sorted(d.name for d in dims if d is not None))
+                self.error(codes.DIMENSION, e, f"the components of this tuple mix {shown}")
+                return None
+            dim = typed[0].dim if typed else NUMBER  # type: ignore[assignment]
+        values = tuple(float(t.value) * factor for t in typed)  # type: ignore[arg-type]
+        return Typed(dim, len(values), values, None)
+
+    def string(self, e: ast.String) -> Typed:
+        return Typed(None, None, e.value, None, is_string=True)
+
+    def name(self, e: ast.Name) -> Typed | None:
+        text = e.text
+        fn = FUNCTIONS.get(text)
+        if fn is not None and fn.bare:
+            return self.signal(e, fn.name, {}, fn.returns)
+        if text in self.consts:
+            c = self.consts[text]
+            if isinstance(c.value, tuple):
+                return Typed(c.dimension, len(c.value), c.value, None)
+            return Typed(c.dimension, None, c.value, checked.Literal(c.value, c.dimension, e.span))
+        if text in self.later_consts:
+            self.error(
+                codes.USED_BEFORE,
+                e,
+                f"constant '{text}' is used before its declaration "
+                f"at line {self.later_consts[text]}",
+                help="move the 'const' above its first use",
+            )
+            return None
+        if text in self.scope.broken:
+            return None
+        kinds = self.scope.kinds_of(text)
+        if kinds:
+            self.error(codes.WRONG_KIND, e, f"expected a value, but '{text}' is {a_kind(kinds[0])}")
+            return None
+        values = list(self.consts) + (["time"] if self.signals else [])
+        self.error(codes.UNKNOWN_NAME, e, f"unknown constant '{text}'", help=suggest(text, values))
+        return None
+
+    # --- signals ----------------------------------------------------------------------------
+
+    def signal(
+        self, e: ast.Expr, name: str, args: dict[str, checked.Value], returns: Dimension | str
+    ) -> Typed | None:
+        if not self.signals:
+            self.error(
+                codes.NOT_CONSTANT,
+                e,
+                f"'{name}' is a signal of the running mission; only rule conditions may use it",
+            )
+            return None
+        dim: Dimension | None
+        if returns == TASK_ERROR:
+            task = args.get("task")
+            dim = self.task_errors.get(task.name) if isinstance(task, checked.Ref) else None
+            if dim is None:
+                return None  # the task did not check: already reported
+        else:
+            dim = None if returns == BOOL else returns  # type: ignore[assignment]
+        return Typed(dim, None, None, checked.Signal(name, MappingProxyType(args), dim, e.span))
+
+    def call(self, e: ast.Call) -> Typed | None:
+        fn = FUNCTIONS.get(e.func.text)
+        if fn is None:
+            what = "a task kind" if e.func.text in TASK_KINDS else None
+            self.error(
+                codes.UNKNOWN_FUNCTION,
+                e.func,
+                f"unknown function '{e.func.text}'"
+                + (f": '{e.func.text}' is {what}, declared with 'task'" if what else ""),
+                help=None if what else suggest(e.func.text, FUNCTIONS),
+            )
+            return None
+        if fn.bare:
+            self.error(
+                codes.UNKNOWN_FUNCTION,
+                e,
+                f"'{fn.name}' is a signal, not a function",
+                help=f"write '{fn.name}' without brackets",
+            )
+            return None
+        if not self.signals:
+            return self.signal(e, fn.name, {}, fn.returns)
+        assert self.bind_call is not None  # set by the checker
+        args = self.bind_call(fn, e)
+        if args is None:
+            return None
+        return self.signal(e, fn.name, args, fn.returns)
+
+    # --- operators --------------------------------------------------------------------------
+
+    def neg(self, e: ast.Neg) -> Typed | None:
+        t = self.sub(e.operand)
+        if t is None:
+            return None
+        if t.dim is None:
+            self.error(codes.BAD_OPERATION, e, f"'-' applies to quantities, not to {t.describe()}")
+            return None
+        if isinstance(t.value, tuple):
+            return Typed(t.dim, t.size, tuple(-v for v in t.value), None)
+        if t.constant:
+            v = -float(t.value)  # type: ignore[arg-type]
+            return Typed(t.dim, None, v, checked.Literal(v, t.dim, e.span))
+        assert t.node is not None
+        return Typed(t.dim, None, None, checked.Neg(t.node, t.dim, e.span))
+
+    def binop(self, e: ast.BinOp) -> Typed | None:
+        left, right = self.sub(e.left), self.sub(e.right)
+        if left is None or right is None:
+            return None
+        for side, t in ((e.left, left), (e.right, right)):
+            if t.dim is None or t.size is not None:
+                self.error(
+                    codes.BAD_OPERATION,
+                    side,
+                    f"'{e.op}' applies to scalar quantities, not to {t.describe()}",
+                )
+                return None
+        assert left.dim is not None and right.dim is not None
+        if e.op in "+-":
+            if left.dim != right.dim:
+                self.error(
+                    codes.DIMENSION,
+                    e,
+                    f"cannot {'add' if e.op == '+' else 'subtract'} "
+                    f"{left.describe()} and {right.describe()}",
+                )
+                return None
+            dim = left.dim
+        else:
+            dim = left.dim * right.dim if e.op == "*" else left.dim / right.dim
+        if left.constant and right.constant:
+            if e.op == "/" and right.value == 0:
+                self.error(codes.OUT_OF_RANGE, e.right, "division by zero")
+                return None
+            v = _ARITH[e.op](float(left.value), float(right.value))  # type: ignore[arg-type]
+            if not math.isfinite(v):
+                self.error(codes.OUT_OF_RANGE, e, "the result of this operation is too large")
+                return None
+            return Typed(dim, None, v, checked.Literal(v, dim, e.span))
+        assert left.node is not None and right.node is not None
+        return Typed(dim, None, None, checked.Arith(e.op, left.node, right.node, dim, e.span))
+
+    def compare(self, e: ast.Compare) -> Typed | None:
+        left, right = self.sub(e.left), self.sub(e.right)
+        if left is None or right is None:
+            return None
+        for side, t in ((e.left, left), (e.right, right)):
+            if t.dim is None or t.size is not None:
+                self.error(
+                    codes.BAD_OPERATION,
+                    side,
+                    f"'{e.op}' compares scalar quantities, not {t.describe()}",
+                )
+                return None
+        if left.dim != right.dim:
+            hint = None
+            for t, other in ((left, right), (right, left)):
+                if t.dim == NUMBER and t.constant and other.dim is not None:
+                    shown = format_quantity(float(t.value), other.dim)  # type: ignore[arg-type]
+                    hint = f"give the threshold a unit, e.g. '{shown}'"
+            self.error(
+                codes.DIMENSION,
+                e,
+                f"cannot compare {left.describe()} with {right.describe()}",
+                help=hint,
+            )
+            return None
+        if left.constant and right.constant:
+            v = _COMPARE[e.op](float(left.value), float(right.value))  # type: ignore[arg-type]
+            return Typed(None, None, v, checked.Literal(v, None, e.span))
+        assert left.node is not None and right.node is not None
+        return Typed(None, None, None, checked.Compare(e.op, left.node, right.node, e.span))
+
+    def truth(self, e: ast.Expr) -> Typed | None:
+        t = self.sub(e)
+        if t is not None and not t.is_bool:
+            self.error(
+                codes.NOT_BOOLEAN,
+                e,
+                f"expected a condition, found {t.describe()}",
+                help="compare it with a threshold, e.g. '< 0.1 m'" if t.dim is not None else None,
+            )
+            return None
+        return t
+
+    def boolop(self, e: ast.BoolOp) -> Typed | None:
+        parts = [self.truth(o) for o in e.operands]
+        if any(p is None for p in parts):
+            return None
+        typed = [p for p in parts if p is not None]
+        if all(p.constant for p in typed):
+            v = all(p.value for p in typed) if e.op == "and" else any(p.value for p in typed)
+            return Typed(None, None, v, checked.Literal(v, None, e.span))
+        nodes = tuple(p.node for p in typed if p.node is not None)
+        return Typed(None, None, None, checked.BoolOp(e.op, nodes, e.span))
+
+    def not_(self, e: ast.Not) -> Typed | None:
+        t = self.truth(e.operand)
+        if t is None:
+            return None
+        if t.constant:
+            return Typed(None, None, not t.value, checked.Literal(not t.value, None, e.span))
+        assert t.node is not None
+        return Typed(None, None, None, checked.Not(t.node, e.span))
+
+
+_CHECKS: dict[type, Callable[[Expressions, ast.Expr], Typed | None]] = {
+    ast.Number: Expressions.number,  # type: ignore[dict-item]
+    ast.Tuple: Expressions.tuple_,  # type: ignore[dict-item]
+    ast.String: Expressions.string,  # type: ignore[dict-item]
+    ast.Name: Expressions.name,  # type: ignore[dict-item]
+    ast.Call: Expressions.call,  # type: ignore[dict-item]
+    ast.Neg: Expressions.neg,  # type: ignore[dict-item]
+    ast.BinOp: Expressions.binop,  # type: ignore[dict-item]
+    ast.Compare: Expressions.compare,  # type: ignore[dict-item]
+    ast.BoolOp: Expressions.boolop,  # type: ignore[dict-item]
+    ast.Not: Expressions.not_,  # type: ignore[dict-item]
+}

@@ -1,0 +1,200 @@
+"""Rules that cannot work as written: never fire, fire only at the start, chatter, never end.
+
+Semantics (DESIGN.md §3.2): a rule fires on the rising edge of its condition (the state
+before the first tick counts as false); with ``for D`` the condition must hold for D first.
+So a condition that is always true fires exactly once, at the first tick; one that is never
+true never fires. A push and a pop of the same task on two thresholds of one quantity with
+no gap between them switch back and forth on the noise of that quantity (chatter); a gap
+(``< 0.8 * d_max`` to push, ``> d_max`` to pop) is hysteresis. The reasoning is in
+:mod:`sotlang.lint.analysis`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from sotlang import ast, checked
+from sotlang.codes import define
+from sotlang.diagnostics import Diagnostic, Severity
+from sotlang.lint.analysis import Atom, Interval, conjunctions, never_true
+from sotlang.lint.base import LintContext, LintRule, register
+
+__all__ = ["AlwaysTrue", "Chatter", "HoldShorterThanTick", "NeverFires", "NoWayToEnd"]
+
+W = Severity.WARNING
+
+
+def _text(ctx: LintContext, node: object) -> str:
+    span = getattr(node, "span", None)
+    return ctx.module.source[span.start : span.end] if span is not None else "?"
+
+
+def _why(ctx: LintContext, atom: Atom | None) -> str | None:
+    if atom is None:
+        return None
+    what = _text(ctx, atom.label)
+    if atom.interval is None:
+        return f"'{what}' is required to be both true and false"
+    if atom.key[0] == "time_to_limit":
+        return f"'{what}' contradicts another test of the same joint limit"
+    return f"'{what}' cannot be {atom.interval.describe(atom.dim)} together with the rest"
+
+
+@register
+class NeverFires(LintRule):
+    code = define(
+        "W402",
+        "rule-never-fires",
+        W,
+        "a rule's condition can never be true",
+        """
+        The condition is constant false, compares a quantity with a value it cannot take
+        (`distance(x, x) > 0 m`, `norm(e) < 0 m`), or joins contradictory tests with `and`
+        (`d < 1 m and d > 2 m`). The rule's actions never happen.""",
+    )
+
+    def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
+        for rule in ctx.mission.rules:
+            impossible, atom = never_true(rule.condition)
+            if impossible:
+                yield self.code(
+                    rule.condition.span,
+                    "this rule can never fire: its condition is never true",
+                    note=_why(ctx, atom),
+                )
+
+
+@register
+class AlwaysTrue(LintRule):
+    code = define(
+        "W403",
+        "rule-always-true",
+        W,
+        "a rule's condition is always true",
+        """
+        Rules fire on the rising edge of their condition, and the state before the first tick
+        counts as false: a condition that is always true fires once, at the first tick, and
+        never again. Write the actions as the initial state instead (the `stack`), or test
+        something that changes.""",
+    )
+
+    def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
+        for rule in ctx.mission.rules:
+            impossible, _ = never_true(checked.Not(rule.condition, rule.condition.span))
+            if impossible:
+                yield self.code(
+                    rule.condition.span,
+                    "this condition is always true: the rule fires once, at the first tick",
+                    help="put these actions in the initial state",
+                )
+
+
+def _thresholds(rule: checked.Rule) -> dict[object, tuple[Atom, Interval]]:
+    """The range atoms of a condition that is one conjunction, by quantity."""
+    dnf = conjunctions(rule.condition)
+    if dnf is None or len(dnf) != 1:
+        return {}
+    return {a.key: (a, a.interval) for a in dnf[0] if a.interval is not None}
+
+
+@register
+class Chatter(LintRule):
+    code = define(
+        "W404",
+        "push-pop-chatter",
+        W,
+        "push and pop of a task with no hysteresis gap",
+        """
+        One rule pushes a task when a quantity crosses a threshold and another pops it on the
+        other side of the same threshold (`< d` to push, `> d` to pop). Noise on the
+        quantity then pushes and pops the task at every crossing, and every switch shakes the
+        robot (eq. 3 only smooths it). Leave a gap: push below `0.8 * d`, pop above `d`.""",
+    )
+
+    def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
+        rules = ctx.mission.rules
+        thresholds = {r.index: _thresholds(r) for r in rules}
+        pops: dict[str, list[checked.Rule]] = {}
+        for r in rules:
+            for t in {t for a in r.actions if isinstance(a, checked.Pop) for t in a.tasks}:
+                pops.setdefault(t, []).append(r)
+        pushes = [(r, a.task) for r in rules for a in r.actions if isinstance(a, checked.Push)]
+        for push_rule, task in pushes:
+            for pop_rule in pops.get(task, []):
+                if pop_rule is push_rule:
+                    continue
+                p, q = thresholds[push_rule.index], thresholds[pop_rule.index]
+                common = [k for k in p if k in q]
+                if not common or any(not p[k][1].closure_meets(q[k][1]) for k in common):
+                    continue
+                (atom, push_range), (_, pop_range) = p[common[0]], q[common[0]]
+                what = _text(ctx, atom.label)
+                push_at = push_range.describe(atom.dim)
+                pop_at = pop_range.describe(atom.dim)
+                yield self.code(
+                    push_rule.condition.span,
+                    f"'{task}' is pushed when {what} {push_at} and popped (line {pop_rule.line}) "
+                    f"when it is {pop_at}: no gap between the two, the task will chatter",
+                    help="leave a hysteresis gap between the thresholds, e.g. push below 0.8 "
+                    "times the pop threshold",
+                )
+
+
+@register
+class NoWayToEnd(LintRule):
+    code = define(
+        "W405",
+        "no-way-to-end",
+        W,
+        "no rule ever ends the mission",
+        """
+        A mission ends when a rule runs `succeed` or `fail`. Without either it runs until
+        it is stopped. Add a goal, and a time limit such as
+        `when time > 60 s: fail "time out"`.""",
+    )
+
+    def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
+        ends = (ast.Succeed, ast.Fail)
+        if any(isinstance(a, ends) for r in ctx.rule_statements() for a in r.actions):
+            return
+        header = next(ctx.statements(ast.MissionStmt), None)
+        if header is None:
+            return
+        yield self.code(
+            header.span,
+            "no rule ends this mission: nothing runs 'succeed' or 'fail'",
+            help="add a time limit, e.g. 'when time > 60 s: fail \"time out\"'",
+        )
+
+
+@register
+class HoldShorterThanTick(LintRule):
+    code = define(
+        "W406",
+        "hold-shorter-than-tick",
+        W,
+        "`for D` shorter than one control period",
+        """
+        Conditions are evaluated once per control tick, so `for D` with D shorter than the
+        control period (5 ms at 200 Hz) requires nothing more than the condition itself.""",
+    )
+
+    def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
+        hz = ctx.mission.control_hz
+        if hz <= 0:
+            return
+        dt = 1.0 / hz
+        for rule, stmt in zip(ctx.mission.rules, _rule_statements(ctx), strict=False):
+            if rule.hold is not None and rule.hold < dt and stmt.hold is not None:
+                yield self.code(
+                    stmt.hold.span,
+                    f"'for {rule.hold * 1000:g} ms' is shorter than one control "
+                    f"period ({dt * 1000:g} ms at {hz:g} Hz): it has no effect",
+                    help="remove 'for', or hold for at least one period",
+                )
+
+
+def _rule_statements(ctx: LintContext) -> list[ast.Rule]:
+    """The AST rule of each checked rule (same order, matched by span)."""
+    by_span = {s.span: s for s in ctx.rule_statements()}
+    return [by_span[r.span] for r in ctx.mission.rules]

@@ -1,0 +1,83 @@
+"""``--set NAME=VALUE``: replacing a constant's value, with its units checked.
+
+The value is written in the language (``0.7 m``, ``70 cm``, ``0.9 * 0.8 m``) and parsed as the
+statement ``const NAME = VALUE`` of a pseudo-file named ``--set NAME``, so that its errors are
+ordinary diagnostics with a caret under the value. It must have the dimension (and tuple
+size) of the constant it replaces; it may use the constants declared before that one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+from sotlang import ast, codes
+from sotlang.diagnostics import Diagnostic
+from sotlang.parser import parse
+from sotlang.spans import SourceSpan
+from sotlang.units import format_quantity
+
+if TYPE_CHECKING:
+    from sotlang.expressions import Typed
+    from sotlang.state import CheckState
+
+__all__ = ["apply_override", "parse_overrides", "split_assignment"]
+
+
+def split_assignment(text: str) -> tuple[str, str]:
+    """``'d_max=0.7m'`` -> ``('d_max', '0.7m')``; raises ValueError without an ``=``."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise ValueError(f"expected NAME=VALUE (e.g. d_max=0.7m), got {text!r}")
+    return name.strip(), value.strip()
+
+
+def parse_overrides(
+    overrides: Mapping[str, str], diags: list[Diagnostic]
+) -> dict[str, tuple[ast.ConstStmt, str]]:
+    out = {}
+    for name, value in overrides.items():
+        text = f"const {name} = {value}"
+        path = f"--set {name}"
+        result = parse(text, path)
+        found = list(result.diagnostics)
+        stmts = result.module.statements
+        if not found and (len(stmts) != 1 or not isinstance(stmts[0], ast.ConstStmt)):
+            found = [
+                codes.SYNTAX(
+                    SourceSpan.point(path), f"--set {name}: expected one value, got {value!r}"
+                )
+            ]
+        if found:
+            diags.extend(replace(d, source_line=text) for d in found)
+        elif isinstance(stmts[0], ast.ConstStmt):
+            out[name] = (stmts[0], text)
+    return out
+
+
+def apply_override(
+    st: CheckState, name: str, override: tuple[ast.ConstStmt, str], declared: Typed
+) -> float | tuple[float, ...] | None:
+    """The override's SI value if it checks against the declared constant, else None."""
+    stmt, text = override
+    before = len(st.diags)
+    t = st.exprs.check(stmt.value)
+    for i in range(before, len(st.diags)):
+        st.diags[i] = replace(st.diags[i], source_line=text)
+    if t is None:
+        return None
+    if t.dim != declared.dim or t.size != declared.size or not t.constant:
+        shown = format_quantity(declared.value, declared.dim) if declared.dim else "?"  # type: ignore[arg-type]
+        st.diags.append(
+            codes.DIMENSION(
+                stmt.value.span,
+                f"--set {name}: expected {declared.describe()} like the declared {shown}, "
+                f"found {t.describe()}",
+                source_line=text,
+            )
+        )
+        return None
+    if isinstance(t.value, float | tuple):
+        return t.value
+    return None

@@ -1,0 +1,120 @@
+"""Checking rules: ``when CONDITION [for DURATION]: ACTION, ...`` (DESIGN.md §3.2).
+
+The condition is typed with signals allowed and must be a truth value (E310); ``for``
+takes a constant time. Actions name tasks (push, pop, set gain) and grippers (close, open),
+resolved like every other reference. The checked rule keeps its source text and first line,
+which the runtime writes in ``events.jsonl``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from sotlang import ast, checked, codes
+from sotlang.state import CheckState
+from sotlang.types import Ref
+from sotlang.units import RATE, TIME
+
+__all__ = ["check_rule"]
+
+_TASK, _GRIPPER = Ref(("task",)), Ref(("gripper",))
+
+
+def check_rule(st: CheckState, s: ast.Rule) -> None:
+    index = st.rule_count
+    st.rule_count += 1
+    typed = st.exprs.check(s.condition, signals=True)
+    condition: checked.Condition | None = None
+    if typed is not None:
+        if typed.is_bool and typed.node is not None:
+            condition = typed.node
+        elif not typed.is_bool:
+            st.diags.append(
+                codes.NOT_BOOLEAN(
+                    s.condition.span,
+                    f"the condition of a rule must be true or false, found {typed.describe()}",
+                    help="compare it with a threshold, e.g. '< 0.1 m'" if typed.dim else None,
+                )
+            )
+    hold = None
+    hold_ok = True
+    if s.hold is not None:
+        hold = st.constant(s.hold, TIME, "the duration after 'for'")
+        if hold is not None and hold < 0:
+            st.diags.append(
+                codes.OUT_OF_RANGE(s.hold.span, "the duration after 'for' must be at least 0 s")
+            )
+            hold = None
+        hold_ok = hold is not None
+    actions = []
+    for a in s.actions:
+        checked_action = _ACTIONS[type(a)](st, a)
+        if checked_action is not None:
+            actions.append(checked_action)
+    if condition is None or not hold_ok or len(actions) != len(s.actions):
+        return
+    text = st.text(s.span.start, s.span.end)
+    st.rules.append(checked.Rule(index, s.span.line, condition, hold, tuple(actions), text, s.span))
+
+
+def _task(st: CheckState, n: ast.Name) -> str | None:
+    ref = st.scope.resolve(n, _TASK, st.diags)
+    return ref.name if ref else None
+
+
+def _push(st: CheckState, a: ast.Push) -> checked.Action | None:
+    task = _task(st, a.task)
+    anchor = _task(st, a.anchor) if a.anchor is not None else None
+    if task is None or (a.anchor is not None and anchor is None):
+        return None
+    after = anchor if a.relation == "after" else None
+    before = anchor if a.relation == "before" else None
+    return checked.Push(task, after, before, a.span)
+
+
+def _pop(st: CheckState, a: ast.Pop) -> checked.Action | None:
+    tasks = [_task(st, n) for n in a.tasks]
+    names = tuple(t for t in tasks if t is not None)
+    return checked.Pop(names, a.span) if len(names) == len(tasks) else None
+
+
+def _pop_best(st: CheckState, a: ast.PopBest) -> checked.Action | None:
+    tasks = [_task(st, n) for n in a.tasks]
+    names = tuple(t for t in tasks if t is not None)
+    return checked.PopBest(names, a.span) if len(names) == len(tasks) else None
+
+
+def _gripper(st: CheckState, n: ast.Name) -> str | None:
+    ref = st.scope.resolve(n, _GRIPPER, st.diags)
+    return ref.name if ref else None
+
+
+def _close(st: CheckState, a: ast.Close) -> checked.Action | None:
+    g = _gripper(st, a.gripper)
+    return checked.Close(g, a.span) if g else None
+
+
+def _open(st: CheckState, a: ast.Open) -> checked.Action | None:
+    g = _gripper(st, a.gripper)
+    return checked.Open(g, a.span) if g else None
+
+
+def _set_gain(st: CheckState, a: ast.SetGain) -> checked.Action | None:
+    task = _task(st, a.task)
+    gain = st.constant(a.value, RATE, "a gain")
+    if task is None or gain is None:
+        return None
+    return checked.SetGain(task, gain, a.span)
+
+
+_ACTIONS: dict[type, Callable[[CheckState, ast.Action], checked.Action | None]] = {
+    ast.Push: _push,  # type: ignore[dict-item]
+    ast.Pop: _pop,  # type: ignore[dict-item]
+    ast.PopBest: _pop_best,  # type: ignore[dict-item]
+    ast.Close: _close,  # type: ignore[dict-item]
+    ast.Open: _open,  # type: ignore[dict-item]
+    ast.SetGain: _set_gain,  # type: ignore[dict-item]
+    ast.Succeed: lambda st, a: checked.Succeed(a.span),
+    ast.Fail: lambda st, a: checked.Fail(a.reason.value, a.span),  # type: ignore[union-attr]
+    ast.Log: lambda st, a: checked.Log(a.message.value, a.span),  # type: ignore[union-attr]
+}

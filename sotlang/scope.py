@@ -1,0 +1,142 @@
+"""Names a mission can use, by namespace, and their resolution with "did you mean".
+
+Namespaces: the mission's ``task``, ``object``, ``plan`` and ``const`` declarations; the robot
+profile's joint ``group``\\ s, ``frame``\\ s, ``gripper``\\ s and ``camera``\\ s; the ``color``
+names of :mod:`runtime.colors`. A reference is resolved by the type of the place it appears
+in (:class:`sotlang.types.Ref`): ``right_gripper`` is a frame for ``position`` and a gripper for
+``close``. Suggestions come from :func:`difflib.get_close_matches` over the namespaces the
+place accepts, never over the others.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+from runtime.colors import NAMED_COLORS
+from runtime.robots.profile import RobotProfile
+from sotlang import ast, checked, codes
+from sotlang.diagnostics import Diagnostic
+from sotlang.keywords import KEYWORDS
+from sotlang.signatures import FUNCTIONS
+from sotlang.spans import SourceSpan
+from sotlang.types import Ref
+
+__all__ = ["PROFILE_KINDS", "Scope", "suggest"]
+
+PROFILE_KINDS = ("group", "frame", "gripper", "camera")
+_WORDS = {
+    "task": ("a task", "tasks"),
+    "object": ("an object", "objects"),
+    "plan": ("a plan", "plans"),
+    "const": ("a constant", "constants"),
+    "group": ("a joint group", "joint groups"),
+    "frame": ("a frame", "frames"),
+    "gripper": ("a gripper", "grippers"),
+    "camera": ("a camera", "cameras"),
+    "color": ("a colour", "colours"),
+}
+
+
+def suggest(name: str, candidates: Iterable[str]) -> str | None:
+    """``did you mean 'x'?`` for the closest candidate, or None."""
+    match = difflib.get_close_matches(name, sorted(set(candidates)), n=1, cutoff=0.6)
+    return f"did you mean '{match[0]}'?" if match else None
+
+
+def a_kind(kind: str) -> str:
+    return _WORDS[kind][0]
+
+
+class Scope:
+    """Every namespace of one mission, filled as declarations are read."""
+
+    def __init__(self, profile: RobotProfile | None, broken: frozenset[str]) -> None:
+        self.profile = profile
+        self.broken = broken  # names of declarations that did not parse: never reported
+        self.names: dict[str, dict[str, SourceSpan | None]] = {k: {} for k in (*_WORDS.keys(),)}
+        if profile is not None:
+            self.names["group"] = dict.fromkeys(profile.joint_groups)
+            self.names["frame"] = dict.fromkeys(profile.frames)
+            self.names["gripper"] = dict.fromkeys(profile.grippers)
+            self.names["camera"] = dict.fromkeys(profile.cameras)
+        self.names["color"] = dict.fromkeys(NAMED_COLORS)
+
+    def kinds_of(self, name: str) -> list[str]:
+        return [k for k, names in self.names.items() if name in names]
+
+    def declare(self, kind: str, name: ast.Name, diags: list[Diagnostic]) -> bool:
+        """Declare a mission name; report duplicates and reserved names. True if declared."""
+        text = name.text
+        for other in ("task", "object", "plan", "const"):
+            first = self.names[other].get(text)
+            if text in self.names[other]:
+                where = f" at line {first.line}" if first else ""
+                diags.append(
+                    codes.DUPLICATE(
+                        name.span,
+                        f"'{text}' is already declared as {a_kind(other)}{where}",
+                        help="choose another name",
+                    )
+                )
+                return False
+        reason = self._reserved(text)
+        if reason:
+            diags.append(codes.RESERVED(name.span, f"'{text}' cannot be declared: {reason}"))
+            return False
+        self.names[kind][text] = name.span
+        return True
+
+    def _reserved(self, text: str) -> str | None:
+        if text in KEYWORDS:
+            return "it is a keyword"
+        if text in FUNCTIONS:
+            what = "the built-in signal" if FUNCTIONS[text].bare else "a function of conditions"
+            return f"it is {what} '{text}'"
+        robot = [k for k in PROFILE_KINDS if text in self.names[k]]
+        if robot and self.profile is not None:
+            kinds = " and ".join(a_kind(k) for k in robot)
+            return f"it is {kinds} of robot {self.profile.name}"
+        return None
+
+    def resolve(self, name: ast.Name, ref: Ref, diags: list[Diagnostic]) -> checked.Ref | None:
+        """The reference ``name`` in a place that accepts ``ref``; None (reported) if none."""
+        for kind in ref.kinds:
+            if name.text in self.names[kind]:
+                return checked.Ref(kind, name.text, name.span)
+        if name.text in self.broken:
+            return None
+        if self.profile is None and any(k in PROFILE_KINDS for k in ref.kinds):
+            return None  # the robot is unknown: its names cannot be checked
+        wanted = " or ".join(a_kind(k) for k in ref.kinds)
+        other = self.kinds_of(name.text)
+        if other:
+            diags.append(
+                codes.WRONG_KIND(
+                    name.span,
+                    f"expected {wanted}, but '{name.text}' is {a_kind(other[0])}",
+                    help=suggest(name.text, self.candidates(ref.kinds)),
+                )
+            )
+            return None
+        diags.append(self.unknown(name, ref.kinds))
+        return None
+
+    def candidates(self, kinds: Iterable[str]) -> list[str]:
+        return [n for k in kinds for n in self.names[k]]
+
+    def unknown(self, name: ast.Name, kinds: tuple[str, ...]) -> Diagnostic:
+        """E201 for ``name`` where one of ``kinds`` was expected, with a suggestion or a list."""
+        what = " or ".join(k if k != "group" else "joint group" for k in kinds)
+        hint = suggest(name.text, self.candidates(kinds))
+        note = None
+        if hint is None:
+            parts = []
+            for k in kinds:
+                known = list(self.names[k])
+                if known and len(known) <= 12:
+                    parts.append(f"{_WORDS[k][1]}: {', '.join(known)}")
+                elif not known:
+                    parts.append(f"no {_WORDS[k][1]} are declared")
+            note = "; ".join(parts) or None
+        return codes.UNKNOWN_NAME(name.span, f"unknown {what} '{name.text}'", help=hint, note=note)
