@@ -81,10 +81,10 @@ def test_another_backend_by_name():
 
 
 def test_unknown_solver_lists_the_installed_ones():
-    with pytest.raises(SolverError, match="installed: .*osqp"):
+    with pytest.raises(SolverError, match=r"installed: .*osqp"):
         hqp_solve([(np.eye(2), np.zeros(2))], solver="gurobi")
 
 
 def test_empty_bounds_are_refused():
-    with pytest.raises(SolverError, match="lower 1.0 > upper 0.0"):
+    with pytest.raises(SolverError, match=r"lower 1\.0 > upper 0\.0"):
         hqp_solve([(np.eye(2), np.zeros(2))], np.array([0.0, 1.0]), np.array([1.0, 0.0]))

@@ -1,0 +1,63 @@
+"""The controller: eq. (4)'s joint-limit term lives in the last null space; the QP keeps bounds."""
+
+import numpy as np
+import pytest
+
+from runtime.limits import controlled_limits, velocity_bounds
+from runtime.robots.state import KinematicState
+from runtime.stack import ControllerConfig, Stack, StackController, StackError
+from runtime.tasks.paper import PAPER_GAINS, PAPER_STACK, paper_tasks, paper_world
+
+
+@pytest.fixture(scope="module")
+def scene(robot):
+    state = KinematicState(robot, robot.q_reference, "right")
+    ball = state.position("right_gripper") + np.array([0.3, 0.02, 0.05])
+    return state, paper_world(state, ball=ball)
+
+
+def test_joint_limit_term_does_not_disturb_any_task(robot, scene):
+    state, world = scene
+    tasks = paper_tasks(robot)
+    stack = Stack(PAPER_STACK[:4])
+    free = StackController(robot, tasks, PAPER_GAINS).step(stack, state, world)
+    config = ControllerConfig(joint_limit_gain=2.0)
+    avoid = StackController(robot, tasks, PAPER_GAINS, config).step(stack, state, world)
+    assert np.abs(avoid.joint_limits).max() > 1e-3  # the shoulder rolls are in their band
+    for name in stack:
+        J = tasks[name].jacobian(state, world)
+        np.testing.assert_allclose(J @ avoid.qdot, J @ free.qdot, atol=1e-9)
+    # it moves the joints that are beyond their thresholds away from the limits
+    limits = controlled_limits(robot)
+    g = limits.gradient(state.q[robot.group_q("controlled")])
+    assert float(g @ avoid.joint_limits) < 0.0
+
+
+def test_contributions_sum_to_the_velocity(robot, scene):
+    state, world = scene
+    ctrl = StackController(robot, paper_tasks(robot), PAPER_GAINS)
+    out = ctrl.step(Stack(PAPER_STACK), state, world)
+    total = sum(out.contributions.values()) + out.joint_limits + out.continuity
+    np.testing.assert_allclose(total, out.qdot, atol=1e-12)
+    assert out.ranks["e_walk"] == 12 and out.ranks["e_3D"] == 1  # e_θ already fixes X_o, Y_o
+
+
+def test_hqp_controller_keeps_velocity_bounds(robot, scene):
+    state, world = scene
+    config = ControllerConfig(solver="hqp", joint_limit_gain=1.0, smooth_rate=10.0)
+    ctrl = StackController(robot, paper_tasks(robot), PAPER_GAINS, config)
+    out = ctrl.step(Stack(PAPER_STACK), state, world)
+    lower, upper = velocity_bounds(state.q[robot.group_q("controlled")], ctrl.limits, config.dt)
+    assert np.all(out.qdot >= lower - 1e-12) and np.all(out.qdot <= upper + 1e-12)
+    plain = StackController(robot, paper_tasks(robot), PAPER_GAINS, ControllerConfig(damping=0))
+    unbounded = plain.step(Stack(PAPER_STACK), state, world).qdot
+    assert np.any(unbounded > upper) or np.any(unbounded < lower)  # the bounds did bind
+
+
+def test_unknown_tasks_in_the_stack(robot, scene):
+    state, world = scene
+    ctrl = StackController(robot, paper_tasks(robot), PAPER_GAINS)
+    with pytest.raises(StackError, match="unknown tasks e_nope"):
+        ctrl.step(Stack(("e_walk", "e_nope")), state, world)
+    with pytest.raises(StackError, match="no task 'e_x'"):
+        ctrl.set_gain("e_x", 1.0)
