@@ -80,7 +80,7 @@ def sphere_image_radius(p_cam: np.ndarray, radius: float) -> float:
     if d <= radius:
         return math.inf
     alpha = math.asin(radius / d)
-    theta = math.acos(max(-1.0, min(1.0, float(p_cam[2]) / d)))
+    theta = math.atan2(math.hypot(float(p_cam[0]), float(p_cam[1])), float(p_cam[2]))
     if theta + alpha >= 0.5 * math.pi:
         return math.inf
     return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))

@@ -55,7 +55,7 @@ def test_sphere_image_center_is_the_middle_of_the_radial_extent(x, y, z, r):
     """The ellipse's centre lies halfway between its radial extremes tan(θ ± α)."""
     p = np.array([x * z, y * z, z])
     d = np.linalg.norm(p)
-    alpha, theta = math.asin(r / d), math.acos(z / d)
+    alpha, theta = math.asin(r / d), math.atan2(math.hypot(p[0], p[1]), z)
     if theta + alpha >= 1.4:
         return
     rho = math.hypot(p[0], p[1]) / z
