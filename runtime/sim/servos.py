@@ -45,7 +45,7 @@ class ServoGains:
 
 
 DEFAULT_GAINS: Mapping[str, ServoGains] = {
-    "legs": ServoGains(0.05, 1.0, 0.10, 0.0, 0.0),
+    "legs": ServoGains(0.005, 1.0, 0.10, 0.0, 0.0),
     "torso": ServoGains(0.05, 1.0, 0.10, 5.0, 0.3),
     "neck": ServoGains(0.10, 1.0, 0.01, 5.0, 0.3),
     "arms": ServoGains(0.10, 1.0, 0.02, 5.0, 0.3),

@@ -1,26 +1,27 @@
-"""Balance in dynamic mode: CoM (capture-point) feedback and base attitude on the leg references.
+"""Balance in dynamic mode: capture-point feedback on the leg references (hip strategy).
 
 The paper's HRP-2 relied on its own stabiliser; this one plays that part for the simulated Talos.
 The walking pattern (or standing) plans the CoM for the upper body at its nominal posture; when
-the upper body reaches or waves, or the real dynamics depart from the cart-table model, the
-measured CoM c departs from that plan c*. With ω = √(g/z_c), the capture-point error
+the upper body reaches or waves, or the real dynamics depart from the cart-table model and the
+servos yield under load, the measured CoM c departs from that plan c*. With ω = √(g/z_c), the
+capture-point (DCM) error
 
     ξ = (c − c*) + (ċ − ċ*)/ω        (horizontal, world frame)
 
-is fed back into a horizontal displacement of the pelvis relative to the feet (hip strategy)
-with proportional and integral action, and the base's roll and pitch error δθ into a small
-rotation of the pelvis:
+is fed back into a horizontal displacement of the pelvis relative to the feet, with proportional
+and integral action (the integral stops while the shift is at its bound):
 
-    Δp = −k_p ξ − k_i ∫ξ dt,   Δθ = −a_p δθ − a_i ∫δθ dt     (clamped to max_shift, max_tilt).
+    Δp = −k_p ξ − k_i ∫ξ dt,    ‖Δp‖ ≤ max_shift.
 
-The plan c* is the CoM of the reference configuration with the upper body at its nominal posture
-(the one given to :meth:`reset`) and the support sole laid flat where it is measured. Moving the
-pelvis by (Δp, Δθ) while every foot keeps its world pose changes each leg's joints by
+Moving the pelvis back accelerates it back, which moves the ZMP forward of the CoM and so pushes
+the CoM back (p = c − (z_c/g) c̈); the integral removes the steady offset of an arm held out.
 
-    Δq_leg = J_leg⁻¹ · [−(Δp + Δθ × (p_foot − p_base)); −Δθ],
-
-J_leg (6, 6) the sole's world-aligned Jacobian w.r.t. that leg's joints (damped inverse), so the
-swing foot still lands where the plan puts it.
+c* is the CoM of the reference legs with the upper body at its nominal posture (the one given
+to :meth:`Stabilizer.reset`), standing on the support sole laid flat where it is measured; ċ* is
+the change of c* over the tick on the same sole. ċ is the finite difference of the measured CoM,
+low-passed. Shifting the pelvis by Δp while every foot keeps its world pose changes each leg's
+joints by Δq_leg = J_leg⁻¹ (−Δp, 0), J_leg (6, 6) the sole's world-aligned Jacobian w.r.t. that
+leg's joints (damped least squares), so the swing foot still lands where the plan puts it.
 """
 
 from __future__ import annotations
@@ -39,19 +40,18 @@ if TYPE_CHECKING:
 
 __all__ = ["DEFAULT_STABILIZER", "Stabilizer", "StabilizerGains"]
 
+GRAVITY = 9.81  # m/s²
+
 
 @dataclass(frozen=True)
 class StabilizerGains:
     """Feedback gains and bounds (see the module docstring)."""
 
-    com_p: float = 0.3  # k_p, m of pelvis shift per m of capture-point error
-    com_i: float = 4.0  # k_i, 1/s
+    com_p: float = 0.5  # k_p, m of pelvis shift per m of capture-point error
+    com_i: float = 8.0  # k_i, 1/s
     max_shift: float = 0.05  # m
-    attitude_p: float = 0.0  # a_p, rad/rad
-    attitude_i: float = 0.0  # a_i, 1/s
-    max_tilt: float = 0.1  # rad
-    damping: float = 1e-4  # of the leg Jacobian's inverse
     velocity_cutoff: float = 10.0  # Hz, low-pass on the measured CoM velocity
+    damping: float = 1e-4  # of the leg Jacobian's least-squares inverse
 
 
 DEFAULT_STABILIZER = StabilizerGains()
@@ -74,94 +74,78 @@ class Stabilizer:
         self.leg_v = {side: robot.group_v(f"{side}_leg") for side in profile.feet}
         self.soles = {side: robot.frame_id(f.frame) for side, f in profile.feet.items()}
         self.controlled_q = np.array([robot.joint(j).idx_q for j in controlled])
-        self.base = robot.frame_id(profile.model.base)
-        self.nominal = robot.q_reference.copy()
-        self.omega = math.sqrt(9.81 / 0.8)
         self.reset(robot.q_reference)
 
     def reset(self, q0: np.ndarray) -> None:
-        """Nominal posture ``q0`` (nq,); clears the integrators."""
+        """Nominal posture ``q0`` (nq,); clears the filter and the integral."""
         self.nominal = np.array(q0, dtype=float)
-        pin.centerOfMass(self.robot.model, self.data, self.nominal)
         pin.framesForwardKinematics(self.robot.model, self.data, self.nominal)
         sole_z = min(self.data.oMf[f].translation[2] for f in self.soles.values())
-        self.omega = math.sqrt(9.81 / max(0.3, float(self.data.com[0][2] - sole_z)))
-        self.integral_com = np.zeros(2)
-        self.integral_tilt = np.zeros(2)
-        self.previous_plan: np.ndarray | None = None
+        com = pin.centerOfMass(self.robot.model, self.data, self.nominal)
+        self.omega = math.sqrt(GRAVITY / max(0.3, float(com[2] - sole_z)))  # 1/s
+        self.integral = np.zeros(2)  # ∫ξ dt, m·s
+        self.shift = np.zeros(3)  # Δp, m
+        self.com_rate = np.zeros(3)  # low-passed ċ, m/s
+        self.xi = np.zeros(2)  # last capture-point error, m
+        self.previous_legs: np.ndarray | None = None
         self.previous_com: np.ndarray | None = None
-        self.com_rate = np.zeros(3)
-        self.shift = np.zeros(3)
-        self.tilt = np.zeros(3)
 
     def correct(self, sim: Simulation, controlled: np.ndarray) -> np.ndarray:
         """Leg references corrected for balance; the other entries are returned unchanged."""
-        g, model, data = self.gains, self.robot.model, self.data
-        q_plan = self.nominal.copy()
-        for idx in self.legs.values():
-            q_plan[self.controlled_q[idx]] = controlled[idx]
-        q_plan[:7] = pin.SE3ToXYZQUAT(self._base_on_support(sim, q_plan))
-        pin.centerOfMass(model, data, q_plan)
-        plan = data.com[0].copy()
-        plan_rate = (
-            np.zeros(3) if self.previous_plan is None else (plan - self.previous_plan) / self.dt
-        )
-        self.previous_plan = plan
-        R_plan = data.oMi[1].rotation.copy()
+        g = self.gains
+        anchor = self._anchor(sim)
+        q_plan, plan = self._plan(controlled, anchor)
+        plan_rate = np.zeros(3)
+        if self.previous_legs is not None:  # on the same sole: no jump when the support changes
+            plan_rate = (plan - self._plan(self.previous_legs, anchor)[1]) / self.dt
+        self.previous_legs = controlled.copy()
         com = sim.com()
-        if self.previous_com is not None:  # finite difference over the tick, then low-pass
+        if self.previous_com is not None:
             alpha = 1.0 - math.exp(-2.0 * math.pi * g.velocity_cutoff * self.dt)
             self.com_rate += alpha * ((com - self.previous_com) / self.dt - self.com_rate)
         self.previous_com = com
-        xi = (com - plan)[:2] + (self.com_rate - plan_rate)[:2] / self.omega
-        self.integral_com += xi * self.dt
-        self.shift[:2] = _clamp(-g.com_p * xi - g.com_i * self.integral_com, g.max_shift)
-        tilt_error = pin.log3(R_plan.T @ sim.base_pose.rotation)
-        tilt_error = (R_plan @ tilt_error)[:2]  # world roll, pitch
-        self.integral_tilt += tilt_error * self.dt
-        self.tilt[:2] = _clamp(
-            -g.attitude_p * tilt_error - g.attitude_i * self.integral_tilt, g.max_tilt
-        )
+        self.xi = (com - plan)[:2] + (self.com_rate - plan_rate)[:2] / self.omega
+        integral = self.integral + self.xi * self.dt
+        shift = -g.com_p * self.xi - g.com_i * integral
+        norm = float(np.linalg.norm(shift))
+        if norm > g.max_shift:  # saturated: clamp and do not integrate (anti-windup)
+            shift *= g.max_shift / norm
+        else:
+            self.integral = integral
+        self.shift[:2] = shift
         return self._apply(q_plan, controlled)
 
-    def _base_on_support(self, sim: Simulation, q_plan: np.ndarray) -> pin.SE3:
-        """Base pose that puts the support sole flat (z = 0) where the real one is now."""
+    def _anchor(self, sim: Simulation) -> tuple[str, pin.SE3]:
+        """The support sole and its pose laid flat (z = 0, yaw kept) where it is measured."""
         side = sim.support_foot if sim.support == "double" else sim.support
-        q = q_plan.copy()
-        q[:7] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
-        pin.framesForwardKinematics(self.robot.model, self.data, q)
-        sole_in_base = self.data.oMf[self.soles[side]]
         real = sim.world.frame_pose(self.robot.profile.feet[side].frame)
         yaw = math.atan2(real.rotation[1, 0], real.rotation[0, 0])
         flat = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, yaw), np.array([*real.translation[:2], 0.0]))
-        return flat * sole_in_base.inverse()
+        return side, flat
+
+    def _plan(
+        self, controlled: np.ndarray, anchor: tuple[str, pin.SE3]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Nominal configuration with these legs standing on the anchor, and its CoM (3,)."""
+        q_plan = self.nominal.copy()
+        for idx in self.legs.values():
+            q_plan[self.controlled_q[idx]] = controlled[idx]
+        q_plan[:7] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+        pin.framesForwardKinematics(self.robot.model, self.data, q_plan)
+        side, sole = anchor
+        q_plan[:7] = pin.SE3ToXYZQUAT(sole * self.data.oMf[self.soles[side]].inverse())
+        return q_plan, np.array(pin.centerOfMass(self.robot.model, self.data, q_plan))
 
     def _apply(self, q_plan: np.ndarray, controlled: np.ndarray) -> np.ndarray:
-        if not (self.shift.any() or self.tilt.any()):
-            return controlled
         model, data = self.robot.model, self.data
         q_ref = q_plan.copy()
         q_ref[self.controlled_q] = controlled
         pin.computeJointJacobians(model, data, q_ref)
-        pin.updateFramePlacements(model, data)
-        p_base = data.oMi[1].translation
         out = controlled.copy()
+        wanted = np.concatenate([-self.shift, np.zeros(3)])  # each sole, relative to the pelvis
         for side, idx in self.legs.items():
             J = pin.getFrameJacobian(model, data, self.soles[side], pin.LOCAL_WORLD_ALIGNED)
             J_leg = J[:, self.leg_v[side]]  # (6, 6)
-            p_foot = data.oMf[self.soles[side]].translation
-            wanted = -np.concatenate([self.shift + _cross(self.tilt, p_foot - p_base), self.tilt])
             A = J_leg @ J_leg.T + self.gains.damping * np.eye(6)
             out[idx] = controlled[idx] + J_leg.T @ np.linalg.solve(A, wanted)
         return out
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.array(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
-
-
-def _clamp(x: np.ndarray, bound: float) -> np.ndarray:
-    n = float(np.linalg.norm(x))
-    return x if n <= bound else x * (bound / n)
