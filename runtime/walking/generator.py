@@ -16,9 +16,9 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.walking.ik import IKTarget, LegIK
-from runtime.walking.path import Pose2D, wrap_angle
+from runtime.walking.path import Path, Pose2D, wrap_angle
 from runtime.walking.plans import SIDES, Footstep, Side
-from runtime.walking.swing import FootTrajectory, SwingFoot
+from runtime.walking.swing import FootTrajectory, SwingFoot, Track
 
 __all__ = [
     "FootTable",
@@ -73,19 +73,28 @@ def measure_start(ik: LegIK, q0: np.ndarray) -> Start:
 
 
 def foot_tables(
-    start: Start, steps: Sequence[Footstep], height: float, times: np.ndarray
+    start: Start,
+    steps: Sequence[Footstep],
+    height: float,
+    times: np.ndarray,
+    centre_line: Path | None = None,
 ) -> dict[Side, FootTable]:
     """Sole trajectories at ``times`` (T,): each swing goes from where the foot is to its
-    footstep, landing level at the ground height."""
+    footstep, along its track on ``centre_line`` (world frame; None: straight chords), landing
+    level at the ground height."""
     swings: dict[Side, list[SwingFoot]] = {"left": [], "right": []}
     where = dict(start.feet)
+    s_from: dict[Side, float] = {"left": 0.0, "right": 0.0}
     for st in steps:
         land = pin.SE3(
             pin.rpy.rpyToMatrix(0.0, 0.0, st.pose.yaw),
             np.array([st.pose.x, st.pose.y, start.ground_z]),
         )
-        swings[st.side].append(SwingFoot(where[st.side], land, st.t_lift, st.t_land, height))
-        where[st.side] = land
+        track = None
+        if centre_line is not None:
+            track = Track(centre_line, st.lateral, s_from[st.side], st.s)
+        swings[st.side].append(SwingFoot(where[st.side], land, st.t_lift, st.t_land, height, track))
+        where[st.side], s_from[st.side] = land, st.s
     out: dict[Side, FootTable] = {}
     for side in SIDES:
         traj = FootTrajectory(side, start.feet[side], tuple(swings[side]))

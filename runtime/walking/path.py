@@ -65,15 +65,20 @@ class Segment:
     curvature: float = 0.0
 
     def end(self, start: Pose2D, s: float) -> Pose2D:
-        """The pose reached after arc length s (m) from ``start``."""
-        k, th0 = self.curvature, start.yaw
-        th = th0 + k * s
-        if abs(k * s) < 1e-9:
-            return Pose2D(start.x + s * math.cos(th0), start.y + s * math.sin(th0), th)
+        """The pose reached after arc length s (m) from ``start``: a chord of length
+        2 sin(φ/2)/κ at heading θ₀ + φ/2, φ = κs (the stable form of the formula above)."""
+        phi = self.curvature * s
+        half = 0.5 * phi
+        chord = (
+            s * (1.0 - half * half / 6.0)
+            if abs(half) < 1e-4
+            else 2.0 * math.sin(half) / self.curvature
+        )
+        heading = start.yaw + half
         return Pose2D(
-            start.x + (math.sin(th) - math.sin(th0)) / k,
-            start.y - (math.cos(th) - math.cos(th0)) / k,
-            th,
+            start.x + chord * math.cos(heading),
+            start.y + chord * math.sin(heading),
+            start.yaw + phi,
         )
 
 
@@ -102,13 +107,21 @@ class Path:
 
     def pose(self, s: float) -> Pose2D:
         """The centre-line pose at arc length s (m), clamped to [0, length]."""
+        return self.pose_and_curvature(s)[0]
+
+    def pose_and_curvature(self, s: float) -> tuple[Pose2D, float]:
+        """The centre-line pose and the curvature (1/m) at arc length s (m), clamped."""
         s = min(max(s, 0.0), self.length)
         here = self.start
         for seg in self.segments:
             if s <= seg.length:
-                return seg.end(here, s)
+                return seg.end(here, s), seg.curvature
             here, s = seg.end(here, seg.length), s - seg.length
-        return here
+        return here, (self.segments[-1].curvature if self.segments else 0.0)
+
+    def in_frame(self, start: Pose2D) -> Path:
+        """The same path starting from ``start`` (its start frame moved there)."""
+        return Path(self.segments, start.compose(self.start))
 
 
 def dubins_path(goal: Pose2D, radius: float) -> Path:
@@ -125,7 +138,7 @@ def dubins_path(goal: Pose2D, radius: float) -> Path:
                 if best is None or total < best[0] - 1e-12:
                     best = (total, word)
     assert best is not None  # LSL and RSR always exist
-    return Path(tuple(seg for seg in best[1] if seg.length > 1e-9))
+    return Path(tuple(seg for seg in best[1] if seg.length > 0.0))
 
 
 def _csc(goal: Pose2D, r: float, first: float, last: float) -> tuple[Segment, ...] | None:

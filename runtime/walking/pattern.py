@@ -114,7 +114,9 @@ class WalkingPattern:
             self.zmp_ref, dt, self.com_height, horizon, com0=start.com[:2], gains=gains
         )
         self.com_preview = x[:, 0, :]  # (T, 2) first stage
-        self.feet: dict[Side, FootTable] = foot_tables(start, self.steps, plan.step_height, self.t)
+        self.feet: dict[Side, FootTable] = foot_tables(
+            start, self.steps, plan.step_height, self.t, plan.centre_line(start.frame)
+        )
         self.waist_yaw, yaw_rate = waist_heading(self.feet)
         com, com_vel = self._com3(x, start.com[2])
         q, v = solve_motion(ik, self.feet, com, com_vel, self.waist_yaw, yaw_rate, q0, dt)

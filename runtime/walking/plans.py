@@ -60,12 +60,18 @@ def other_side(side: Side) -> Side:
 
 @dataclass(frozen=True)
 class Footstep:
-    """One step: ``side`` lifts at ``t_lift`` (s) and lands at ``t_land`` on ``pose`` (sole)."""
+    """One step: ``side`` lifts at ``t_lift`` (s) and lands at ``t_land`` on ``pose`` (sole).
+
+    ``s`` (m) is where the footprint is along the plan's centre line and ``lateral`` (m) its
+    offset to the left of it: the swing foot travels along that offset track.
+    """
 
     side: Side
     pose: Pose2D
     t_lift: float
     t_land: float
+    s: float = 0.0
+    lateral: float = 0.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -119,6 +125,10 @@ class WalkPlan:
         """The centre line, in the plan's start frame."""
         raise NotImplementedError
 
+    def centre_line(self, start: Pose2D = START) -> Path:
+        """The centre line in the frame where the plan starts at ``start``."""
+        return self._path.in_frame(start)
+
     @cached_property
     def _path(self) -> Path:
         return self.path()
@@ -165,7 +175,8 @@ class WalkPlan:
             sign = 1.0 if side == "left" else -1.0
             pose = start.compose(path.pose(s).offset(sign * w / 2.0))
             t0 = self.hold + i * self.period
-            steps.append(Footstep(side, pose, t0 + self.t_double, t0 + self.period))
+            lateral = sign * w / 2.0
+            steps.append(Footstep(side, pose, t0 + self.t_double, t0 + self.period, s, lateral))
             side = other_side(side)
         return tuple(steps)
 

@@ -1,26 +1,43 @@
-"""Swing-foot trajectories: lift-off and touch-down at rest, the sole landing flat.
+"""Swing-foot trajectories: lift-off and touch-down at rest, along the foot's track, landing flat.
 
-With σ = (t − t_lift)/(t_land − t_lift) ∈ [0, 1] and the quintic time scaling
-h(σ) = 10σ³ − 15σ⁴ + 6σ⁵ (h, h′, h″ = 0, 0, 0 at σ = 0 and 1, 0 at σ = 1)::
+With σ = (t − t_lift)/(t_land − t_lift) ∈ [0, 1], the quintic time scaling
+u = h(σ) = 10σ³ − 15σ⁴ + 6σ⁵ (h′ = h″ = 0 at both ends) and the lift profile
+b(σ) = 64σ³(1 − σ)³ (peak 1 at σ = ½; b = b′ = b″ = 0 at both ends)::
 
-    p(t) = p₀ + (p₁ − p₀) h(σ) + e_z · H · b(σ),      b(σ) = 64 σ³ (1 − σ)³
-    R(t) = R₀ exp(h(σ) [ω₀₁]×),                       ω₀₁ = log(R₀ᵀ R₁)
+    p_xy(t) = track(u) + (1 − u) δ₀ + u δ₁          ψ(t) = ψ_track(u) + (1 − u) δψ₀ + u δψ₁
+    p_z(t)  = z₀ + (z₁ − z₀) u + H b(σ)             R(t) = R_z(ψ) exp((1 − u) w₀)
 
-b peaks at 1 for σ = ½, so H (m) is the step height, and b, b′, b″ vanish at both ends: the foot
-leaves and reaches the ground with zero velocity and acceleration, and meets it with the landing
-orientation R₁ (level: flat on the ground). Velocities are the exact time derivatives.
+The horizontal path is the foot's *track*: the plan's centre line offset by the foot's lateral
+distance, from the arc length where the foot was to the one of its footstep (so that on a turn
+the swing foot keeps the step width from the stance foot instead of cutting the chord towards
+it; on a straight walk the track is the chord). δ₀, δ₁ and δψ₀, δψ₁ are the (tiny) differences
+between the track's ends and the real start and end poses. w₀ = log(R_z(ψ₀)ᵀ R₀) is the start's
+tilt (the half-sitting soles roll by 1.7 mrad), blended out so that the sole lands level: flat on
+the ground with R₁ = R_z(ψ₁). H (m) is the step height. The foot leaves and reaches the ground
+with zero velocity and acceleration; velocities are the exact time derivatives (along a track
+with curvature κ and lateral offset d, dp/ds = (1 − κd)·t(s), dψ/ds = κ). Without a track the
+horizontal path is the straight chord and R a geodesic from R₀ to R₁.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from runtime.walking.path import Path, wrap_angle
 from runtime.walking.plans import TIME_EPS
 
-__all__ = ["FootSample", "FootTrajectory", "SwingFoot", "lift_profile", "smoothstep5"]
+__all__ = [
+    "FootSample",
+    "FootTrajectory",
+    "SwingFoot",
+    "Track",
+    "lift_profile",
+    "smoothstep5",
+]
 
 
 def smoothstep5(sigma: float) -> tuple[float, float]:
@@ -33,6 +50,30 @@ def lift_profile(sigma: float) -> tuple[float, float]:
     """b(σ) = 64σ³(1 − σ)³ on [0, 1] (clamped; peak 1 at σ = ½) and db/dσ."""
     s = min(max(sigma, 0.0), 1.0)
     return 64.0 * (s * (1.0 - s)) ** 3, 192.0 * (s * (1.0 - s)) ** 2 * (1.0 - 2.0 * s)
+
+
+def _yaw(R: np.ndarray) -> float:
+    return math.atan2(R[1, 0], R[0, 0])
+
+
+@dataclass(frozen=True)
+class Track:
+    """A foot's track: ``path`` offset by ``lateral`` (m, to the left), from arc length ``s0`` to
+    ``s1`` (m) along the path."""
+
+    path: Path
+    lateral: float
+    s0: float
+    s1: float
+
+    def at(self, u: float) -> tuple[np.ndarray, float, np.ndarray, float]:
+        """Position (2,), yaw, d(position)/du (2,), d(yaw)/du at u ∈ [0, 1]."""
+        ds = self.s1 - self.s0
+        pose, kappa = self.path.pose_and_curvature(self.s0 + ds * u)
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        p = pose.xy + self.lateral * np.array([-s, c])
+        dp = (1.0 - kappa * self.lateral) * ds * np.array([c, s])
+        return p, pose.yaw, dp, kappa * ds
 
 
 @dataclass(frozen=True)
@@ -48,30 +89,55 @@ class FootSample:
 
 @dataclass(frozen=True)
 class SwingFoot:
-    """One swing from sole pose ``start`` to ``end`` between ``t_lift`` and ``t_land`` (s)."""
+    """One swing from sole pose ``start`` to ``end`` between ``t_lift`` and ``t_land`` (s),
+    along ``track`` (None: the straight chord)."""
 
     start: pin.SE3
     end: pin.SE3
     t_lift: float
     t_land: float
     height: float  # m
+    track: Track | None = None
 
     def sample(self, t: float) -> FootSample:
         """Pose and velocity at time t (s); at rest at ``start``/``end`` outside the swing."""
         span = self.t_land - self.t_lift
         sigma = (t - self.t_lift) / span
-        h, dh = smoothstep5(sigma)
+        u, du = smoothstep5(sigma)
         b, db = lift_profile(sigma)
-        inside = 0.0 < sigma < 1.0
-        dsig = 1.0 / span if inside else 0.0
+        rate = 1.0 / span if 0.0 < sigma < 1.0 else 0.0  # dσ/dt
+        if self.track is None:
+            return self._chord(u, du * rate, b, db * rate)
+        p0, p1 = self.start.translation, self.end.translation
+        R0, R1 = self.start.rotation, self.end.rotation
+        a0, yaw0, _, _ = self.track.at(0.0)
+        a1, yaw1, _, _ = self.track.at(1.0)
+        d0, d1 = p0[:2] - a0, p1[:2] - a1
+        dy0, dy1 = wrap_angle(_yaw(R0) - yaw0), wrap_angle(_yaw(R1) - yaw1)
+        a, yaw, da, dyaw = self.track.at(u)
+        xy = a + (1.0 - u) * d0 + u * d1
+        vxy = (da - d0 + d1) * du * rate
+        psi = yaw + (1.0 - u) * dy0 + u * dy1
+        psi_rate = (dyaw - dy0 + dy1) * du * rate
+        z = p0[2] + (p1[2] - p0[2]) * u + self.height * b
+        vz = (p1[2] - p0[2]) * du * rate + self.height * db * rate
+        tilt = pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(R0)).T @ R0)  # (3,) w₀
+        R = pin.rpy.rpyToMatrix(0.0, 0.0, psi) @ pin.exp3((1.0 - u) * tilt)
+        omega = np.array([0.0, 0.0, psi_rate]) - R @ tilt * du * rate
+        return FootSample(np.array([xy[0], xy[1], z]), R, np.array([vxy[0], vxy[1], vz]), omega)
+
+    def _chord(self, u: float, du: float, b: float, db: float) -> FootSample:
         p0, p1 = self.start.translation, self.end.translation
         R0 = self.start.rotation
         w01 = pin.log3(R0.T @ self.end.rotation)  # (3,) body-frame rotation vector
-        pos = p0 + (p1 - p0) * h + np.array([0.0, 0.0, self.height * b])
-        vel = ((p1 - p0) * dh + np.array([0.0, 0.0, self.height * db])) * dsig
-        rot = R0 @ pin.exp3(h * w01)
-        omega = rot @ (w01 * dh * dsig)  # world frame (ω_body = ḣ ω₀₁ commutes with exp)
-        return FootSample(pos, rot, vel, omega)
+        lift = np.array([0.0, 0.0, self.height])
+        rot = R0 @ pin.exp3(u * w01)
+        return FootSample(
+            p0 + (p1 - p0) * u + lift * b,
+            rot,
+            (p1 - p0) * du + lift * db,
+            rot @ (w01 * du),  # world frame (ω_body = u̇ w₀₁ commutes with the exponential)
+        )
 
 
 @dataclass(frozen=True)

@@ -152,3 +152,59 @@ def test_at_and_footprints(straight_pattern: WalkingPattern) -> None:
     last = {f.side: f.pose for f in p.footprints[-2:]}
     assert last["left"].x == pytest.approx(last["right"].x)
     assert last["left"].x - p.footprints[0].pose.x == pytest.approx(1.0)
+
+
+def test_plan_is_relative_to_where_the_robot_stands(robot: RobotModel) -> None:
+    """From a robot standing at (1, −0.5) facing 0.6 rad, the plan goes along its heading."""
+    from runtime.walking import straight
+
+    q0 = robot.q_reference.copy()
+    start = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.6), np.array([1.0, -0.5, q0[2]]))
+    q0[:7] = pin.SE3ToXYZQUAT(start)
+    p = WalkingPattern(robot, straight(0.4, 0.2, 0.8, hold=0.8, settle=0.8), q0, second_stage=False)
+    first = {f.side: f.pose for f in p.footprints[:2]}
+    last = {f.side: f.pose for f in p.footprints[-2:]}
+    heading = np.array([np.cos(0.6), np.sin(0.6)])
+    for side in SIDES:
+        assert np.dot(last[side].xy - first[side].xy, heading) == pytest.approx(0.4, abs=1e-6)
+        assert last[side].yaw == pytest.approx(0.6, abs=1e-6)
+    np.testing.assert_allclose(p.q_legs[0], q0[robot.group_q("legs")], atol=1e-8)
+    assert _tracking(p, robot)["foot_pos"] < 1e-3
+
+
+def _sole_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances (T,) between two convex quadrilaterals (T, 4, 2) per sample (0: overlap)."""
+
+    def inside(p: np.ndarray, poly: np.ndarray) -> np.ndarray:  # (T, 4) points in poly
+        e = np.roll(poly, -1, axis=1) - poly  # (T, 4 edges, 2)
+        rel = p[:, :, None, :] - poly[:, None, :, :]  # (T, points, edges, 2)
+        side = e[:, None, :, 0] * rel[..., 1] - e[:, None, :, 1] * rel[..., 0]
+        return np.all(side >= 0, axis=2) | np.all(side <= 0, axis=2)
+
+    def to_edges(p: np.ndarray, poly: np.ndarray) -> np.ndarray:  # (T,) min point-edge
+        a0 = poly[:, None, :, :]
+        d = np.roll(poly, -1, axis=1)[:, None, :, :] - a0  # (T, 1, edges, 2)
+        rel = p[:, :, None, :] - a0
+        u = np.clip(np.sum(rel * d, -1) / np.sum(d * d, -1), 0.0, 1.0)
+        return np.linalg.norm(rel - u[..., None] * d, axis=-1).min(axis=(1, 2))
+
+    overlap = inside(a, b).any(axis=1) | inside(b, a).any(axis=1)
+    return np.where(overlap, 0.0, np.minimum(to_edges(a, b), to_edges(b, a)))
+
+
+def test_swing_foot_keeps_clear_of_the_stance_foot_on_turns(
+    turning_patterns: list[WalkingPattern], robot: RobotModel
+) -> None:
+    """The swing foot travels along its offset track: on turns it keeps about the 4 cm gap of
+    standing (a straight chord would come within 1 mm of the stance foot on the goal plan)."""
+    length, width = robot.profile.feet["left"].size
+    local = 0.5 * np.array([[length, width], [-length, width], [-length, -width], [length, -width]])
+    for p in turning_patterns:
+        soles = {}
+        for s in SIDES:
+            yaw = np.arctan2(p.feet[s].rotation[:, 1, 0], p.feet[s].rotation[:, 0, 0])
+            c, si = np.cos(yaw), np.sin(yaw)
+            rot = np.stack([np.stack([c, -si], -1), np.stack([si, c], -1)], -2)  # (T, 2, 2)
+            soles[s] = p.feet[s].position[:, None, :2] + np.einsum("tij,kj->tki", rot, local)
+        gap = float(_sole_distance(soles["left"], soles["right"]).min())
+        assert gap > 0.025, (p.plan.kind, gap)

@@ -6,7 +6,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from runtime.walking.swing import FootTrajectory, SwingFoot, lift_profile, smoothstep5
+from runtime.walking.path import Path, Segment
+from runtime.walking.swing import FootTrajectory, SwingFoot, Track, lift_profile, smoothstep5
 
 
 def _swing(height: float = 0.05) -> SwingFoot:
@@ -61,3 +62,35 @@ def test_foot_trajectory_rests_between_swings() -> None:
     np.testing.assert_allclose(traj.sample(0.5).position, sw.start.translation)
     np.testing.assert_allclose(traj.sample(3.0).position, sw.end.translation)
     assert np.allclose(traj.sample(3.0).velocity, 0.0)
+
+
+def _arc_track() -> tuple[SwingFoot, Track]:
+    """The outer (right) foot of a left turn of radius 1 m, from s = 0.2 to s = 0.6."""
+    path = Path((Segment(2.0, 1.0),))
+    track = Track(path, -0.085, 0.2, 0.6)
+    p0, y0, _, _ = track.at(0.0)
+    p1, y1, _, _ = track.at(1.0)
+    start = pin.SE3(pin.rpy.rpyToMatrix(0.003, -0.002, y0), np.array([*p0, 0.0]))
+    end = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, y1), np.array([*p1, 0.0]))
+    return SwingFoot(start, end, 1.0, 1.64, 0.05, track), track
+
+
+def test_tracked_swing_follows_the_offset_arc_and_lands_flat() -> None:
+    sw, _ = _arc_track()
+    for t in np.linspace(1.0, 1.64, 17):
+        s = sw.sample(t)
+        # on the circle of radius R + d around the turn centre (0, 1)
+        assert np.hypot(s.position[0], s.position[1] - 1.0) == pytest.approx(1.085, abs=1e-9)
+    np.testing.assert_allclose(sw.sample(1.0).rotation, sw.start.rotation, atol=1e-12)
+    end = sw.sample(1.64)
+    np.testing.assert_allclose(end.rotation, sw.end.rotation, atol=1e-12)
+    np.testing.assert_allclose(end.position, sw.end.translation, atol=1e-12)
+
+
+def test_tracked_swing_velocities_are_the_time_derivatives() -> None:
+    sw, h = _arc_track()[0], 1e-6
+    for t in np.linspace(1.01, 1.63, 9):
+        a, b = sw.sample(t), sw.sample(t + h)
+        np.testing.assert_allclose((b.position - a.position) / h, a.velocity, atol=1e-4)
+        omega_fd = a.rotation @ pin.log3(a.rotation.T @ b.rotation) / h
+        np.testing.assert_allclose(omega_fd, a.angular_velocity, atol=1e-4)
