@@ -1,0 +1,155 @@
+"""Walking: what the pattern costs and how well it does, measured in one run.
+
+    python benchmarks/bench_walking.py [--length 2.4] [--step 0.2] [--period 0.8]
+
+Timings are printed with their ratios (the per-tick table lookup against solving the leg IK
+online every tick, and the pattern's construction against the plan's duration); the quality
+figures are those the walking issue asks for: foot/waist/CoM tracking along the plan, the
+multibody ZMP error with and without the second stage, peak joint velocities against the URDF
+limits, and the preview's tracking of a smoothed 1 m step against the horizon.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+import pinocchio as pin
+
+from runtime.robots.model import load_robot
+from runtime.walking import WalkingPattern, preview_com, preview_gains, straight
+from runtime.walking.plans import SIDES
+
+
+def _median_us(fn, repeat: int) -> float:  # type: ignore[no-untyped-def]
+    samples = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - t0)
+    return float(np.median(samples) * 1e6)
+
+
+def _tracking(p: WalkingPattern) -> dict[str, float]:
+    robot, data = p.robot, p.robot.create_data()
+    out = {"foot_mm": 0.0, "foot_rad": 0.0, "waist_rad": 0.0, "com_mm": 0.0}
+    for k in range(p.t.size):
+        q = p.q_full(k)
+        pin.framesForwardKinematics(robot.model, data, q)
+        for s in SIDES:
+            M = data.oMf[robot.frame_id(f"{s}_sole")]
+            out["foot_mm"] = max(
+                out["foot_mm"], 1e3 * np.linalg.norm(M.translation - p.feet[s].position[k])
+            )
+            out["foot_rad"] = max(
+                out["foot_rad"], np.linalg.norm(pin.log3(p.feet[s].rotation[k].T @ M.rotation))
+            )
+        R = pin.rpy.rpyToMatrix(0.0, 0.0, p.waist_yaw[k])
+        out["waist_rad"] = max(
+            out["waist_rad"], np.linalg.norm(pin.log3(R.T @ data.oMi[1].rotation))
+        )
+        com = pin.centerOfMass(robot.model, data, q)
+        out["com_mm"] = max(out["com_mm"], 1e3 * np.linalg.norm(com - p.com[k]))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--length", type=float, default=2.4)
+    ap.add_argument("--step", type=float, default=0.2)
+    ap.add_argument("--period", type=float, default=0.8)
+    args = ap.parse_args()
+    robot = load_robot("talos")
+    plan = straight(args.length, args.step, args.period)
+
+    print("== preview control (dt 5 ms, z_c 0.814 m, Qe 1, R 1e-6)")
+    Gi, Gx, Gd = preview_gains(0.005, 0.814, 1.6)
+    print(
+        f"Gi {Gi:.2f}  Gx {np.round(Gx, 2).tolist()}  Gd(1..4) {np.round(Gd[:4], 2).tolist()}"
+        f"  Gd(320) {Gd[-1]:.4f}"
+    )
+    t = np.arange(0.0, 9.0, 0.005)
+    step = np.clip((t - 3.0) / 0.1, 0.0, 1.0)[:, None]
+    for horizon in (0.4, 0.8, 1.2, 1.6):
+        com, zmp = preview_com(step, 0.005, 0.814, horizon)
+        rms = np.sqrt(np.mean((zmp - step) ** 2))
+        print(
+            f"1 m smoothed step, horizon {horizon:.1f} s: ZMP rms {1e3 * rms:6.2f} mm, "
+            f"final |CoM - ZMP| {1e3 * abs(com[-1, 0] - step[-1, 0]):.4f} mm"
+        )
+
+    print(f"\n== pattern: straight({args.length} m, step {args.step} m, period {args.period} s)")
+    t0 = time.perf_counter()
+    first = WalkingPattern(robot, plan, second_stage=False)
+    t_first = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    p = WalkingPattern(robot, plan)
+    t_both = time.perf_counter() - t0
+    print(
+        f"plan duration {plan.duration:.2f} s, {p.t.size} samples, {plan.n_steps} steps, "
+        f"CoM height {p.com_height:.4f} m"
+    )
+    print(
+        f"build: first stage {t_first:.2f} s, with second stage {t_both:.2f} s "
+        f"({t_both / plan.duration:.2f} s per s of walk)"
+    )
+    ticks = np.arange(p.t.size) * p.dt
+    i = iter(np.resize(ticks, 20000))
+    lookup = _median_us(lambda: p.leg_reference(float(next(i))), 20000)
+    k = p.t.size // 2
+    target_q, guess = p.q[k], p.q[k - 1]
+    from runtime.walking.generator import IKTarget
+
+    tgt = IKTarget(
+        {s: pin.SE3(p.feet[s].rotation[k], p.feet[s].position[k]) for s in SIDES},
+        p.com[k],
+        pin.rpy.rpyToMatrix(0, 0, p.waist_yaw[k]),
+        {s: p.feet[s].twist[k] for s in SIDES},
+        p.com_velocity[k],
+        np.zeros(3),
+    )
+    online = _median_us(lambda: p.ik.solve(tgt, guess), 2000)
+    assert np.allclose(p.ik.solve(tgt, guess)[0], target_q, atol=1e-8)
+    print(
+        f"leg_reference(t): {lookup:.1f} µs per call; an online warm-started IK solve: "
+        f"{online:.1f} µs; ratio {online / lookup:.1f}x; lookup is "
+        f"{lookup / 5000 * 100:.3f} % of a 5 ms tick"
+    )
+
+    tr = _tracking(p)
+    print(
+        f"IK along the plan (full model): feet {tr['foot_mm']:.2e} mm / {tr['foot_rad']:.2e} rad,"
+        f" waist {tr['waist_rad']:.2e} rad, CoM {tr['com_mm']:.2e} mm from its reference"
+    )
+    dc = 1e3 * np.abs(p.com[:, :2] - p.com_preview).max()
+    print(f"second-stage CoM correction: max {dc:.2f} mm")
+    for name, err in (
+        ("first stage only", first.zmp_error(False)),
+        ("with second stage", p.zmp_error()),
+    ):
+        print(
+            f"multibody ZMP - ZMP reference, {name}: rms {1e3 * err.rms:.2f} mm, "
+            f"max {1e3 * err.max:.2f} mm"
+        )
+    e_model = np.linalg.norm(p.zmp_multibody - p.zmp_model, axis=1)
+    print(
+        f"multibody ZMP - cart-table ZMP, with second stage: rms "
+        f"{1e3 * np.sqrt(np.mean(e_model**2)):.2f} mm"
+    )
+    peaks = p.peak_joint_velocity()
+    limits = dict(zip(p.ik.leg_names, p.ik.velocity_limit, strict=True))
+    print("peak joint velocities (rad/s, URDF limit):")
+    for name in p.ik.leg_names:
+        share = peaks[name] / limits[name]
+        print(f"  {name:18s} {peaks[name]:5.2f} / {limits[name]:.2f} ({share:.0%})")
+    qdd = np.gradient(p.qdot_legs, p.dt, axis=0)
+    foot_speed = max(np.linalg.norm(p.feet[s].twist[:, :3], axis=1).max() for s in SIDES)
+    print(
+        f"peak joint acceleration {np.abs(qdd).max():.1f} rad/s²; "
+        f"swing foot peak speed {foot_speed:.2f} m/s"
+    )
+
+
+if __name__ == "__main__":
+    main()
