@@ -15,7 +15,6 @@ from runtime.walking.errors import IKError, PlanError, WalkingError
 from runtime.walking.path import Path, Pose2D, Segment, dubins_path
 from runtime.walking.plans import (
     DEFAULT_STEP_WIDTH,
-    PLANS,
     ArcPlan,
     Footstep,
     GoalPlan,
@@ -34,6 +33,13 @@ from runtime.walking.preview import (
     preview_states,
 )
 from runtime.walking.reference import LegReference, LegReferenceProvider, Support
+from runtime.walking.registry import (
+    PLANS,
+    StandPlan,
+    leg_reference_provider,
+    plan_from_args,
+    stand,
+)
 from runtime.walking.zmp import zmp_reference
 
 if TYPE_CHECKING:
@@ -58,6 +64,7 @@ __all__ = [
     "PreviewGains",
     "Segment",
     "Side",
+    "StandPlan",
     "Standing",
     "StraightPlan",
     "Support",
@@ -68,10 +75,13 @@ __all__ = [
     "arc",
     "cart_table",
     "dubins_path",
+    "leg_reference_provider",
+    "plan_from_args",
     "plot_walking",
     "preview_com",
     "preview_gains",
     "preview_states",
+    "stand",
     "straight",
     "to",
     "zmp_reference",

@@ -20,10 +20,10 @@ that it ends at rest: :meth:`WalkPlan.finished` is true from then on.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
 from functools import cached_property
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 from runtime.walking.errors import PlanError
 from runtime.walking.path import Path, Pose2D, Segment, dubins_path
@@ -31,7 +31,6 @@ from runtime.walking.reference import Support
 
 __all__ = [
     "DEFAULT_STEP_WIDTH",
-    "PLANS",
     "SIDES",
     "TIME_EPS",
     "ArcPlan",
@@ -241,25 +240,35 @@ class GoalPlan(WalkPlan):
         return dubins_path(Pose2D(*self.goal, self.heading), self.turn_radius)
 
 
-def straight(length: float, step: float, period: float, **options: object) -> StraightPlan:
+def straight(length: float, step: float, period: float, **options: Any) -> StraightPlan:
     """Straight ahead for ``length`` (m), steps of ``step`` (m) every ``period`` (s)."""
-    return StraightPlan(length=length, step=step, period=period, **options)  # type: ignore[arg-type]
+    _check_options(StraightPlan, options)
+    return StraightPlan(length=length, step=step, period=period, **options)
 
 
-def arc(radius: float, angle: float, step: float, period: float, **options: object) -> ArcPlan:
+def arc(radius: float, angle: float, step: float, period: float, **options: Any) -> ArcPlan:
     """Along a circle of ``radius`` (m) through ``angle`` (rad, > 0 to the left)."""
-    return ArcPlan(radius=radius, angle=angle, step=step, period=period, **options)  # type: ignore[arg-type]
+    _check_options(ArcPlan, options)
+    return ArcPlan(radius=radius, angle=angle, step=step, period=period, **options)
 
 
 def to(
-    goal_xy: tuple[float, float], heading: float, step: float, period: float, **options: object
+    goal_xy: tuple[float, float], heading: float, step: float, period: float, **options: Any
 ) -> GoalPlan:
     """To ``goal_xy`` (m) in the start frame, ending with ``heading`` (rad)."""
+    _check_options(GoalPlan, options)
     goal = (float(goal_xy[0]), float(goal_xy[1]))
-    return GoalPlan(goal=goal, heading=heading, step=step, period=period, **options)  # type: ignore[arg-type]
+    return GoalPlan(goal=goal, heading=heading, step=step, period=period, **options)
 
 
-PLANS: Mapping[str, Callable[..., WalkPlan]] = {"straight": straight, "arc": arc, "to": to}
+def _check_options(cls: type[WalkPlan], options: Mapping[str, Any]) -> None:
+    valid = {f.name for f in fields(cls)}
+    unknown = sorted(set(options) - valid)
+    if unknown:
+        raise PlanError(
+            f"{cls.kind} plan has no option {', '.join(map(repr, unknown))}; "
+            f"options: {', '.join(sorted(valid))}"
+        )
 
 
 def _pieces(length: float, step: float) -> int:

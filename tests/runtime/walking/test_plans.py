@@ -98,7 +98,7 @@ def test_footsteps_in_a_start_frame() -> None:
 
 
 def test_registry_names_the_language_keywords() -> None:
-    assert set(PLANS) == {"straight", "arc", "to"}
+    assert set(PLANS) == {"straight", "arc", "to", "stand"}
     assert PLANS["straight"](length=1.0, step=0.2, period=0.8).kind == "straight"
 
 
@@ -114,6 +114,7 @@ def test_registry_names_the_language_keywords() -> None:
         (lambda: arc(0.09, 3.0, 0.04, 0.8), "too tight"),
         (lambda: arc(1.0, 0.0, 0.2, 0.8), "angle"),
         (lambda: to((float("nan"), 0.0), 0.0, 0.2, 0.8), "goal"),
+        (lambda: straight(1.0, 0.2, 0.8, heigth=0.05), "no option 'heigth'.*step_height"),
     ],
 )
 def test_bad_plans_raise_plan_errors_that_name_the_parameter(make, word: str) -> None:  # type: ignore[no-untyped-def]

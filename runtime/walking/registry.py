@@ -1,0 +1,86 @@
+"""From a mission's plan keyword to a plan, and from a plan to the leg references of the walk task.
+
+``PLANS`` maps the language's plan keywords (``straight``, ``arc``, ``to``, ``stand``) to their
+factories; :func:`plan_from_args` builds one from the argument names the language uses
+(``sotlang.signatures``: ``height`` for the swing height, ``goal`` for the goal point), and
+:func:`leg_reference_provider` turns any plan into what ``walk(plan)`` consumes: a
+:class:`~runtime.walking.pattern.WalkingPattern`, or a :class:`~runtime.walking.standing.Standing`
+posture for ``stand``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, ClassVar
+
+import numpy as np
+
+from runtime.walking.errors import PlanError
+from runtime.walking.plans import WalkPlan, arc, straight, to
+from runtime.walking.reference import LegReferenceProvider
+
+if TYPE_CHECKING:
+    from runtime.robots.model import RobotModel
+
+__all__ = [
+    "LANGUAGE_NAMES",
+    "PLANS",
+    "StandPlan",
+    "leg_reference_provider",
+    "plan_from_args",
+    "stand",
+]
+
+
+@dataclass(frozen=True)
+class StandPlan:
+    """Stand still on both feet; finished from the start."""
+
+    kind: ClassVar[str] = "stand"
+    duration: ClassVar[float] = 0.0
+
+    def finished(self, t: float) -> bool:
+        return True
+
+
+def stand() -> StandPlan:
+    return StandPlan()
+
+
+PLANS: Mapping[str, Callable[..., WalkPlan | StandPlan]] = {
+    "straight": straight,
+    "arc": arc,
+    "to": to,
+    "stand": stand,
+}
+
+# language argument name -> factory argument name, where they differ
+LANGUAGE_NAMES: Mapping[str, str] = {"height": "step_height", "goal": "goal_xy"}
+
+
+def plan_from_args(kind: str, args: Mapping[str, Any]) -> WalkPlan | StandPlan:
+    """The plan ``kind`` built from keyword ``args`` in SI units, named as in the language."""
+    if kind not in PLANS:
+        raise PlanError(f"unknown plan {kind!r}; plans: {', '.join(sorted(PLANS))}")
+    named = {LANGUAGE_NAMES.get(k, k): v for k, v in args.items() if v is not None}
+    try:
+        return PLANS[kind](**named)
+    except TypeError as exc:
+        raise PlanError(f"plan {kind}({', '.join(args)}): {exc}") from None
+
+
+def leg_reference_provider(
+    robot: RobotModel, plan: WalkPlan | StandPlan, q0: np.ndarray | None = None, **options: Any
+) -> LegReferenceProvider:
+    """What ``walk(plan)`` tracks: the walking pattern of ``plan`` from the posture ``q0`` (nq,)
+    (default: the robot's reference posture), or, for ``stand``, that posture held.
+    ``options`` go to :class:`~runtime.walking.pattern.WalkingPattern` (dt, horizon, ...)."""
+    q = np.array(robot.q_reference if q0 is None else q0, dtype=float)
+    if isinstance(plan, StandPlan):
+        from runtime.walking.standing import Standing
+
+        return Standing(q[robot.group_q("legs")])
+    from runtime.walking.pattern import WalkingPattern
+
+    return WalkingPattern(robot, plan, q, **options)

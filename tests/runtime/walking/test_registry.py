@@ -1,0 +1,49 @@
+"""The plan registry: language keywords and argument names to plans and leg references."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from runtime.robots.model import RobotModel
+from runtime.walking import (
+    GoalPlan,
+    PlanError,
+    Standing,
+    StandPlan,
+    StraightPlan,
+    WalkingPattern,
+    leg_reference_provider,
+    plan_from_args,
+)
+
+
+def test_language_argument_names_map_to_the_plan_fields() -> None:
+    plan = plan_from_args(
+        "straight", {"length": 2.4, "step": 0.2, "period": 0.8, "height": 0.04, "width": None}
+    )
+    assert isinstance(plan, StraightPlan)
+    assert (plan.step_height, plan.width, plan.length) == (0.04, None, 2.4)
+    goal = plan_from_args("to", {"goal": (1.0, 0.5), "heading": 0.3, "step": 0.2, "period": 0.8})
+    assert isinstance(goal, GoalPlan) and goal.goal == (1.0, 0.5)
+    assert isinstance(plan_from_args("stand", {}), StandPlan)
+
+
+def test_unknown_plans_and_arguments_list_the_choices() -> None:
+    with pytest.raises(PlanError, match="plans: arc, stand, straight, to"):
+        plan_from_args("zigzag", {})
+    with pytest.raises(PlanError, match="no option 'speed'"):
+        plan_from_args("arc", {"radius": 1.0, "angle": 1.0, "step": 0.2, "period": 0.8, "speed": 1})
+
+
+def test_leg_reference_provider_for_each_kind(robot: RobotModel) -> None:
+    still = leg_reference_provider(robot, plan_from_args("stand", {}))
+    assert isinstance(still, Standing) and still.finished(0.0)
+    legs = robot.q_reference[robot.group_q("legs")]
+    np.testing.assert_array_equal(still.leg_reference(1.0).q, legs)
+    short = plan_from_args(
+        "straight", {"length": 0.2, "step": 0.2, "period": 0.8, "hold": 0.8, "settle": 0.8}
+    )
+    walk = leg_reference_provider(robot, short, second_stage=False)
+    assert isinstance(walk, WalkingPattern) and not walk.finished(0.0)
+    np.testing.assert_allclose(walk.leg_reference(0.0).q, legs, atol=1e-8)
