@@ -140,9 +140,8 @@ class KinematicState:
     @cached_property
     def _velocity_map(self) -> np.ndarray:
         """T (nv, nc): full velocity v = T q̇_c (base from K, controlled joints, others 0)."""
-        T = np.zeros((self.robot.nv, self.nc))
+        T = _selection(self.robot).copy()
         T[:6] = self.base_map
-        T[self.controlled_v, np.arange(self.nc)] = 1.0
         return T
 
     def jacobian(self, frame: str, reference: JacobianFrame = "local") -> np.ndarray:
@@ -214,6 +213,19 @@ def controlled_v(robot: RobotModel) -> np.ndarray:
         out = robot.group_v(CONTROLLED_GROUP)
         out.setflags(write=False)
         cache[CONTROLLED_GROUP] = out
+    return out
+
+
+def _selection(robot: RobotModel) -> np.ndarray:
+    """S (nv, nc): v = S q̇_c for the controlled joints alone (cached per robot)."""
+    cache = _cache(robot)
+    out = cache.get("selection")
+    if out is None:
+        ctrl = controlled_v(robot)
+        out = np.zeros((robot.nv, ctrl.size))
+        out[ctrl, np.arange(ctrl.size)] = 1.0
+        out.setflags(write=False)
+        cache["selection"] = out
     return out
 
 

@@ -45,11 +45,11 @@ def paper_world(
     obj: str = "ball",
     plan: str = "path",
 ) -> StaticWorld:
-    """A world for the paper's stack: the ball (default 0.3 m ahead of the right gripper, 0.1 m
-    below the left camera's line of sight) and a standing leg reference at the current legs."""
+    """A world for the paper's stack: the ball (default 0.9 m ahead of the left camera, a little
+    off the image centre: x = 0.06, y = 0.11) and a standing leg reference at the current legs."""
     if ball is None:
-        grip = state.position("right_gripper")
-        ball = grip + np.array([0.3, 0.0, 0.05])
+        cam = state.placement("left")
+        ball = cam.translation + cam.rotation @ np.array([0.05, 0.1, 0.9])
     legs = state.group_positions("legs")
     ref = LegReference(legs.copy(), np.zeros(legs.size), "double", state.support_foot)
     return StaticWorld({obj: np.asarray(ball, dtype=float)}, {plan: ref})
