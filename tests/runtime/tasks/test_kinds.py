@@ -137,3 +137,12 @@ def test_unknown_world_names_are_reported(robot, state):
     task = make_task("gripper_axis", robot, gripper="right_gripper", object="ball")
     with pytest.raises(UnknownWorldName, match="objects: cube"):
         task.error(state, StaticWorld({"cube": np.zeros(3)}))
+
+
+def test_com_without_target_holds_the_starting_balance_point(robot, state):
+    task = make_task("com", robot)
+    assert task.dim == 2
+    np.testing.assert_allclose(task.error(state, StaticWorld()), 0.0, atol=1e-12)
+    high = make_task("com", robot, target=(0.0, 0.0, 0.8))
+    assert high.dim == 3
+    assert high.error(state, StaticWorld())[2] == pytest.approx(state.com[2] - 0.8)
