@@ -1,12 +1,15 @@
 """Walking: what the pattern costs and how well it does, measured in one run.
 
-    python benchmarks/bench_walking.py [--length 2.4] [--step 0.2] [--period 0.8]
+    python benchmarks/bench_walking.py [--length 2.4] [--step 0.2] [--period 0.8] [--mujoco]
 
 Timings are printed with their ratios (the per-tick table lookup against solving the leg IK
 online every tick, and the pattern's construction against the plan's duration); the quality
 figures are those the walking issue asks for: foot/waist/CoM tracking along the plan, the
 multibody ZMP error with and without the second stage, peak joint velocities against the URDF
-limits, and the preview's tracking of a smoothed 1 m step against the horizon.
+limits, and the preview's tracking of a smoothed 1 m step against the horizon. ``--mujoco``
+also plays the leg references open-loop (walk task alone, upper body at half-sitting) on the
+dynamic MuJoCo Talos of :mod:`runtime.sim`, with and without its stabiliser, for the patterns
+with and without the second stage.
 """
 
 from __future__ import annotations
@@ -59,6 +62,7 @@ def main() -> None:
     ap.add_argument("--length", type=float, default=2.4)
     ap.add_argument("--step", type=float, default=0.2)
     ap.add_argument("--period", type=float, default=0.8)
+    ap.add_argument("--mujoco", action="store_true", help="also walk the dynamic simulation")
     args = ap.parse_args()
     robot = load_robot("talos")
     plan = straight(args.length, args.step, args.period)
@@ -148,6 +152,46 @@ def main() -> None:
     print(
         f"peak joint acceleration {np.abs(qdd).max():.1f} rad/s²; "
         f"swing foot peak speed {foot_speed:.2f} m/s"
+    )
+    if args.mujoco:
+        print("\n== open-loop leg references on the dynamic MuJoCo Talos (runtime.sim)")
+        for pattern, stage in ((first, "first stage"), (p, "second stage")):
+            for stabilised in (False, True):
+                _mujoco(pattern, f"{stage}, stabiliser {'on' if stabilised else 'off'}", stabilised)
+
+
+def _mujoco(p: WalkingPattern, label: str, stabilised: bool) -> None:
+    from runtime.sim.simulation import Simulation
+
+    robot = p.robot
+    options = {} if stabilised else {"stabilizer": None}
+    sim = Simulation("talos", mode="dynamic", seed=0, **options)
+    sim.reset()
+    q, v = robot.q_reference.copy(), np.zeros(robot.nv)
+    legs_q, legs_v = robot.group_q("legs"), robot.group_v("legs")
+    com, fell = [], False
+    for k in range(p.t.size + 100):
+        ref = p.leg_reference(k * p.dt)
+        q[legs_q], v[legs_v] = ref.q, ref.qdot
+        sim.step(q, velocities=v, support=ref.support, support_foot=ref.support_foot)
+        truth = sim.truth()
+        com.append(truth.com[:2])
+        if truth.fell:
+            fell = True
+            break
+    kk = np.minimum(np.arange(len(com)), p.t.size - 1)
+    e_com = np.linalg.norm(np.array(com) - p.com[kk, :2], axis=1)
+    data = robot.create_data()
+    pin.framesForwardKinematics(robot.model, data, sim.q)
+    feet = []
+    for s in SIDES:
+        planned = [f.pose for f in p.footprints if f.side == s][-1]
+        feet.append(
+            np.linalg.norm(data.oMf[robot.frame_id(f"{s}_sole")].translation[:2] - planned.xy)
+        )
+    print(
+        f"{label}: fell {fell}; CoM - planned CoM rms {1e3 * np.sqrt(np.mean(e_com**2)):.1f} mm, "
+        f"max {1e3 * e_com.max():.1f} mm; final feet {1e3 * max(feet):.1f} mm from the plan"
     )
 
 
