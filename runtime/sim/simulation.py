@@ -222,13 +222,21 @@ class Simulation:
 
     def close(self, gripper: str) -> None:
         """Start closing ``gripper`` (it closes at its joint's velocity limit)."""
-        self._drive(gripper).set("close")
-        self.mode.set_closing(gripper, True)
+        self._command(gripper, "close")
 
     def open(self, gripper: str) -> None:
         """Start opening ``gripper``; it lets go of what it held."""
-        self._drive(gripper).set("open")
-        self.mode.set_closing(gripper, False)
+        self._command(gripper, "open")
+
+    def _command(self, gripper: str, command: Literal["open", "close"]) -> None:
+        """A new command ramps from where the fingers are (not from a reference wound up
+        against an object they were squeezing)."""
+        drive = self._drive(gripper)
+        if command != drive.command:
+            lo, hi = sorted((drive.spec.open, drive.spec.closed))
+            measured = float(self.q[self.robot.joint(drive.spec.joint).idx_q])
+            drive.set(command, min(max(measured, lo), hi))
+        self.mode.set_closing(gripper, command == "close")
 
     def holding(self, gripper: str, obj: str) -> bool:
         """Whether ``gripper`` is closed on ``obj`` (see :mod:`runtime.sim.grasp`)."""

@@ -1,0 +1,82 @@
+"""Kinematic mode: references applied as they are, the support foot fixed, grasps attach."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from sim_helpers import grasp_point, half_sitting
+
+from runtime.sim import Simulation, sphere
+
+
+@pytest.fixture
+def sim(robot):
+    ball = sphere("ball", 0.04, "red", tuple(grasp_point(robot)))
+    s = Simulation(robot, objects=[ball], mode="kinematic")
+    s.reset()
+    return s
+
+
+def _sole(sim, side: str) -> pin.SE3:
+    return sim.world.frame_pose(sim.robot.profile.feet[side].frame)
+
+
+def test_joint_references_are_applied_and_the_support_foot_stays(sim):
+    q = half_sitting(sim)
+    left = _sole(sim, "left")
+    knee = sim.controlled.index("leg_right_4_joint")
+    hip = sim.controlled.index("leg_left_3_joint")
+    for _ in range(50):
+        q[knee] += 0.01
+        q[hip] -= 0.004
+        sim.step(q, support="left", support_foot="left")
+    np.testing.assert_allclose(sim.q[sim.controlled_q], q, atol=1e-12)
+    now = _sole(sim, "left")
+    np.testing.assert_allclose(now.translation, left.translation, atol=1e-9)
+    np.testing.assert_allclose(now.rotation, left.rotation, atol=1e-9)
+    assert not np.allclose(_sole(sim, "right").translation, _sole(sim, "left").translation)
+
+
+def test_the_new_support_foot_is_anchored_where_it_is(sim):
+    q = half_sitting(sim)
+    knee = sim.controlled.index("leg_left_4_joint")
+    sim.step(q, support_foot="left")
+    right = _sole(sim, "right")
+    for _ in range(20):
+        q[knee] += 0.01
+        sim.step(q, support="right", support_foot="right")
+    np.testing.assert_allclose(_sole(sim, "right").translation, right.translation, atol=1e-9)
+
+
+def test_velocity_is_the_change_over_the_tick(sim):
+    q = half_sitting(sim)
+    elbow = sim.controlled.index("arm_right_4_joint")
+    q[elbow] -= 0.01
+    sim.step(q)
+    assert sim.v[sim.robot.joint("arm_right_4_joint").idx_v] == pytest.approx(-0.01 / 0.005)
+
+
+def test_a_closing_gripper_attaches_the_ball_and_carries_it(sim):
+    q = half_sitting(sim)
+    sim.close("right_gripper")
+    for _ in range(100):
+        sim.step(q)
+    assert sim.holding("right_gripper", "ball")
+    gripper_q = sim.q[sim.robot.joint("gripper_right_joint").idx_q]
+    assert -0.3 < gripper_q < -0.05  # stopped on the ball, far from fully closed (-1)
+    in_grip = sim.world.frame_pose("right_gripper").actInv(sim.object_position("ball"))
+    elbow = sim.controlled.index("arm_right_4_joint")
+    for _ in range(60):
+        q[elbow] -= 0.01
+        sim.step(q)
+    moved = sim.world.frame_pose("right_gripper").actInv(sim.object_position("ball"))
+    np.testing.assert_allclose(moved, in_grip, atol=1e-9)
+    sim.open("right_gripper")
+    sim.step(q)
+    assert not sim.holding("right_gripper", "ball")
+
+
+def test_no_forces_in_a_kinematic_world(sim):
+    sim.step(half_sitting(sim))
+    assert np.isnan(sim.zmp()).all()
+    assert all(np.isnan(c.force).all() for c in sim.foot_contacts().values())
+    assert not sim.fell()
