@@ -12,7 +12,8 @@ Timed, interleaved round by round so that machine load hits every method alike:
 * ``ours: nullspace_solve`` (eq. (1), damped 1e-3) and ``ours: hqp_solve`` (velocity and
   position bounds of the URDF at 200 Hz; the header says at how many configurations they bind)
   on those levels, and
-  ``hqp_solve (bounds bind)`` with ±0.2 rad/s bounds so that the QPs actually run (OSQP);
+  ``hqp_solve (bounds bind)`` with ±0.2 rad/s bounds so that the QPs actually run (OSQP, and
+  DAQP if installed), and with ±10 rad/s (slack: no QP is solved, eq. (1) is returned);
 * ``baseline: numpy eq. (1)``: eq. (1) written plainly, n×n projectors and one
   ``np.linalg.pinv`` (SVD) per level (rtol 1e-10: the default tolerance inverts the rounding
   noise of e_3D's two absorbed directions and returns a wrong q̇);
@@ -36,7 +37,7 @@ from runtime.limits import controlled_limits, velocity_bounds
 from runtime.robots.model import RobotModel, load_robot
 from runtime.robots.sampling import random_configuration
 from runtime.robots.state import KinematicState
-from runtime.solvers import hqp_solve, nullspace_solve
+from runtime.solvers import available_qp_solvers, hqp_solve, nullspace_solve
 from runtime.tasks.paper import PAPER_GAINS, PAPER_STACK, paper_tasks, paper_world
 
 Levels = list[tuple[np.ndarray, np.ndarray]]
@@ -180,6 +181,7 @@ def main() -> None:
     idx = robot.group_q("controlled")
     bounds = [velocity_bounds(q[idx], limits, 0.005) for q in qs]
     tight = (np.full(30, -0.2), np.full(30, 0.2))
+    slack = (np.full(30, -10.0), np.full(30, 10.0))
 
     # The same answer from every implementation of eq. (1) (and the QP with slack bounds).
     binding = 0
@@ -193,10 +195,15 @@ def main() -> None:
         "ours: nullspace_solve": lambda i: nullspace_solve(levels[i], 1e-3),
         "ours: hqp_solve (URDF bounds)": lambda i: hqp_solve(levels[i], *bounds[i]),
         "ours: hqp_solve (bounds bind)": lambda i: hqp_solve(levels[i], *tight),
+        "ours: hqp_solve (slack ±10 rad/s)": lambda i: hqp_solve(levels[i], *slack),
         "baseline: numpy eq. (1)": lambda i: eq1_numpy(levels[i]),
         "ours: tick = Jacobians + nullspace": lambda i: nullspace_solve(stack.levels(qs[i]), 1e-3),
         "baseline tick = Jacobians + numpy": lambda i: eq1_numpy(stack.levels(qs[i])),
     }
+    if "daqp" in available_qp_solvers():
+        methods["ours: hqp_solve (bounds bind, daqp)"] = lambda i: hqp_solve(
+            levels[i], *tight, solver="daqp"
+        )
     peers = {"pink (daqp)": pink_solver(robot), "mink (daqp)": mink_solver(robot)}
     for name, solver in peers.items():
         if solver is None:

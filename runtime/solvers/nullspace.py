@@ -65,6 +65,7 @@ def _solve(
     levels: Sequence[Level], damping: float, rcond: float, n: int, keep: bool
 ) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
     # Written for few numpy calls per level: at this size each call costs more than its flops.
+    gesdd = lapack.dgesdd
     qdot = np.zeros(n)
     parts: list[np.ndarray] = []
     ranks: list[int] = []
@@ -78,7 +79,9 @@ def _solve(
                 parts.append(np.zeros(n))
             continue
         A = J if Z is None else J @ Z  # (m, k)
-        U, s, Vt = _svd(A)
+        U, s, Vt, info = gesdd(A, compute_uv=1, full_matrices=1)
+        if info:
+            U, s, Vt = _svd(A)
         sv = s.tolist()
         if not math.isfinite(sum(sv)):
             raise SolverError("non-finite singular values")  # _checked_solve names the level
@@ -89,9 +92,11 @@ def _solve(
         W = Vt.T if Z is None else Z @ Vt.T  # (n, k): kept directions, then the new null space
         if r:
             residual = v if Z is None else v - J @ qdot  # (m,); q̇ = 0 before the first level
-            c = U[:, :r].T @ residual  # (r,)
-            sr = s[:r]
-            c = c * (sr / (sr * sr + d2)) if d2 else c / sr
+            c = residual @ U[:, :r]  # (r,)
+            if d2:
+                c *= [x / (x * x + d2) for x in sv[:r]]
+            else:
+                c /= s[:r]
             dq = W[:, :r] @ c  # (n,)
             qdot += dq
         else:

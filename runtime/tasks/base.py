@@ -13,6 +13,7 @@ the valid choices. Build one by its language name with :func:`make_task`.
 from __future__ import annotations
 
 import difflib
+import inspect
 from abc import ABC, abstractmethod
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -52,6 +53,12 @@ class Task(ABC):
     kind: ClassVar[str]
     robot: RobotModel = field(repr=False, compare=False)
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        clash = sorted(_METHODS & set(inspect.get_annotations(cls)))
+        if clash:  # a dataclass field would shadow the method of the same name
+            raise TaskError(f"task kind {cls.__name__}: parameters {clash} shadow Task methods")
+
     @property
     @abstractmethod
     def dim(self) -> int:
@@ -83,6 +90,8 @@ class Task(ABC):
         """
         return self
 
+
+_METHODS = frozenset({"dim", "error", "jacobian", "evaluate", "reference", "frozen"})
 
 TASK_KINDS: dict[str, type[Task]] = {}
 """Language name -> task class (``posture``, ``position``, ``walk``, ...)."""

@@ -146,3 +146,16 @@ def test_com_without_target_holds_the_starting_balance_point(robot, state):
     high = make_task("com", robot, target=(0.0, 0.0, 0.8))
     assert high.dim == 3
     assert high.error(state, StaticWorld())[2] == pytest.approx(state.com[2] - 0.8)
+
+
+def test_a_kind_whose_parameter_shadows_a_task_method_is_refused():
+    from dataclasses import dataclass
+
+    from runtime.tasks.base import Task
+
+    with pytest.raises(TaskError, match=r"\['reference'\] shadow Task methods"):
+
+        @dataclass(frozen=True)
+        class Bad(Task):
+            kind = "bad"
+            reference: float = 0.0
