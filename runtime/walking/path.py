@@ -48,6 +48,12 @@ class Pose2D:
             self.yaw + local.yaw,
         )
 
+    def relative(self, other: Pose2D) -> Pose2D:
+        """``other`` (same frame as this pose) expressed in this pose's frame."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        dx, dy = other.x - self.x, other.y - self.y
+        return Pose2D(c * dx + s * dy, -s * dx + c * dy, wrap_angle(other.yaw - self.yaw))
+
     def offset(self, lateral: float) -> Pose2D:
         """The pose moved by ``lateral`` (m) along its left normal."""
         return self.compose(Pose2D(0.0, lateral, 0.0))

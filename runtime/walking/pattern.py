@@ -98,6 +98,7 @@ class WalkingPattern:
         q0 = np.array(robot.q_reference if q0 is None else q0, dtype=float)
         self.ik = ik = LegIK(robot, q0)
         start = measure_start(ik, q0)
+        self.plan = plan = plan.in_start_frame(start.frame)
         self.com_height = com_height if com_height is not None else start.com[2] - start.ground_z
         self.steps: tuple[Footstep, ...] = plan.footsteps(plan.width or start.width, start.frame)
         n = round(plan.duration / dt) + 1

@@ -12,16 +12,17 @@ Timing (``period`` T, double-support ratio r)::
     hold  | DS T·r | SS T(1−r) | DS | SS | ... | DS T·r | settle
           ^ ZMP shifts to the stance foot during each double support; the swing foot moves in SS
 
-The ZMP is held midway between the feet for ``hold`` (one preview horizon, 1.6 s) before the
-first double support, so that the CoM starts at rest, and for ``settle`` after the last one, so
-that it ends at rest: :meth:`WalkPlan.finished` is true from then on.
+The ZMP is held between the feet (at the point under the CoM of the robot at rest, see
+:mod:`runtime.walking.zmp`) for ``hold`` (one preview horizon, 1.6 s) before the first double
+support, so that the CoM starts at rest, and for ``settle`` after the last one, so that it ends at
+rest: :meth:`WalkPlan.finished` is true from then on.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from typing import Any, ClassVar, Literal
 
@@ -97,11 +98,11 @@ class WalkPlan:
         _in_range("step", self.step, 0.0, 0.5, "m")
         _in_range("period", self.period, 0.2, 5.0, "s")
         _in_range("double_support", self.double_support, 0.0, 0.9, "(ratio of the period)")
-        _in_range("step_height", self.step_height, -1e-12, 0.3, "m")
+        _in_range("step_height", self.step_height, 0.0, 0.3, "m", low_closed=True)
         if self.width is not None:
             _in_range("width", self.width, 0.0, 0.6, "m")
-        _in_range("hold", self.hold, -1e-12, 60.0, "s")
-        _in_range("settle", self.settle, -1e-12, 60.0, "s")
+        _in_range("hold", self.hold, 0.0, 60.0, "s", low_closed=True)
+        _in_range("settle", self.settle, 0.0, 60.0, "s", low_closed=True)
         if self.first not in (None, "left", "right"):
             raise PlanError(f"first foot must be 'left' or 'right', got {self.first!r}")
         path = self.path()
@@ -123,6 +124,10 @@ class WalkPlan:
     def path(self) -> Path:
         """The centre line, in the plan's start frame."""
         raise NotImplementedError
+
+    def in_start_frame(self, start: Pose2D) -> WalkPlan:
+        """This plan with every pose given in the start frame ``start`` (world) of the robot."""
+        return self
 
     def centre_line(self, start: Pose2D = START) -> Path:
         """The centre line in the frame where the plan starts at ``start``."""
@@ -226,15 +231,27 @@ class ArcPlan(WalkPlan):
 
 @dataclass(frozen=True, kw_only=True)
 class GoalPlan(WalkPlan):
-    """Walk to ``goal`` (x, y) (m) in the start frame, arriving with ``heading`` (rad), along a
-    Dubins curve-straight-curve path of turning radius ``turn_radius`` (m)."""
+    """Walk to ``goal`` (x, y) (m), arriving with ``heading`` (rad), along a Dubins
+    curve-straight-curve path of turning radius ``turn_radius`` (m). ``frame`` says where the
+    goal is given: ``"start"`` (the plan's start frame) or ``"world"`` (the pattern re-expresses
+    it in the start frame measured on the robot; the plan's own duration assumes a robot
+    starting at the world origin)."""
 
     kind: ClassVar[str] = "to"
     goal: tuple[float, float]
     heading: float = 0.0
     turn_radius: float = 0.6
+    frame: Literal["start", "world"] = "start"
+
+    def in_start_frame(self, start: Pose2D) -> GoalPlan:
+        if self.frame == "start":
+            return self
+        local = start.relative(Pose2D(*self.goal, self.heading))
+        return replace(self, goal=(local.x, local.y), heading=local.yaw, frame="start")
 
     def path(self) -> Path:
+        if self.frame not in ("start", "world"):
+            raise PlanError(f"goal frame must be 'start' or 'world', got {self.frame!r}")
         if len(self.goal) != 2 or not all(math.isfinite(v) for v in self.goal):
             raise PlanError(f"goal must be two finite numbers (x, y) in m, got {self.goal!r}")
         return dubins_path(Pose2D(*self.goal, self.heading), self.turn_radius)
@@ -275,6 +292,11 @@ def _pieces(length: float, step: float) -> int:
     return max(1, math.ceil(length / step - 1e-9))
 
 
-def _in_range(name: str, value: float, low: float, high: float, unit: str) -> None:
-    if not isinstance(value, int | float) or not math.isfinite(value) or not low < value <= high:
-        raise PlanError(f"{name} must be in ({max(low, 0.0):g}, {high:g}] {unit}, got {value!r}")
+def _in_range(
+    name: str, value: float, low: float, high: float, unit: str, low_closed: bool = False
+) -> None:
+    ok = isinstance(value, int | float) and math.isfinite(value) and value <= high
+    ok = ok and (value >= low if low_closed else value > low)
+    if not ok:
+        bracket = "[" if low_closed else "("
+        raise PlanError(f"{name} must be in {bracket}{low:g}, {high:g}] {unit}, got {value!r}")

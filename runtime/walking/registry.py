@@ -2,7 +2,8 @@
 
 ``PLANS`` maps the language's plan keywords (``straight``, ``arc``, ``to``, ``stand``) to their
 factories; :func:`plan_from_args` builds one from the argument names the language uses
-(``sotlang.signatures``: ``height`` for the swing height, ``goal`` for the goal point), and
+(``sotlang.signatures``: ``height`` for the swing height, ``goal`` for the goal point, which the
+language gives in the world frame), and
 :func:`leg_reference_provider` turns any plan into what ``walk(plan)`` consumes: a
 :class:`~runtime.walking.pattern.WalkingPattern`, or a :class:`~runtime.walking.standing.Standing`
 posture for ``stand``.
@@ -24,6 +25,7 @@ if TYPE_CHECKING:
     from runtime.robots.model import RobotModel
 
 __all__ = [
+    "LANGUAGE_DEFAULTS",
     "LANGUAGE_NAMES",
     "PLANS",
     "StandPlan",
@@ -57,13 +59,16 @@ PLANS: Mapping[str, Callable[..., WalkPlan | StandPlan]] = {
 
 # language argument name -> factory argument name, where they differ
 LANGUAGE_NAMES: Mapping[str, str] = {"height": "step_height", "goal": "goal_xy"}
+# what the language means without saying it: a goal of `to` is in the world
+LANGUAGE_DEFAULTS: Mapping[str, Mapping[str, Any]] = {"to": {"frame": "world"}}
 
 
 def plan_from_args(kind: str, args: Mapping[str, Any]) -> WalkPlan | StandPlan:
     """The plan ``kind`` built from keyword ``args`` in SI units, named as in the language."""
     if kind not in PLANS:
         raise PlanError(f"unknown plan {kind!r}; plans: {', '.join(sorted(PLANS))}")
-    named = {LANGUAGE_NAMES.get(k, k): v for k, v in args.items() if v is not None}
+    named = dict(LANGUAGE_DEFAULTS.get(kind, {}))
+    named.update({LANGUAGE_NAMES.get(k, k): v for k, v in args.items() if v is not None})
     try:
         return PLANS[kind](**named)
     except TypeError as exc:

@@ -66,3 +66,9 @@ def test_pose_compose_and_offset() -> None:
     assert (q.x, q.y, q.yaw) == pytest.approx((1.0, 3.0, math.pi / 2 + 0.1))
     o = p.offset(0.5)  # left normal of a pose heading +y is −x
     assert (o.x, o.y) == pytest.approx((0.5, 2.0))
+
+
+def test_relative_is_the_inverse_of_compose() -> None:
+    a, b = Pose2D(0.3, -1.0, 2.0), Pose2D(-0.2, 0.5, -0.7)
+    back = a.compose(a.relative(b))
+    assert (back.x, back.y, wrap_angle(back.yaw - b.yaw)) == pytest.approx((b.x, b.y, 0.0))

@@ -120,3 +120,10 @@ def test_registry_names_the_language_keywords() -> None:
 def test_bad_plans_raise_plan_errors_that_name_the_parameter(make, word: str) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(PlanError, match=word):
         make()
+
+
+def test_zero_height_hold_and_settle_are_allowed() -> None:
+    plan = straight(0.4, 0.2, 0.8, step_height=0.0, hold=0.0, settle=0.0)
+    assert plan.duration == pytest.approx(3 * 0.8 + 0.16)
+    with pytest.raises(PlanError, match=r"step_height must be in \[0, 0.3\] m"):
+        straight(0.4, 0.2, 0.8, step_height=-0.01)

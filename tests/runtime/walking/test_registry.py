@@ -47,3 +47,19 @@ def test_leg_reference_provider_for_each_kind(robot: RobotModel) -> None:
     walk = leg_reference_provider(robot, short, second_stage=False)
     assert isinstance(walk, WalkingPattern) and not walk.finished(0.0)
     np.testing.assert_allclose(walk.leg_reference(0.0).q, legs, atol=1e-8)
+
+
+def test_language_goals_are_in_the_world_frame(robot: RobotModel) -> None:
+    """`to(goal, heading)` in a mission means the world: the pattern re-expresses it in the
+    start frame measured on the robot (the soles' midpoint is 9 mm behind the base at the
+    origin), so the feet end centred on the goal."""
+    plan = plan_from_args(
+        "to",
+        {"goal": (0.6, 0.2), "heading": 0.4, "step": 0.2, "period": 0.8, "hold": 0.8},
+    )
+    assert isinstance(plan, GoalPlan) and plan.frame == "world"
+    walk = leg_reference_provider(robot, plan, second_stage=False)
+    assert isinstance(walk, WalkingPattern)
+    last = [f.pose for f in walk.footprints[-2:]]
+    np.testing.assert_allclose(0.5 * (last[0].xy + last[1].xy), (0.6, 0.2), atol=1e-9)
+    assert last[0].yaw == pytest.approx(0.4) and last[1].yaw == pytest.approx(0.4)
