@@ -32,16 +32,12 @@ def test_gain_table_matches_design_reference() -> None:
     assert Gd[0] == pytest.approx(-Gi, rel=1e-12)  # Kajita's sign: Gd(1) = −Gi
 
 
-def test_standard_gravity_would_not_reproduce_the_table() -> None:
+def test_standard_gravity_would_not_reproduce_the_table(monkeypatch: pytest.MonkeyPatch) -> None:
     """g = 9.81 reproduces §6; 9.80665 misses Gd(320) by more than 1e-4 (it is 8.5e-4 off)."""
     import runtime.walking.preview as preview
 
-    saved = preview.GRAVITY
-    try:
-        preview.GRAVITY = 9.80665
-        Gd_std = preview_gains(0.005, 0.814, 1.6).Gd
-    finally:
-        preview.GRAVITY = saved
+    monkeypatch.setattr(preview, "GRAVITY", 9.80665)
+    Gd_std = preview_gains(0.005, 0.814, 1.6).Gd
     assert abs(Gd_std[-1] / -5.028 - 1.0) > 5e-4
 
 
