@@ -17,14 +17,19 @@ __all__ = ["integrate_support_fixed", "place_base_on_support"]
 
 
 def place_base_on_support(
-    robot: RobotModel, q: np.ndarray, support_foot: SupportFoot, sole_in_world: pin.SE3
+    robot: RobotModel,
+    q: np.ndarray,
+    support_foot: SupportFoot,
+    sole_in_world: pin.SE3,
+    data: pin.Data | None = None,
 ) -> np.ndarray:
     """Return q (nq,) with the base moved so the ``support_foot`` sole is at ``sole_in_world``.
 
     The joint angles are kept; only the base position (m) and quaternion (x, y, z, w) change:
-    ``oMb' = oMs* · (oMs)⁻¹ · oMb`` with ``oMs`` the sole pose that ``q`` gives.
+    ``oMb' = oMs* · (oMs)⁻¹ · oMb`` with ``oMs`` the sole pose that ``q`` gives. ``data``: a
+    ``pin.Data`` to compute into (scratch; creating one costs ~0.2 ms).
     """
-    data = robot.create_data()
+    data = robot.create_data() if data is None else data
     pin.framesForwardKinematics(robot.model, data, q)
     sole = robot.frame_id(robot.profile.feet[support_foot].frame)
     oMb = pin.XYZQUATToSE3(q[:7])
@@ -40,16 +45,18 @@ def integrate_support_fixed(
     qdot: np.ndarray,
     dt: float,
     support_foot: SupportFoot,
+    data: pin.Data | None = None,
 ) -> np.ndarray:
     """Configuration (nq,) after moving the controlled joints at ``qdot`` (nc,) rad/s for ``dt`` s.
 
     The support sole keeps its world pose; joints outside the controlled group do not move.
-    Exact for any step (the base is re-placed, not integrated), so it does not drift.
+    Exact for any step (the base is re-placed, not integrated), so it does not drift. ``data``:
+    a scratch ``pin.Data`` (it is overwritten).
     """
-    data = robot.create_data()
+    data = robot.create_data() if data is None else data
     pin.framesForwardKinematics(robot.model, data, q)
     sole_pose = data.oMf[robot.frame_id(robot.profile.feet[support_foot].frame)].copy()
     v = np.zeros(robot.nv)
     v[controlled_v(robot)] = qdot
     moved = pin.integrate(robot.model, q, v * dt)  # joint angles move; base moves in its frame
-    return place_base_on_support(robot, moved, support_foot, sole_pose)
+    return place_base_on_support(robot, moved, support_foot, sole_pose, data)
