@@ -30,7 +30,7 @@ from runtime.sim.grasp import GraspCriteria, GripperDrive
 from runtime.sim.hand import hand_path
 from runtime.sim.kinematic import KinematicMode
 from runtime.sim.objects import Motion, ObjectSpec, StillSpec
-from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer
+from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer, RenderStyle
 from runtime.sim.scene import SceneConfig, build_scene
 from runtime.sim.servos import ServoBank
 from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGains
@@ -304,26 +304,28 @@ class Simulation:
             raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
         return optical_pose(self.world.data, self.world.cameras[camera])
 
-    def render(self, camera: str) -> np.ndarray:
-        """Image (height, width, 3) uint8 of a robot camera of the profile, now."""
+    def render(self, camera: str, style: RenderStyle | None = None) -> np.ndarray:
+        """Image (height, width, 3) uint8 of a robot camera of the profile, now.
+
+        ``style`` defaults to :data:`runtime.sim.render.ROBOT_STYLE` (no skybox, reflections or
+        shadows; the robot drawn with its collision meshes).
+        """
         try:
             spec = self.robot.profile.cameras[camera]
         except KeyError:
             raise unknown_name("camera", camera, self.robot.profile.cameras) from None
-        return self._render(camera, spec.width, spec.height, False)
+        return self._render(camera, spec.width, spec.height, style or ROBOT_STYLE)
 
-    def render_external(self) -> np.ndarray:
+    def render_external(self, style: RenderStyle | None = None) -> np.ndarray:
         """Image of the external camera that follows the robot (for the video)."""
         w, h = self.scene.config.external.resolution
-        return self._render("external", w, h, True)
+        return self._render("external", w, h, style or EXTERNAL_STYLE)
 
-    def _render(self, camera: str, width: int, height: int, external: bool) -> np.ndarray:
+    def _render(self, camera: str, width: int, height: int, style: RenderStyle) -> np.ndarray:
         if self._renderer is None:
             self._renderer = OffscreenRenderer(self.world.model)
-        style = EXTERNAL_STYLE if external else ROBOT_STYLE
-        return self._renderer.render(
-            self.world.data, self.world.cameras[camera], width, height, style
-        )
+        cam = self.world.cameras[camera]
+        return self._renderer.render(self.world.data, cam, width, height, style)
 
     def close_renderer(self) -> None:
         """Free the OpenGL context, if one was made."""
