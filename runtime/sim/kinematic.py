@@ -10,7 +10,11 @@ When the support foot changes, the new one is anchored where it is. The finger j
 their gripper joint through the same mimic relations as in the dynamic scene. The objects follow
 their hands; a gripper closing on an object stops when its jaws touch it on both sides, and the
 object is then attached to the grip frame (keeping its pose relative to it) until it opens.
-Velocities are finite differences over the tick, v = (q ⊖ q⁻)/T.
+Velocities are finite differences over the tick, v = (q ⊖ q⁻)/T, and so are accelerations.
+
+There are no contact forces, but the ZMP the commanded motion needs is known: the floating-base
+part of the inverse dynamics (RNEA) at (q, v, a) is the external wrench (f, n) the floor must
+apply, and on the floor z = 0, with n taken about the world origin, p = (−n_y/f_z, n_x/f_z).
 """
 
 from __future__ import annotations
@@ -55,10 +59,12 @@ class KinematicMode:
         self.support_pose = pin.SE3.Identity()
         self.q = world.robot.q_reference.copy()
         self.v = np.zeros(world.robot.nv)
+        self.a = np.zeros(world.robot.nv)
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
         self.q = q0.copy()
         self.v = np.zeros(self.world.robot.nv)
+        self.a = np.zeros(self.world.robot.nv)
         self.attached.clear()
         self.support_pose = self._sole_pose(self.q, self.support_foot)
         self._write(0.0)
@@ -85,8 +91,9 @@ class KinematicMode:
         sole_in_base = self._sole_pose(q, self.support_foot)
         base = self.support_pose * sole_in_base.inverse()
         q[:7] = pin.SE3ToXYZQUAT(base)
-        self.v = pin.difference(self.world.robot.model, self.q, q) / duration
-        self.q = q
+        v = pin.difference(self.world.robot.model, self.q, q) / duration
+        self.a = (v - self.v) / duration
+        self.q, self.v = q, v
         self._write(t0 + duration)
         self._attach_on_contact()
         return duration
@@ -140,9 +147,17 @@ class KinematicMode:
         return gripper in self.attached and self.attached[gripper][0] == obj
 
     def foot_contacts(self) -> dict[str, FootContact]:
-        """No forces in a kinematic world: NaN loads."""
+        """No contact forces in a kinematic world: NaN loads."""
         nan = np.full(3, np.nan)
         return {side: FootContact(nan, nan, nan) for side in self.sole_frames}
 
     def zmp(self) -> np.ndarray:
-        return np.full(3, np.nan)
+        """The ZMP (3,) the commanded motion needs (see the module docstring)."""
+        model = self.world.robot.model
+        wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)[:6]  # base frame
+        base = pin.XYZQUATToSE3(self.q[:7])
+        f = base.rotation @ wrench[:3]
+        n = base.rotation @ wrench[3:] + np.cross(base.translation, f)
+        if f[2] <= 1e-6:
+            return np.full(3, np.nan)
+        return np.array([-n[1] / f[2], n[0] / f[2], 0.0])

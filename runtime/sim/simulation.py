@@ -50,7 +50,7 @@ class GroundTruth:
     t: float
     base: pin.SE3
     com: np.ndarray  # (3,) m
-    zmp: np.ndarray  # (3,) m on the floor; NaN in kinematic mode or in the air
+    zmp: np.ndarray  # (3,) m on the floor (kinematic mode: the one the motion needs)
     foot_forces: Mapping[str, np.ndarray]  # side -> (3,) N, world frame
     objects: Mapping[str, np.ndarray]  # name -> (3,) m
     fell: bool
@@ -277,7 +277,8 @@ class Simulation:
         return self.mode.foot_contacts()
 
     def zmp(self) -> np.ndarray:
-        """ZMP (3,) from the foot contact forces; NaN in kinematic mode or without contact."""
+        """ZMP (3,) on the floor: from the foot contact forces (dynamic; NaN in the air), or the
+        one the commanded motion needs (kinematic: inverse dynamics, no contacts)."""
         return self.mode.zmp()
 
     def fell(self) -> bool:

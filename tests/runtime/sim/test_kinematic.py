@@ -75,8 +75,14 @@ def test_a_closing_gripper_attaches_the_ball_and_carries_it(sim):
     assert not sim.holding("right_gripper", "ball")
 
 
-def test_no_forces_in_a_kinematic_world(sim):
-    sim.step(half_sitting(sim))
-    assert np.isnan(sim.zmp()).all()
+def test_no_contact_forces_but_the_zmp_the_motion_needs(sim):
+    q = half_sitting(sim)
+    sim.step(q)
+    sim.step(q)
     assert all(np.isnan(c.force).all() for c in sim.foot_contacts().values())
+    np.testing.assert_allclose(sim.zmp()[:2], sim.com()[:2], atol=1e-9)  # at rest
+    shoulder = sim.controlled.index("arm_right_1_joint")
+    q[shoulder] += 0.02  # a sudden arm swing needs a moment from the floor: the ZMP moves
+    sim.step(q)
+    assert np.linalg.norm(sim.zmp()[:2] - sim.com()[:2]) > 0.01
     assert not sim.fell()
