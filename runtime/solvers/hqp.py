@@ -80,21 +80,25 @@ def hqp_solve(
         i = int(bad[0])
         raise SolverError(f"bounds are empty at joint {i}: lower {lo[i]} > upper {hi[i]}")
     x = np.clip(np.zeros(n), lo, hi)  # a feasible start
+    lo_in, hi_in = lo - _SLACK, hi + _SLACK
     Z = np.eye(n)
+    identity = True  # Z is still the identity: skip the products with it
     bound = False
     for i, (J, v) in enumerate(checked):
         if Z.shape[1] == 0:
             break
-        A = J @ Z  # (m, k)
+        A = J if identity else J @ Z  # (m, k)
         b = v - J @ x  # (m,)
         U, s, Vt = _svd(A)
         sv = s.tolist()
         tol = rcond * max(1.0, sv[0]) if sv else 0.0
         r = sum(1 for value in sv if value > tol)
-        y = Vt[:r].T @ ((U[:, :r].T @ b) / s[:r])  # (k,) unconstrained step, eq. (1)
-        if _inside(x + Z @ y, lo, hi):
-            x = x + Z @ y
-            Z = Z @ Vt[r:].T  # (n, k - r): keep this level's residual for every level below
+        W = Vt.T if identity else Z @ Vt.T  # (n, k): kept directions, then the null space
+        trial = x + W[:, :r] @ ((b @ U[:, :r]) / s[:r])  # the unconstrained step, eq. (1)
+        if (trial >= lo_in).all() and (trial <= hi_in).all():
+            x = trial
+            Z = W[:, r:]  # (n, k - r): keep this level's residual for every level below
+            identity = False
             continue
         y, active = _level_qp(A, b, Z, x, lo, hi, solver, f"level {i}")
         x = x + Z @ y
@@ -102,6 +106,7 @@ def hqp_solve(
         # The level's optimal set: same A y, and every bound with a positive multiplier stays
         # active (complementary slackness holds for all optimal points of a convex QP).
         Z = Z @ _null_space(np.vstack([A, active]), rcond)
+        identity = False
     if bound and Z.shape[1]:
         step = -Z @ (Z.T @ x)  # the unconstrained smallest-norm correction
         if not _inside(x + step, lo, hi):
