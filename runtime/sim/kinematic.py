@@ -9,7 +9,8 @@ joint angles) and ʷT_s the sole's stored world pose,
 When the support foot changes, the new one is anchored where it is. The finger joints follow
 their gripper joint through the same mimic relations as in the dynamic scene. The objects follow
 their hands; a gripper closing on an object stops when its jaws touch it on both sides, and the
-object is then attached to the grip frame (keeping its pose relative to it) until it opens.
+object is then attached to the grip frame (keeping its pose relative to it) until it opens; the
+hand has let go of it, so from then on it stays where the gripper leaves it (no gravity here).
 Velocities are finite differences over the tick, v = (q ⊖ q⁻)/T, and so are accelerations.
 
 There are no contact forces, but the ZMP the commanded motion needs is known: the floating-base
@@ -55,6 +56,8 @@ class KinematicMode:
         }
         self.closing: dict[str, bool] = {}
         self.attached: dict[str, tuple[str, pin.SE3, float]] = {}  # gripper -> (obj, offset, q)
+        self.held_by_hand = dict.fromkeys(world.objects, True)
+        self.resting: dict[str, np.ndarray] = {}  # object let go by hand and gripper -> position
         self.support_foot = "left"
         self.support_pose = pin.SE3.Identity()
         self.q = world.robot.q_reference.copy()
@@ -66,6 +69,8 @@ class KinematicMode:
         self.v = np.zeros(self.world.robot.nv)
         self.a = np.zeros(self.world.robot.nv)
         self.attached.clear()
+        self.held_by_hand = dict.fromkeys(self.world.objects, True)
+        self.resting.clear()
         self.support_pose = self._sole_pose(self.q, self.support_foot)
         self._write(0.0)
 
@@ -115,6 +120,8 @@ class KinematicMode:
             if name in held:
                 g, offset = held[name]
                 w.place_object(name, (self.pin_data.oMf[self.grip_frames[g]] * offset).translation)
+            elif name in self.resting:
+                w.place_object(name, self.resting[name])
             else:
                 w.place_object(name, self.hands[name].position(t))
         mujoco.mj_fwdPosition(m, d)
@@ -136,12 +143,14 @@ class KinematicMode:
                     offset = grip.inverse() * pin.SE3(np.eye(3), w.object_position(obj))
                     q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
                     self.attached[gripper] = (obj, offset, q_stop)
+                    self.held_by_hand[obj] = False
                     break
 
     def set_closing(self, gripper: str, closing: bool) -> None:
         self.closing[gripper] = closing
-        if not closing:
-            self.attached.pop(gripper, None)
+        if not closing and gripper in self.attached:
+            obj = self.attached.pop(gripper)[0]
+            self.resting[obj] = self.world.object_position(obj)
 
     def holding(self, gripper: str, obj: str) -> bool:
         return gripper in self.attached and self.attached[gripper][0] == obj

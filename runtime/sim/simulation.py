@@ -263,6 +263,11 @@ class Simulation:
         """True position (3,) of an object's centre, world frame (m)."""
         return self.world.object_position(name)
 
+    def held_by_hand(self, name: str) -> bool:
+        """Whether the person's hand still holds object ``name`` (it lets go once it is grasped)."""
+        self.world.slots(name)
+        return self.mode.held_by_hand[name]
+
     def hand_position(self, name: str) -> np.ndarray:
         """Where the person's hand is for object ``name`` at the current time (m)."""
         self.world.slots(name)

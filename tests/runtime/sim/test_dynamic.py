@@ -80,14 +80,14 @@ def test_gripper_closes_on_the_ball_and_keeps_it_when_the_hand_lets_go(robot):
     for _ in range(20):
         sim.step(q)
     assert not sim.holding("right_gripper", "ball")
-    assert sim.mode.held_by_hand["ball"]
+    assert sim.held_by_hand("ball")
     sim.close("right_gripper")
     for _ in range(200):  # up to 1 s
         sim.step(q)
         if sim.holding("right_gripper", "ball"):
             break
     assert sim.holding("right_gripper", "ball")
-    assert not sim.mode.held_by_hand["ball"]  # the hand let go
+    assert not sim.held_by_hand("ball")  # the hand let go
     assert not sim.holding("left_gripper", "ball")
     grip = sim.world.frame_pose("right_gripper")
     in_grip = grip.actInv(sim.object_position("ball"))

@@ -70,9 +70,14 @@ def test_a_closing_gripper_attaches_the_ball_and_carries_it(sim):
         sim.step(q)
     moved = sim.world.frame_pose("right_gripper").actInv(sim.object_position("ball"))
     np.testing.assert_allclose(moved, in_grip, atol=1e-9)
+    assert not sim.held_by_hand("ball")
     sim.open("right_gripper")
-    sim.step(q)
+    left_at = sim.object_position("ball")
+    for _ in range(10):
+        q[elbow] += 0.01
+        sim.step(q)
     assert not sim.holding("right_gripper", "ball")
+    np.testing.assert_array_equal(sim.object_position("ball"), left_at)  # stays where let go
 
 
 def test_no_contact_forces_but_the_zmp_the_motion_needs(sim):
