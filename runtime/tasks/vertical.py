@@ -83,8 +83,17 @@ class Vertical(Task):
         return R[:, 1] - self._y_ref(R)
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        y = state.placement(self._frame).rotation[:, 1]
-        return -pin.skew(y) @ state.jacobian(self._frame, "world")[3:]
+        return self._jacobian(state.placement(self._frame).rotation, state)
+
+    def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
+        R = state.placement(self._frame).rotation
+        return R[:, 1] - self._y_ref(R), self._jacobian(R, state)
+
+    def _jacobian(self, R: np.ndarray, state: KinematicState) -> np.ndarray:
+        # −[y]× R ω_l = −R (e_y × ω_l) = −R (ω_z, 0, −ω_x): from the local Jacobian, which the
+        # gripper's other tasks already asked for
+        w = state.jacobian(self._frame, "local")  # (6, nc)
+        return np.outer(R[:, 2], w[3]) - np.outer(R[:, 0], w[5])
 
     def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
         R = state.placement(self._frame).rotation
