@@ -166,7 +166,7 @@ class Simulation:
         grippers: Mapping[str, Literal["open", "close"]] | None = None,
         duration: float | None = None,
         velocities: np.ndarray | None = None,
-        support: SupportPhase = "double",
+        support: SupportPhase | None = None,
         support_foot: Foot | None = None,
     ) -> None:
         """Advance one control tick (``duration``, default ``control_dt``) towards ``targets``.
@@ -174,7 +174,10 @@ class Simulation:
         ``targets``: (30,) references of the ``controlled`` joints, or (nq,) a configuration.
         ``velocities``: their rates (30,) or (nv,) for the servos' feed-forward (default: the
         change of target over the tick). ``support``/``support_foot``: the walking phase (as in
-        :class:`runtime.walking.LegReference`); the kinematic mode keeps ``support_foot`` fixed.
+        :class:`runtime.walking.LegReference`); the stabiliser stands on ``support`` (or on
+        ``support_foot`` in double support) and the kinematic mode keeps ``support_foot`` fixed.
+        Without them, the dynamic mode reads the phase from the measured foot loads (a foot
+        bearing under 10 % of the weight is in the air) and the kinematic mode keeps the last.
         """
         duration = self.control_dt if duration is None else float(duration)
         if duration <= 0.0:
@@ -188,8 +191,10 @@ class Simulation:
             self.open(name) if command == "open" else self.close(name)
         previous = np.array([d.reference for d in self.grippers.values()])
         gripper_refs = np.array([d.advance(duration) for d in self.grippers.values()])
+        if support is None:
+            support = self._measured_support()
         self.support = support
-        self.support_foot = support_foot or self.support_foot
+        self.support_foot = support_foot or (self.support_foot if support == "double" else support)
         if self.stabilizer is not None:
             controlled = self.stabilizer.correct(self, controlled)
         actuated = np.concatenate([controlled, gripper_refs])
@@ -198,6 +203,18 @@ class Simulation:
         if isinstance(self.mode, KinematicMode):
             self.mode.anchor(self.support_foot)
         self.t += self.mode.advance(actuated, rates, duration, self.t)
+
+    def _measured_support(self) -> SupportPhase:
+        if isinstance(self.mode, KinematicMode):
+            return self.support
+        loads = {side: c.normal for side, c in self.mode.foot_contacts().items()}
+        total = sum(loads.values())
+        down = [side for side, f in loads.items() if f > 0.1 * total]
+        if down == ["left"]:
+            return "left"
+        if down == ["right"]:
+            return "right"
+        return "double"
 
     def _controlled(
         self, x: np.ndarray, label: str, full_idx: np.ndarray, full: int | None = None

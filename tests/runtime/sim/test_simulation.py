@@ -90,3 +90,24 @@ def test_collapsing_legs_is_a_fall(robot):
         if sim.fell():
             break
     assert sim.fell()
+
+
+def test_support_phase_is_read_from_the_foot_loads_when_not_given(robot):
+    sim = Simulation(robot)
+    sim.reset()
+    q = half_sitting(sim)
+    sim.step(q)
+    assert sim.support == "double"
+    hip = sim.controlled.index("leg_right_3_joint")
+    knee = sim.controlled.index("leg_right_4_joint")
+    shift = sim.controlled.index("leg_left_2_joint"), sim.controlled.index("leg_left_6_joint")
+    for k in range(200):  # lean onto the left foot, then lift the right one
+        s = min(1.0, k / 100)
+        q[list(shift)] = half_sitting(sim)[list(shift)] + np.array([-0.08, 0.08]) * s
+        if k > 120:
+            q[hip] -= 0.003
+            q[knee] += 0.006
+        sim.step(q)
+    assert sim.support == "left" and sim.support_foot == "left"
+    assert sim.foot_contacts()["right"].normal == pytest.approx(0.0, abs=1e-6)
+    assert not sim.fell()
