@@ -42,37 +42,44 @@ class FootContact:
 def foot_contacts(
     model: mujoco.MjModel, data: mujoco.MjData, sole_geoms: Mapping[str, int]
 ) -> dict[str, FootContact]:
-    """Forces of the floor on each sole geom (side -> :class:`FootContact`)."""
-    ncon = data.ncon
-    geoms = data.contact.geom[:ncon]  # (ncon, 2)
+    """Forces of the floor on each sole geom (side -> :class:`FootContact`).
+
+    A plain loop: a handful of contacts (4 per flat sole) costs less than numpy's call overhead.
+    """
+    side_of = {int(g): s for s, g in sole_geoms.items()}
+    force = {s: [0.0, 0.0, 0.0] for s in sole_geoms}
+    moment = {s: [0.0, 0.0, 0.0] for s in sole_geoms}
+    pressure = {s: [0.0, 0.0, 0.0] for s in sole_geoms}  # Σ p_i f_zi
+    n = data.ncon
+    geoms, addresses = data.contact.geom[:n].tolist(), data.contact.efc_address[:n].tolist()
+    frames, positions = data.contact.frame[:n].tolist(), data.contact.pos[:n].tolist()
+    efc = data.efc_force.tolist()
+    for i in range(n):
+        g1, g2 = geoms[i]
+        side = side_of.get(g1) or side_of.get(g2)
+        adr = addresses[i]
+        if side is None or adr < 0:
+            continue
+        # Elliptic cones (the scene's): efc_force holds (normal, tangent 1, tangent 2).
+        fn, f1, f2 = efc[adr], efc[adr + 1], efc[adr + 2]
+        a = frames[i]  # rows: normal, tangent 1, tangent 2
+        sign = -1.0 if g1 in side_of else 1.0  # the force acts on geom2
+        f = [sign * (a[k] * fn + a[3 + k] * f1 + a[6 + k] * f2) for k in range(3)]
+        p = positions[i]
+        acc, mom, pre = force[side], moment[side], pressure[side]
+        for k in range(3):
+            acc[k] += f[k]
+            pre[k] += p[k] * f[2]
+        mom[0] += p[1] * f[2] - p[2] * f[1]
+        mom[1] += p[2] * f[0] - p[0] * f[2]
+        mom[2] += p[0] * f[1] - p[1] * f[0]
     out = {}
-    for side, geom in sole_geoms.items():
-        rows = np.flatnonzero((geoms == geom).any(axis=1) & (data.contact.efc_address[:ncon] >= 0))
-        # Elliptic cones (the scene's): efc_force holds (normal, tangent 1, tangent 2) per contact.
-        adr = data.contact.efc_address[rows]
-        local = data.efc_force[adr[:, None] + np.arange(3)]  # (k, 3) in each contact frame
-        frames = data.contact.frame[rows].reshape(-1, 3, 3)  # rows of each: the frame's axes
-        sign = np.where(geoms[rows, 0] == geom, -1.0, 1.0)  # the force acts on geom2
-        forces = sign[:, None] * np.einsum("kij,ki->kj", frames, local)  # (k, 3) world
-        points = data.contact.pos[rows]  # (k, 3)
-        force = forces.sum(axis=0)
-        moment = _cross(points, forces).sum(axis=0)
-        fz = force[2]
-        cop = (points * forces[:, 2:3]).sum(axis=0) / fz if fz > 1e-6 else np.full(3, np.nan)
-        out[side] = FootContact(force, cop, moment)
+    for side in sole_geoms:
+        total = np.array(force[side])
+        fz = total[2]
+        cop = np.array(pressure[side]) / fz if fz > 1e-6 else np.full(3, np.nan)
+        out[side] = FootContact(total, cop, np.array(moment[side]))
     return out
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross product of (k, 3) arrays (np.cross is slow on small arrays)."""
-    return np.stack(
-        [
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ],
-        axis=1,
-    )
 
 
 def zmp(contacts: Mapping[str, FootContact]) -> np.ndarray:
