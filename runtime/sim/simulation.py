@@ -1,11 +1,14 @@
-"""The simulated world the engine runs a mission in: one interface, two modes.
+"""The simulated world the engine runs a mission in: one interface, two modes. ::
 
->>> sim = Simulation("talos", objects=[sphere("ball", 0.04, "red", (1.4, -0.35, 1.0))],
-...                  motions={"ball": DriftSpec(0.02, 0.05)}, mode="dynamic", seed=7)
->>> sim.reset()                                    # half-sitting, soles on the floor
->>> sim.step(q_ref_30)                             # one control tick (5 ms): 5 physics steps
->>> sim.close("right_gripper"); sim.holding("right_gripper", "ball")
->>> image = sim.render("left")                     # (240, 320, 3) uint8, only when asked
+    sim = Simulation("talos", objects=[sphere("ball", 0.04, "red", (1.4, -0.35, 1.0))],
+                     motions={"ball": DriftSpec(0.02, 0.05)}, mode="dynamic", seed=7)
+    sim.reset()                                   # half-sitting, soles on the floor
+    sim.step(q_ref, velocities=qdot_ref,          # one control tick (5 ms): 5 physics steps
+             support=ref.support, support_foot=ref.support_foot)
+    sim.close("right_gripper")                    # closes at 1 rad/s
+    sim.holding("right_gripper", "ball")          # jaws on both sides, above a force
+    image = sim.render("left")                    # (240, 320, 3) uint8, only when asked
+    pose = sim.camera_pose("left")                # its optical frame in the world, now
 
 ``step`` takes the references of the profile's ``controlled`` joints (30, rad, eq. (13) order) or
 a full Pinocchio configuration (nq,) whose joint part is used. Measurements (``q``, ``v``) follow

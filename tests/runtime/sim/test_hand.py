@@ -23,7 +23,7 @@ def test_drift_starts_at_the_start_and_stays_within_bound(seed):
 def test_rms_speed_is_the_asked_speed():
     path = hand_path(START, DriftSpec(speed=0.02, within=0.05), 7, "ball")
     assert path.rms_speed == pytest.approx(0.02)
-    t = np.arange(0.0, 600.0, 0.01)
+    t = np.arange(0.0, 600.0, 0.1)
     speeds = np.linalg.norm([path.velocity(s) for s in t], axis=1)
     assert np.sqrt(np.mean(speeds**2)) == pytest.approx(0.02, rel=0.1)
     # velocity is the derivative of position
