@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import zlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -34,11 +34,15 @@ class HandPath:
     amplitude: np.ndarray  # (K, 3) m
     rate: np.ndarray  # (K, 3) rad/s
     phase: np.ndarray  # (K, 3) rad
+    origin: np.ndarray = field(init=False, repr=False)  # (3,) start − Σ a ⊙ sin φ
+
+    def __post_init__(self) -> None:
+        origin = self.start - (self.amplitude * np.sin(self.phase)).sum(axis=0)
+        object.__setattr__(self, "origin", origin)  # x(t) = origin + Σ a ⊙ sin(ω t + φ)
 
     def position(self, t: float) -> np.ndarray:
         """Hand position (3,) at time ``t`` (s), world frame (m)."""
-        arg = self.rate * t + self.phase
-        return self.start + np.sum(self.amplitude * (np.sin(arg) - np.sin(self.phase)), axis=0)
+        return self.origin + (self.amplitude * np.sin(self.rate * t + self.phase)).sum(axis=0)
 
     def velocity(self, t: float) -> np.ndarray:
         """Hand velocity (3,) at time ``t`` (s), m/s."""

@@ -132,7 +132,8 @@ class ServoBank:
     def apply(self, data: mujoco.MjData, fraction: float, dt: float) -> None:
         """Write ``data.ctrl`` for the physics step at ``fraction`` ∈ (0, 1] of the ramp."""
         r = self.previous + fraction * (self.target - self.previous)
-        self.integral += (r - data.qpos[self.qpos]) * dt
-        np.clip(self.integral, -self.integral_max, self.integral_max, out=self.integral)
-        u = r + self.kv_over_kp * self.rate + self.ki_over_kp * self.integral
-        data.ctrl[self.actuators] = u
+        integral = self.integral + (r - data.qpos[self.qpos]) * dt
+        self.integral = np.minimum(np.maximum(integral, -self.integral_max), self.integral_max)
+        data.ctrl[self.actuators] = (
+            r + self.kv_over_kp * self.rate + self.ki_over_kp * self.integral
+        )
