@@ -7,6 +7,7 @@ Gains are rates in 1/s (λ of ė* = −λe, §II-A; κ of eq. 4).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from types import MappingProxyType
 
 from sotlang import ast, checked, codes
@@ -42,8 +43,8 @@ def _bind(
     sig = _lookup(st, call, registry, what)
     if sig is None:
         return None
-    args, _ok = st.binder.bind(sig, call)
-    return sig.name, MappingProxyType(args)
+    args, ok = st.binder.bind(sig, call)
+    return (sig.name, MappingProxyType(args)) if ok else None
 
 
 def check_object(st: CheckState, s: ast.ObjectStmt) -> None:
@@ -92,8 +93,38 @@ def check_task(st: CheckState, s: ast.TaskStmt) -> None:
     gain = _gain(st, s.gain, f"task '{s.name.text}'", s.kind)
     if bound is None or gain is None:
         return
+    if bound[0] == "posture" and not _posture_fits(st, s.kind, bound[1]):
+        return
     kind = TASK_KINDS[bound[0]]
     st.tasks[s.name.text] = checked.Task(s.name.text, kind.name, bound[1], gain, kind.error, s.span)
+
+
+def _posture_fits(st: CheckState, call: ast.Call, args: Mapping[str, checked.Value]) -> bool:
+    """A posture target given per joint has one angle for each joint of the group."""
+    group, target = args.get("group"), args.get("target")
+    if st.profile is None or not isinstance(group, checked.Ref) or not isinstance(target, tuple):
+        return True
+    joints = st.profile.joint_groups[group.name]
+    if len(target) == len(joints):
+        return True
+    where = next(
+        (
+            a
+            for i, a in enumerate(call.args)
+            if (a.keyword and a.keyword.text == "target") or i == 1
+        ),
+        call,
+    )
+    st.diags.append(
+        codes.TUPLE_SIZE(
+            where.span,
+            f"joint group '{group.name}' has {len(joints)} joints, the target gives "
+            f"{len(target)} angles",
+            note=f"{group.name}: {', '.join(joints)}",
+            help="give one angle for every joint, or a single angle for all",
+        )
+    )
+    return False
 
 
 def check_avoid(st: CheckState, s: ast.AvoidStmt) -> None:

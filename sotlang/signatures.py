@@ -83,6 +83,9 @@ class Function(Signature):
     bare: bool = False  # written without brackets (``time``)
     nonnegative: bool = False  # its value is never below zero (used by lint)
 
+    def __str__(self) -> str:
+        return self.name if self.bare else super().__str__()
+
 
 def _q(dim: Dimension, size: int | None = None) -> Quantity:
     return Quantity(dim, size)
@@ -116,7 +119,12 @@ TASK_KINDS: dict[str, TaskKind] = {
             "joints of the group",
             "e = q_group − target; a single angle applies to every joint of the group.",
             Param("group", _GROUP),
-            Param("target", OneOf((_q(ANGLE), _q(ANGLE, ANY_SIZE)))),
+            Param(
+                "target",
+                OneOf((_q(ANGLE), _q(ANGLE, ANY_SIZE))),
+                default=0.0,
+                doc="one angle for every joint, or one per joint",
+            ),
         ),
         _kind(
             "position",
@@ -132,7 +140,9 @@ TASK_KINDS: dict[str, TaskKind] = {
             "3",
             "e = log(R*ᵀ R): the frame's orientation towards roll-pitch-yaw angles in the world.",
             Param("frame", _FRAME),
-            Param("target", _q(ANGLE, 3), doc="roll, pitch, yaw in the world"),
+            Param(
+                "target", _q(ANGLE, 3), default=(0.0, 0.0, 0.0), doc="roll, pitch, yaw in the world"
+            ),
         ),
         _kind(
             "com",
@@ -168,8 +178,11 @@ TASK_KINDS: dict[str, TaskKind] = {
             "vertical",
             NUMBER,
             "3 (rank 2)",
-            "e_vert = y_rh − y_ref: the gripper's y axis kept vertical (eq. 24–25).",
+            "e_vert = y_rh − y_ref with y_ref = z_rh × a: the plane (x_rh, z_rh) of the gripper "
+            "kept in a plane that contains the world axis a (eq. 24–25).",
             Param("gripper", _GRIPPER),
+            Param("axis", _q(NUMBER, 3), default=(0.0, 0.0, 1.0), doc="a, in the world (vertical)"),
+            Param("normal", _q(NUMBER, 3), default=None, doc="a fixed y_ref; default: z_rh × a"),
         ),
     )
 }
@@ -250,22 +263,23 @@ MOTIONS: dict[str, Signature] = {
     "still": Signature("still", (), "The object does not move."),
 }
 
+# Ranges as runtime.walking.plans accepts them, so that a mission lint accepts also walks.
 _STEP = (
-    Param("step", _q(LENGTH), range=POSITIVE, doc="step length"),
-    Param("period", _q(TIME), range=POSITIVE, doc="duration of one step"),
+    Param("step", _q(LENGTH), range=Range(0.0, 0.5, low_open=True), doc="step length"),
+    Param("period", _q(TIME), range=Range(0.2, 5.0, low_open=True), doc="duration of one step"),
     Param(
         "width",
         _q(LENGTH),
         default=None,
-        range=POSITIVE,
+        range=Range(0.0, 0.6, low_open=True),
         doc="lateral distance between the feet; default: as at the start",
     ),
-    Param("height", _q(LENGTH), default=0.05, range=NONNEGATIVE, doc="swing-foot height"),
+    Param("height", _q(LENGTH), default=0.05, range=Range(0.0, 0.3), doc="swing-foot height"),
     Param(
         "double_support",
         _q(NUMBER),
         default=0.2,
-        range=Range(0.0, 1.0, high_open=True),
+        range=Range(0.0, 0.9, low_open=True),
         doc="fraction of a period on both feet",
     ),
 )
@@ -296,6 +310,12 @@ PLANS: dict[str, Signature] = {
             *_STEP,
         ),
         "Walk to a point of the ground and turn to a heading.",
+    ),
+    "stand": Signature(
+        "stand",
+        (),
+        "Stand still on both feet: `walk` holds the legs at their initial posture; "
+        "`finished` is true from the start.",
     ),
 }
 

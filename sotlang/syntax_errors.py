@@ -194,6 +194,20 @@ def _bracket_depth(text: str, offset: int) -> tuple[int, bool]:
     return depth, colon
 
 
+def _after_grouping_bracket(text: str, offset: int) -> bool:
+    """True when the token follows the ')' of a bracketed expression (not of a call)."""
+    before = text[:offset].rstrip()
+    if not before.endswith(")"):
+        return False
+    depth = 0
+    for i in range(len(before) - 1, -1, -1):
+        depth += {")": 1, "(": -1}.get(before[i], 0)
+        if depth == 0:
+            head = before[:i].rstrip()
+            return not head or not (head[-1].isalnum() or head[-1] == "_")
+    return False
+
+
 def _character(exc: UnexpectedCharacters, text: str) -> SyntaxProblem:
     pos = exc.pos_in_stream or 0
     ch = text[pos] if pos < len(text) else "?"
@@ -244,7 +258,7 @@ def explain(exc: UnexpectedInput, text: str) -> SyntaxProblem:
         depth=depth,
         first=offset == 0,
         after_colon=after_colon,
-        after_bracket=text[:offset].rstrip().endswith(")"),
+        after_bracket=_after_grouping_bracket(text, offset),
     )
     for phrase in _PHRASEBOOK:
         said = phrase(context)

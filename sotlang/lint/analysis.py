@@ -26,7 +26,15 @@ from sotlang import checked
 from sotlang.signatures import FUNCTIONS
 from sotlang.units import Dimension, format_quantity
 
-__all__ = ["Atom", "Interval", "conjunctions", "never_true", "quantity_key"]
+__all__ = [
+    "Atom",
+    "Conflict",
+    "Interval",
+    "conjunctions",
+    "impossible",
+    "never_true",
+    "quantity_key",
+]
 
 _LIMIT = 256
 _NEGATE = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
@@ -71,10 +79,12 @@ class Interval:
 @dataclass(frozen=True)
 class Atom:
     key: Any  # hashable: what quantity or truth signal this is about
-    label: Any  # the checked node, for messages (its span shows the source)
-    interval: Interval | None = None  # range atom
+    label: Any  # the quantity's checked node (its span shows the source)
+    interval: Interval | None = None  # range atom: the interval the test asks for
     positive: bool = True  # truth atom: the signal or its negation
     dim: Dimension | None = None
+    test: Any = None  # the checked test (comparison, call) whose text messages show
+    negated: bool = False  # the test appears under an odd number of 'not'
 
 
 def _value(v: object) -> object:
@@ -155,21 +165,22 @@ def _atoms(c: checked.Condition, negate: bool) -> list[Conj] | None:
         within = float(c.args["within"])  # type: ignore[arg-type]
         group = _value(c.args["group"])
         interval = Interval(hi=within) if not negate else Interval(lo=within, lo_open=False)
-        return [(Atom(("time_to_limit", group), c, interval, dim=None),)]
+        return [(Atom(("time_to_limit", group), c, interval, test=c, negated=negate),)]
     if isinstance(c, checked.Signal):
-        return [(Atom(quantity_key(c), c, positive=not negate),)]
+        return [(Atom(quantity_key(c), c, positive=not negate, test=c, negated=negate),)]
     if isinstance(c, checked.Compare):
         op = _NEGATE[c.op] if negate else c.op
         left, right = c.left, c.right
         if isinstance(left, checked.Literal) and not isinstance(right, checked.Literal):
             left, right, op = right, left, _FLIP[op]
         if isinstance(right, checked.Literal) and not isinstance(left, checked.Literal):
-            bound = _from_op(op, float(right.value))
-            if bound is None:
-                return [()]  # "!=": excludes one point; nothing to say
+            v = float(right.value)
+            bound = _from_op(op, v)
+            # "!=" is the union of the two sides of v: two conjunctions
+            bounds = [bound] if bound is not None else [Interval(hi=v), Interval(lo=v)]
             dim = getattr(left, "dimension", None)
-            interval = bound.intersect(natural_range(left))
-            return [(Atom(quantity_key(left), left, interval, dim=dim),)]
+            key = quantity_key(left)
+            return [(Atom(key, left, b, dim=dim, test=c, negated=negate),) for b in bounds]
         return [()]  # two signals compared: free as far as this analysis goes
     return None
 
@@ -179,27 +190,42 @@ def conjunctions(c: checked.Condition) -> list[Conj] | None:
     return _atoms(c, False)
 
 
-def impossible(conj: Conj) -> Atom | None:
-    """An atom that contradicts the others (or its own range), or None if all can hold."""
+@dataclass(frozen=True)
+class Conflict:
+    """Why a conjunction cannot hold: ``atom`` and, in words, what it runs into."""
+
+    atom: Atom
+    reason: str  # "is always 0 m", "is never negative", "contradicts another test"
+
+
+def _range_of(a: Atom) -> Interval:
+    if a.key[0] == "time_to_limit":
+        return Interval(0.0, math.inf, False, True)
+    return natural_range(a.label)
+
+
+def impossible(conj: Conj) -> Conflict | None:
+    """The first atom that contradicts its quantity's range or the atoms before it, or None."""
     ranges: dict[Any, Interval] = {}
     signs: dict[Any, bool] = {}
     for a in conj:
         if a.interval is not None:
-            if a.key[0] == "time_to_limit":
-                base = Interval(0.0, math.inf, False, True)
-            else:
-                base = natural_range(a.label)
-            got = ranges.get(a.key, base).intersect(a.interval)
+            natural = _range_of(a)
+            if natural.intersect(a.interval).empty:
+                if natural.lo == natural.hi:
+                    return Conflict(a, f"is always {natural.describe(a.dim)[2:]}")
+                return Conflict(a, "is never negative")
+            got = ranges.get(a.key, natural).intersect(a.interval)
             if got.empty:
-                return a
+                return Conflict(a, "contradicts another test of the same quantity")
             ranges[a.key] = got
         elif signs.setdefault(a.key, a.positive) != a.positive:
-            return a
+            return Conflict(a, "is required to be both true and false")
     return None
 
 
-def never_true(c: checked.Condition) -> tuple[bool, Atom | None]:
-    """(True, the atom at fault) if no state makes the condition true, else (False, None)."""
+def never_true(c: checked.Condition) -> tuple[bool, Conflict | None]:
+    """(True, a conflict) if no state makes the condition true, else (False, None)."""
     dnf = conjunctions(c)
     if dnf is None:
         return False, None

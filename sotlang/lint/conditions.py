@@ -11,12 +11,13 @@ no gap between them switch back and forth on the noise of that quantity (chatter
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 
 from sotlang import ast, checked
 from sotlang.codes import define
 from sotlang.diagnostics import Diagnostic, Severity
-from sotlang.lint.analysis import Atom, Interval, conjunctions, never_true
+from sotlang.lint.analysis import Atom, Conflict, Interval, conjunctions, never_true
 from sotlang.lint.base import LintContext, LintRule, register
 
 __all__ = ["AlwaysTrue", "Chatter", "HoldShorterThanTick", "NeverFires", "NoWayToEnd"]
@@ -29,15 +30,15 @@ def _text(ctx: LintContext, node: object) -> str:
     return ctx.module.source[span.start : span.end] if span is not None else "?"
 
 
-def _why(ctx: LintContext, atom: Atom | None) -> str | None:
-    if atom is None:
+def _why(ctx: LintContext, conflict: Conflict | None) -> str | None:
+    if conflict is None:
         return None
-    what = _text(ctx, atom.label)
-    if atom.interval is None:
-        return f"'{what}' is required to be both true and false"
-    if atom.key[0] == "time_to_limit":
-        return f"'{what}' contradicts another test of the same joint limit"
-    return f"'{what}' cannot be {atom.interval.describe(atom.dim)} together with the rest"
+    a = conflict.atom
+    what = _text(ctx, a.label if a.interval is not None and a.key[0] != "time_to_limit" else a.test)
+    if conflict.reason.startswith("contradicts") or conflict.reason.startswith("is required"):
+        test = _text(ctx, a.test)
+        return f"'{'not ' if a.negated else ''}{test}' {conflict.reason}"
+    return f"'{what}' {conflict.reason}"
 
 
 @register
@@ -125,19 +126,36 @@ class Chatter(LintRule):
                     continue
                 p, q = thresholds[push_rule.index], thresholds[pop_rule.index]
                 common = [k for k in p if k in q]
-                if not common or any(not p[k][1].closure_meets(q[k][1]) for k in common):
+                if not common or any(not _no_gap(p[k][1], q[k][1]) for k in common):
                     continue
-                (atom, push_range), (_, pop_range) = p[common[0]], q[common[0]]
-                what = _text(ctx, atom.label)
-                push_at = push_range.describe(atom.dim)
-                pop_at = pop_range.describe(atom.dim)
+                atom = p[common[0]][0]
+                limit = atom.key[0] == "time_to_limit"
+                hint = (
+                    "push back on a longer horizon than the pop, e.g. 'within: 0.5 s'"
+                    if limit
+                    else "leave a gap between the thresholds, e.g. push below 0.8 times the "
+                    "pop threshold"
+                )
                 yield self.code(
                     push_rule.condition.span,
-                    f"'{task}' is pushed when {what} {push_at} and popped (line {pop_rule.line}) "
-                    f"when it is {pop_at}: no gap between the two, the task will chatter",
-                    help="leave a hysteresis gap between the thresholds, e.g. push below 0.8 "
-                    "times the pop threshold",
+                    f"'{task}' is pushed when {_short(ctx, push_rule.condition)} and popped "
+                    f"(line {pop_rule.line}) when {_short(ctx, pop_rule.condition)}: with no "
+                    "gap between the two, the task will chatter",
+                    help=hint,
                 )
+
+
+def _no_gap(push: Interval, pop: Interval) -> bool:
+    """Opposite half-lines (one bounded above, one below) that touch or overlap."""
+    opposite = (push.lo == -math.inf and pop.hi == math.inf) or (
+        push.hi == math.inf and pop.lo == -math.inf
+    )
+    return opposite and push.closure_meets(pop)
+
+
+def _short(ctx: LintContext, node: object, width: int = 60) -> str:
+    text = " ".join(_text(ctx, node).split())
+    return f"'{text if len(text) <= width else text[: width - 1] + '…'}'"
 
 
 @register

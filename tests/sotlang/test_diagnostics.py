@@ -1,0 +1,50 @@
+from __future__ import annotations
+
+import json
+
+import sotlang
+from sotlang.diagnostics import render_json, render_text, to_json_object
+
+TYPO = "task e_theta = gripper_axis(right_gripper, ball)    gain 3 /s"
+
+
+def test_text_format_has_location_code_source_and_caret(showcase_text: str) -> None:
+    text = showcase_text.replace("push e_3D after e_theta", "push e_3D after e_thta")
+    (d,) = sotlang.lint_text(text, "missions/x.sot")
+    shown = render_text([d])
+    lines = shown.split("\n")
+    assert lines[0] == "missions/x.sot:30:68: error[E201]: unknown task 'e_thta'"
+    assert lines[2].startswith("30 | when distance(right_shoulder, ball)")
+    caret = lines[3]
+    assert caret.endswith("^~~~~~") and caret.index("^") == lines[2].index("e_thta")
+    assert lines[4].strip() == "= help: did you mean 'e_theta'?"
+    assert "\x1b[" not in shown
+    assert "\x1b[" in render_text([d], colour=True)
+
+
+def test_caret_is_aligned_under_tabs_and_wide_characters(minimal: str) -> None:
+    text = minimal.replace("when time > 10 s:", 'when time > 10 s: log "日本",\tpush e_nope,')
+    (d,) = sotlang.lint_text(text)
+    source, caret = render_text([d]).split("\n")[2:4]
+    assert "\t" not in source
+    width = len(source.split("| ", 1)[1].split("e_nope")[0])
+    wide = sum(1 for ch in source if "\u3000" <= ch <= "\u9fff")  # each takes two columns
+    assert len(caret.split("| ", 1)[1].split("^")[0]) == width + wide
+
+
+def test_json_objects_have_the_contract_keys(minimal: str) -> None:
+    diags = sotlang.lint_text(minimal.replace("gain 1 /s", "gain 1 m"), "m.sot")
+    data = json.loads(render_json(diags))
+    assert isinstance(data, list) and len(data) == 1
+    item = data[0]
+    for key in ("path", "line", "column", "end_line", "end_column", "severity", "code", "message"):
+        assert key in item
+    assert (item["path"], item["line"], item["column"], item["end_column"]) == ("m.sot", 3, 43, 46)
+    assert item["severity"] == "error" and item["code"] == "E302"
+    assert to_json_object(diags[0]) == item
+
+
+def test_a_zero_width_span_still_gets_a_caret() -> None:
+    (d,) = sotlang.lint_text("", "empty.sot")
+    assert d.code == "E003"
+    assert render_text([d]).split("\n")[3].endswith("^")
