@@ -55,28 +55,27 @@ class Code:
         return Diagnostic(self.code, self.severity, message, span, tuple(notes), source_line)
 
 
-def define(code: str, name: str, severity: Severity, summary: str, explanation: str) -> Code:
-    """Register a code; codes and names are unique."""
+_SEVERITIES = {"E": Severity.ERROR, "W": Severity.WARNING, "I": Severity.INFO}
+
+
+def define(code: str, name: str, summary: str, explanation: str) -> Code:
+    """Register a code; codes and names are unique; the first letter gives the severity."""
     if code in CODES:
         raise ValueError(f"diagnostic code {code} is defined twice")
     if any(c.name == name for c in CODES.values()):
         raise ValueError(f"diagnostic name {name!r} is defined twice")
-    expected = {"E": Severity.ERROR, "W": Severity.WARNING, "I": Severity.INFO}[code[0]]
-    if severity is not expected:
-        raise ValueError(f"code {code} must have severity {expected}, not {severity}")
-    c = Code(code, name, severity, summary, " ".join(explanation.split()))
+    if code[:1] not in _SEVERITIES or len(code) != 4 or not code[1:].isdigit():
+        raise ValueError(f"diagnostic code {code!r} is not E/W/I and three digits")
+    c = Code(code, name, _SEVERITIES[code[0]], summary, " ".join(explanation.split()))
     CODES[code] = c
     return c
 
-
-E, W = Severity.ERROR, Severity.WARNING
 
 # --- E0xx: the input ------------------------------------------------------------------------
 
 INTERNAL = define(
     "E000",
     "internal-error",
-    E,
     "sotlang itself failed (a bug)",
     """
     The checker raised an exception it did not expect. The message names it; please report
@@ -85,7 +84,6 @@ INTERNAL = define(
 NOT_UTF8 = define(
     "E001",
     "not-utf8",
-    E,
     "the file is not UTF-8 text",
     """
     Mission files are UTF-8. The diagnostic points at the first byte that does not decode.""",
@@ -93,7 +91,6 @@ NOT_UTF8 = define(
 BINARY = define(
     "E002",
     "binary-file",
-    E,
     "the file contains NUL characters",
     """
     A NUL character means the file is binary data, not a mission; nothing else is checked.""",
@@ -101,7 +98,6 @@ BINARY = define(
 EMPTY = define(
     "E003",
     "empty-file",
-    E,
     "the file has no statements",
     """
     A mission needs at least `mission NAME` and `robot NAME`. An empty file (or one with
@@ -113,7 +109,6 @@ EMPTY = define(
 SYNTAX = define(
     "E101",
     "syntax-error",
-    E,
     "the statement does not follow the grammar",
     """
     The message says what was expected where ("expected ':' after the condition of this
@@ -122,7 +117,6 @@ SYNTAX = define(
 UNCLOSED = define(
     "E102",
     "unclosed-bracket",
-    E,
     "a '(' is never closed",
     """
     Inside brackets a statement may continue on the next line; a '(' left open would swallow
@@ -132,7 +126,6 @@ UNCLOSED = define(
 UNMATCHED = define(
     "E103",
     "unmatched-bracket",
-    E,
     "a ')' has no '(' before it",
     """
     A closing bracket with no opening bracket in the same statement.""",
@@ -140,7 +133,6 @@ UNMATCHED = define(
 UNTERMINATED = define(
     "E104",
     "unterminated-string",
-    E,
     "a string is not closed",
     """
     Strings are written between double quotes on one line; `\\"` and `\\\\` escape a quote
@@ -149,7 +141,6 @@ UNTERMINATED = define(
 BAD_CHARACTER = define(
     "E105",
     "invalid-character",
-    E,
     "a character the language has no use for",
     """
     Names use ASCII letters, digits and `_`; strings use double quotes; statements end at the
@@ -158,7 +149,6 @@ BAD_CHARACTER = define(
 TOO_DEEP = define(
     "E106",
     "too-deeply-nested",
-    E,
     "an expression is nested too deeply",
     """
     Expressions may nest up to a fixed depth (100). Deeper nesting is refused with this error
@@ -167,7 +157,6 @@ TOO_DEEP = define(
 CHAINED = define(
     "E107",
     "chained-comparison",
-    E,
     "comparisons do not chain",
     """
     `a < x < b` is not allowed: its meaning differs between languages. Write
@@ -176,7 +165,6 @@ CHAINED = define(
 NO_HEADER = define(
     "E110",
     "missing-mission",
-    E,
     "the file does not start with `mission NAME`",
     """
     Every mission file names itself on its first statement; the name appears in run
@@ -185,7 +173,6 @@ NO_HEADER = define(
 MISPLACED = define(
     "E111",
     "misplaced-mission",
-    E,
     "`mission NAME` is not the first statement",
     """
     The header comes first so that a reader knows at once what the file is.""",
@@ -193,7 +180,6 @@ MISPLACED = define(
 REPEATED = define(
     "E112",
     "repeated-statement",
-    E,
     "a statement that may appear once appears twice",
     """
     `mission`, `robot`, `control`, `camera`, `seed`, `stack` and `smooth` are given once;
@@ -202,7 +188,6 @@ REPEATED = define(
 NO_ROBOT = define(
     "E113",
     "missing-robot",
-    E,
     "the mission does not say which robot it runs on",
     """
     Add `robot NAME`; the names a mission may use (joint groups, frames, cameras, grippers)
@@ -214,7 +199,6 @@ NO_ROBOT = define(
 UNKNOWN_NAME = define(
     "E201",
     "unknown-name",
-    E,
     "a name that is not declared and not the robot's",
     """
     Every reference is resolved by what the place expects: a task, an object, a plan, a
@@ -224,7 +208,6 @@ UNKNOWN_NAME = define(
 UNKNOWN_KIND = define(
     "E202",
     "unknown-kind",
-    E,
     "an unknown task kind, shape, motion, plan or constraint",
     """
     The right-hand side of `task`, `object`, `motion`, `plan` and `avoid` names an entry of
@@ -233,7 +216,6 @@ UNKNOWN_KIND = define(
 UNKNOWN_FUNCTION = define(
     "E203",
     "unknown-function",
-    E,
     "a function that conditions do not have",
     """
     Conditions may call distance, norm, approaching_limit, holding, visible, finished and
@@ -242,7 +224,6 @@ UNKNOWN_FUNCTION = define(
 UNKNOWN_ROBOT = define(
     "E204",
     "unknown-robot",
-    E,
     "no profile for this robot",
     """
     A robot is a profile in runtime/robots/<name>.yaml; the message lists those that exist.""",
@@ -250,7 +231,6 @@ UNKNOWN_ROBOT = define(
 DUPLICATE = define(
     "E205",
     "duplicate-name",
-    E,
     "a name is declared twice",
     """
     Constants, objects, plans and tasks share one namespace, so that every name means one
@@ -259,7 +239,6 @@ DUPLICATE = define(
 RESERVED = define(
     "E206",
     "reserved-name",
-    E,
     "a declared name is a keyword, a built-in or the robot's",
     """
     A declared name may not be a keyword (`when`, `gain`...), the signal `time`, a function,
@@ -269,7 +248,6 @@ RESERVED = define(
 USED_BEFORE = define(
     "E207",
     "const-before-declaration",
-    E,
     "a constant is used before its declaration",
     """
     A constant can be used by any expression after its `const` statement; this keeps the
@@ -278,7 +256,6 @@ USED_BEFORE = define(
 UNKNOWN_OVERRIDE = define(
     "E208",
     "unknown-override",
-    E,
     "`--set` names a constant the mission does not have",
     """
     `--set NAME=VALUE` replaces the value of `const NAME`; the help suggests the closest
@@ -290,7 +267,6 @@ UNKNOWN_OVERRIDE = define(
 UNKNOWN_UNIT = define(
     "E301",
     "unknown-unit",
-    E,
     "a unit the language does not know",
     """
     Units: m, cm, mm (length); rad, deg (angle); s, ms, min (time); Hz, kHz (frequency);
@@ -300,7 +276,6 @@ UNKNOWN_UNIT = define(
 DIMENSION = define(
     "E302",
     "dimension-mismatch",
-    E,
     "a quantity of the wrong dimension",
     """
     Units are part of the language: a gain is a rate (`10 /s`), a distance is a length,
@@ -310,7 +285,6 @@ DIMENSION = define(
 WRONG_KIND = define(
     "E303",
     "wrong-kind",
-    E,
     "an argument of the wrong kind",
     """
     A parameter expects a reference of one kind (a frame, an object, a task...) or a
@@ -319,7 +293,6 @@ WRONG_KIND = define(
 MISSING_ARG = define(
     "E304",
     "missing-argument",
-    E,
     "a required argument is missing",
     """
     The message lists the parameters of the call, with their types (docs/signatures.md).""",
@@ -327,7 +300,6 @@ MISSING_ARG = define(
 TOO_MANY_ARGS = define(
     "E305",
     "too-many-arguments",
-    E,
     "more positional arguments than parameters",
     """
     The extra arguments are reported; the message gives the signature.""",
@@ -335,7 +307,6 @@ TOO_MANY_ARGS = define(
 UNKNOWN_KEYWORD = define(
     "E306",
     "unknown-keyword",
-    E,
     "a keyword argument the call does not have",
     """
     The help suggests the closest parameter name.""",
@@ -343,7 +314,6 @@ UNKNOWN_KEYWORD = define(
 REPEATED_ARG = define(
     "E307",
     "repeated-argument",
-    E,
     "an argument is given twice",
     """
     A parameter was given twice, by position and by keyword or twice by keyword.""",
@@ -351,7 +321,6 @@ REPEATED_ARG = define(
 OUT_OF_RANGE = define(
     "E308",
     "out-of-range",
-    E,
     "a value outside its valid range",
     """
     Some parameters have a range: a radius is positive, the joint-limit margin ρ is in
@@ -360,7 +329,6 @@ OUT_OF_RANGE = define(
 NOT_CONSTANT = define(
     "E309",
     "not-constant",
-    E,
     "a signal where a constant is needed",
     """
     Gains, rates, arguments of declarations and durations are fixed when the mission is
@@ -369,7 +337,6 @@ NOT_CONSTANT = define(
 NOT_BOOLEAN = define(
     "E310",
     "not-a-condition",
-    E,
     "a condition that is not true or false",
     """
     A rule's condition is a comparison, a truth-valued function (holding, visible...) or
@@ -378,7 +345,6 @@ NOT_BOOLEAN = define(
 TUPLE_SIZE = define(
     "E311",
     "tuple-size",
-    E,
     "a tuple with the wrong number of components",
     """
     A point in the world is `(x, y, z) m`; a goal on the ground is `(x, y) m`.""",
@@ -386,7 +352,6 @@ TUPLE_SIZE = define(
 TUPLE_UNIT = define(
     "E312",
     "tuple-unit",
-    E,
     "a unit inside a tuple that has a unit",
     """
     A tuple takes one unit for all its components: `(1.4, -0.35, 1.0) m`. Components may
@@ -395,7 +360,6 @@ TUPLE_UNIT = define(
 BAD_OPERATION = define(
     "E313",
     "invalid-operation",
-    E,
     "an operator on values it does not apply to",
     """
     Arithmetic applies to numbers and quantities, not to tuples, names of things, strings or
@@ -404,7 +368,6 @@ BAD_OPERATION = define(
 NO_GAIN = define(
     "E314",
     "missing-gain",
-    E,
     "a task or constraint without `gain`",
     """
     Each task's reference is ė* = −λe (paper §II-A); λ is written `gain 3 /s`. The joint-limit
@@ -413,7 +376,6 @@ NO_GAIN = define(
 POSITIONAL_AFTER = define(
     "E315",
     "positional-after-keyword",
-    E,
     "a positional argument after a keyword one",
     """
     Positional arguments come first, then keyword arguments.""",

@@ -15,11 +15,12 @@ import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Any
 
 from sotlang import ast, checked, codes
 from sotlang.diagnostics import Diagnostic
 from sotlang.scope import Scope, a_kind, suggest
-from sotlang.signatures import BOOL, FUNCTIONS, TASK_ERROR, TASK_KINDS
+from sotlang.signatures import FUNCTIONS, TASK_ERROR, TASK_KINDS
 from sotlang.units import NUMBER, Dimension, UnitError, format_quantity, parse_unit
 
 __all__ = ["Expressions", "Typed", "article"]
@@ -47,6 +48,11 @@ class Typed:
     @property
     def constant(self) -> bool:
         return self.value is not None
+
+    @property
+    def scalar(self) -> float:
+        """The constant scalar value (only for constant scalar quantities)."""
+        return float(self.value) if isinstance(self.value, int | float) else math.nan
 
     def describe(self) -> str:
         if self.is_string:
@@ -167,8 +173,8 @@ class Expressions:
                 shown = ", ".join(sorted(d.name for d in dims if d is not None))
                 self.error(codes.DIMENSION, e, f"the components of this tuple mix {shown}")
                 return None
-            dim = typed[0].dim if typed else NUMBER  # type: ignore[assignment]
-        values = tuple(float(t.value) * factor for t in typed)  # type: ignore[arg-type]
+            dim = typed[0].dim or NUMBER if typed else NUMBER
+        values = tuple(t.scalar * factor for t in typed)
         return Typed(dim, len(values), values, None)
 
     def string(self, e: ast.String) -> Typed:
@@ -222,7 +228,7 @@ class Expressions:
             if dim is None:
                 return None  # the task did not check: already reported
         else:
-            dim = None if returns == BOOL else returns  # type: ignore[assignment]
+            dim = returns if isinstance(returns, Dimension) else None
         return Typed(dim, None, None, checked.Signal(name, MappingProxyType(args), dim, e.span))
 
     def call(self, e: ast.Call) -> Typed | None:
@@ -265,7 +271,7 @@ class Expressions:
         if isinstance(t.value, tuple):
             return Typed(t.dim, t.size, tuple(-v for v in t.value), None)
         if t.constant:
-            v = -float(t.value)  # type: ignore[arg-type]
+            v = -t.scalar
             return Typed(t.dim, None, v, checked.Literal(v, t.dim, e.span))
         assert t.node is not None
         return Typed(t.dim, None, None, checked.Neg(t.node, t.dim, e.span))
@@ -299,7 +305,7 @@ class Expressions:
             if e.op == "/" and right.value == 0:
                 self.error(codes.OUT_OF_RANGE, e.right, "division by zero")
                 return None
-            v = _ARITH[e.op](float(left.value), float(right.value))  # type: ignore[arg-type]
+            v = _ARITH[e.op](left.scalar, right.scalar)
             if not math.isfinite(v):
                 self.error(codes.OUT_OF_RANGE, e, "the result of this operation is too large")
                 return None
@@ -323,7 +329,7 @@ class Expressions:
             hint = None
             for t, other in ((left, right), (right, left)):
                 if t.dim == NUMBER and t.constant and other.dim is not None:
-                    shown = format_quantity(float(t.value), other.dim)  # type: ignore[arg-type]
+                    shown = format_quantity(t.scalar, other.dim)
                     hint = f"give the threshold a unit, e.g. '{shown}'"
             self.error(
                 codes.DIMENSION,
@@ -333,7 +339,7 @@ class Expressions:
             )
             return None
         if left.constant and right.constant:
-            v = _COMPARE[e.op](float(left.value), float(right.value))  # type: ignore[arg-type]
+            v = _COMPARE[e.op](left.scalar, right.scalar)
             return Typed(None, None, v, checked.Literal(v, None, e.span))
         assert left.node is not None and right.node is not None
         return Typed(None, None, None, checked.Compare(e.op, left.node, right.node, e.span))
@@ -371,15 +377,15 @@ class Expressions:
         return Typed(None, None, None, checked.Not(t.node, e.span))
 
 
-_CHECKS: dict[type, Callable[[Expressions, ast.Expr], Typed | None]] = {
-    ast.Number: Expressions.number,  # type: ignore[dict-item]
-    ast.Tuple: Expressions.tuple_,  # type: ignore[dict-item]
-    ast.String: Expressions.string,  # type: ignore[dict-item]
-    ast.Name: Expressions.name,  # type: ignore[dict-item]
-    ast.Call: Expressions.call,  # type: ignore[dict-item]
-    ast.Neg: Expressions.neg,  # type: ignore[dict-item]
-    ast.BinOp: Expressions.binop,  # type: ignore[dict-item]
-    ast.Compare: Expressions.compare,  # type: ignore[dict-item]
-    ast.BoolOp: Expressions.boolop,  # type: ignore[dict-item]
-    ast.Not: Expressions.not_,  # type: ignore[dict-item]
+_CHECKS: dict[type, Callable[[Expressions, Any], Typed | None]] = {
+    ast.Number: Expressions.number,
+    ast.Tuple: Expressions.tuple_,
+    ast.String: Expressions.string,
+    ast.Name: Expressions.name,
+    ast.Call: Expressions.call,
+    ast.Neg: Expressions.neg,
+    ast.BinOp: Expressions.binop,
+    ast.Compare: Expressions.compare,
+    ast.BoolOp: Expressions.boolop,
+    ast.Not: Expressions.not_,
 }

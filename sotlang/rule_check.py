@@ -9,6 +9,7 @@ which the runtime writes in ``events.jsonl``.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 from sotlang import ast, checked, codes
 from sotlang.state import CheckState
@@ -107,14 +108,14 @@ def _set_gain(st: CheckState, a: ast.SetGain) -> checked.Action | None:
     return checked.SetGain(task, gain, a.span)
 
 
-_ACTIONS: dict[type, Callable[[CheckState, ast.Action], checked.Action | None]] = {
-    ast.Push: _push,  # type: ignore[dict-item]
-    ast.Pop: _pop,  # type: ignore[dict-item]
-    ast.PopBest: _pop_best,  # type: ignore[dict-item]
-    ast.Close: _close,  # type: ignore[dict-item]
-    ast.Open: _open,  # type: ignore[dict-item]
-    ast.SetGain: _set_gain,  # type: ignore[dict-item]
+_ACTIONS: dict[type, Callable[[CheckState, Any], checked.Action | None]] = {
+    ast.Push: _push,
+    ast.Pop: _pop,
+    ast.PopBest: _pop_best,
+    ast.Close: _close,
+    ast.Open: _open,
+    ast.SetGain: _set_gain,
     ast.Succeed: lambda st, a: checked.Succeed(a.span),
-    ast.Fail: lambda st, a: checked.Fail(a.reason.value, a.span),  # type: ignore[union-attr]
-    ast.Log: lambda st, a: checked.Log(a.message.value, a.span),  # type: ignore[union-attr]
+    ast.Fail: lambda st, a: checked.Fail(a.reason.value, a.span),
+    ast.Log: lambda st, a: checked.Log(a.message.value, a.span),
 }

@@ -56,15 +56,15 @@ class CheckState:
         if t.dim != dim or t.size is not None:
             hint = None
             if t.dim is not None and t.dim.name == "frequency" and dim.name == "rate":
-                hint = f"a rate is written in /s: '{format_quantity(float(t.value), dim)}'"  # type: ignore[arg-type]
+                hint = f"a rate is written in /s: '{format_quantity(t.scalar, dim)}'"
             elif t.dim is not None and t.dim.name == "rate" and dim.name == "frequency":
-                hint = f"a frequency is written in Hz: '{format_quantity(float(t.value), dim)}'"  # type: ignore[arg-type]
+                hint = f"a frequency is written in Hz: '{format_quantity(t.scalar, dim)}'"
             elif t.dim is not None and t.dim.name == "number" and t.size is None:
-                hint = f"give it a unit, e.g. '{format_quantity(float(t.value), dim)}'"  # type: ignore[arg-type]
+                hint = f"give it a unit, e.g. '{format_quantity(t.scalar, dim)}'"
             self.diags.append(
                 codes.DIMENSION(
                     e.span, f"{what} must be {article(dim.name)}, found {t.describe()}", help=hint
                 )
             )
             return None
-        return float(t.value)  # type: ignore[arg-type]
+        return t.scalar

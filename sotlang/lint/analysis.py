@@ -11,9 +11,9 @@ A condition is rewritten in disjunctive normal form (``not`` pushed inwards) ove
 * a **truth atom** is a truth-valued signal (``holding(...)``) or its negation.
 
 A conjunction is impossible when the intervals of one quantity do not meet, or a truth atom
-appears with both signs. The form is built only up to 256 conjunctions; beyond that the
-analysis says "unknown" and lint says nothing. Everything here is sound in one direction:
-lint warns only when it can show the problem.
+appears with both signs. The form is built only up to 256 conjunctions of 1024 atoms; beyond
+that the analysis says "unknown" and lint says nothing. Everything here is sound in one
+direction: lint warns only when it can show the problem.
 """
 
 from __future__ import annotations
@@ -36,7 +36,8 @@ __all__ = [
     "quantity_key",
 ]
 
-_LIMIT = 256
+_LIMIT = 256  # conjunctions
+_ATOMS = 1024  # atoms in one conjunction
 _NEGATE = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}
 _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 
@@ -157,9 +158,10 @@ def _atoms(c: checked.Condition, negate: bool) -> list[Conj] | None:
             return out if len(out) <= _LIMIT else None
         acc: list[Conj] = [()]
         for p in parts:
-            acc = [a + b for a in acc for b in p]  # type: ignore[union-attr]
-            if len(acc) > _LIMIT:
+            longest = max(map(len, acc)) + max(map(len, p), default=0)  # type: ignore[arg-type]
+            if len(acc) * len(p) > _LIMIT or longest > _ATOMS:  # type: ignore[arg-type]
                 return None
+            acc = [a + b for a in acc for b in p]  # type: ignore[union-attr]
         return acc
     if isinstance(c, checked.Signal) and c.function == "approaching_limit":
         within = float(c.args["within"])  # type: ignore[arg-type]

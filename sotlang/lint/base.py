@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar, TypeVar
 
 from sotlang import ast, checked
@@ -51,14 +52,23 @@ class LintContext:
     def statements(self, kind: type[S]) -> Iterator[S]:
         return (s for s in self.module.statements if isinstance(s, kind))
 
-    def task_statement(self, name: str) -> ast.TaskStmt | None:
+    @cached_property
+    def _tasks(self) -> dict[str, ast.TaskStmt]:
+        out: dict[str, ast.TaskStmt] = {}
         for s in self.module.statements:
-            if isinstance(s, ast.TaskStmt) and s.name.text == name:
-                return s
-        return None
+            if isinstance(s, ast.TaskStmt):
+                out.setdefault(s.name.text, s)
+        return out
+
+    def task_statement(self, name: str) -> ast.TaskStmt | None:
+        return self._tasks.get(name)
+
+    @cached_property
+    def _rules(self) -> list[ast.Rule]:
+        return [s for s in self.module.statements if isinstance(s, ast.Rule)]
 
     def rule_statements(self) -> list[ast.Rule]:
-        return [s for s in self.module.statements if isinstance(s, ast.Rule)]
+        return self._rules
 
 
 class LintRule:

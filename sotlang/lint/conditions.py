@@ -16,13 +16,11 @@ from collections.abc import Iterator
 
 from sotlang import ast, checked
 from sotlang.codes import define
-from sotlang.diagnostics import Diagnostic, Severity
+from sotlang.diagnostics import Diagnostic
 from sotlang.lint.analysis import Atom, Conflict, Interval, conjunctions, never_true
 from sotlang.lint.base import LintContext, LintRule, register
 
 __all__ = ["AlwaysTrue", "Chatter", "HoldShorterThanTick", "NeverFires", "NoWayToEnd"]
-
-W = Severity.WARNING
 
 
 def _text(ctx: LintContext, node: object) -> str:
@@ -46,7 +44,6 @@ class NeverFires(LintRule):
     code = define(
         "W402",
         "rule-never-fires",
-        W,
         "a rule's condition can never be true",
         """
         The condition is constant false, compares a quantity with a value it cannot take
@@ -70,7 +67,6 @@ class AlwaysTrue(LintRule):
     code = define(
         "W403",
         "rule-always-true",
-        W,
         "a rule's condition is always true",
         """
         Rules fire on the rising edge of their condition, and the state before the first tick
@@ -103,7 +99,6 @@ class Chatter(LintRule):
     code = define(
         "W404",
         "push-pop-chatter",
-        W,
         "push and pop of a task with no hysteresis gap",
         """
         One rule pushes a task when a quantity crosses a threshold and another pops it on the
@@ -121,7 +116,7 @@ class Chatter(LintRule):
                 pops.setdefault(t, []).append(r)
         pushes = [(r, a.task) for r in rules for a in r.actions if isinstance(a, checked.Push)]
         for push_rule, task in pushes:
-            for pop_rule in pops.get(task, []):
+            for pop_rule in pops.get(task, []):  # one report per push: the first pop
                 if pop_rule is push_rule:
                     continue
                 p, q = thresholds[push_rule.index], thresholds[pop_rule.index]
@@ -143,6 +138,7 @@ class Chatter(LintRule):
                     "gap between the two, the task will chatter",
                     help=hint,
                 )
+                break
 
 
 def _no_gap(push: Interval, pop: Interval) -> bool:
@@ -163,7 +159,6 @@ class NoWayToEnd(LintRule):
     code = define(
         "W405",
         "no-way-to-end",
-        W,
         "no rule ever ends the mission",
         """
         A mission ends when a rule runs `succeed` or `fail`. Without either it runs until
@@ -190,7 +185,6 @@ class HoldShorterThanTick(LintRule):
     code = define(
         "W406",
         "hold-shorter-than-tick",
-        W,
         "`for D` shorter than one control period",
         """
         Conditions are evaluated once per control tick, so `for D` with D shorter than the

@@ -13,7 +13,7 @@ from collections.abc import Iterator
 
 from sotlang import ast, checked
 from sotlang.codes import define
-from sotlang.diagnostics import Diagnostic, Severity
+from sotlang.diagnostics import Diagnostic
 from sotlang.lint.base import LintContext, LintRule, register
 from sotlang.spans import SourceSpan
 
@@ -39,7 +39,6 @@ class NonPositiveGain(LintRule):
     code = define(
         "E401",
         "non-positive-gain",
-        Severity.ERROR,
         "a gain is zero or negative",
         """
         With ė* = −λe a gain λ ≤ 0 never reduces the error (λ = 0) or drives it away
@@ -66,7 +65,6 @@ class NonPositiveRate(LintRule):
     code = define(
         "E402",
         "non-positive-rate",
-        Severity.ERROR,
         "a rate or frequency is zero or negative",
         """
         The control rate, the camera rate and the smoothing rate μ are positive: a control
@@ -92,7 +90,6 @@ class GainTooLarge(LintRule):
     code = define(
         "W401",
         "gain-too-large",
-        Severity.WARNING,
         "λ·dt ≥ 0.5 at the control rate",
         """
         The error of a task decays by (1 − λ·dt) per control tick. From λ·dt ≥ 0.5 half of it

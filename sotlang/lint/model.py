@@ -22,7 +22,7 @@ from collections.abc import Iterator, Mapping, Sequence
 
 from sotlang import ast, checked
 from sotlang.codes import define
-from sotlang.diagnostics import Diagnostic, Severity
+from sotlang.diagnostics import Diagnostic
 from sotlang.lint.base import LintContext, LintRule, ModelContext, TaskDof, register
 
 __all__ = ["ENTRY_POINT", "ModelUnavailable", "NoDofLeft", "default_model_context"]
@@ -78,7 +78,6 @@ class ModelSkipped(LintRule):
     code = define(
         "I501",
         "model-checks-skipped",
-        Severity.INFO,
         "model-aware checks were asked for but could not run",
         """
         `--model` asks for the checks that need the robot's kinematics; when the model or the
@@ -100,7 +99,6 @@ class NoDofLeft(LintRule):
     code = define(
         "W501",
         "no-dof-left",
-        Severity.WARNING,
         "a task of the initial stack has no degree of freedom left",
         """
         At the initial posture the tasks above it use every degree of freedom this task would

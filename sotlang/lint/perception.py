@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from runtime.colors import NAMED_COLORS
 from sotlang import ast, checked
 from sotlang.codes import define
-from sotlang.diagnostics import Diagnostic, Severity
+from sotlang.diagnostics import Diagnostic
 from sotlang.lint.base import LintContext, LintRule, register
 from sotlang.spans import SourceSpan
 
@@ -47,7 +47,6 @@ class CameraNotRendered(LintRule):
     code = define(
         "E601",
         "camera-not-rendered",
-        Severity.ERROR,
         "a camera is used but not rendered",
         """
         Cameras render only when the mission lists them: `camera left, right at 30 Hz`. A
@@ -72,7 +71,6 @@ class ObjectNotSegmentable(LintRule):
     code = define(
         "W601",
         "object-not-segmentable",
-        Severity.WARNING,
         "a watched object has a colour the camera cannot segment",
         """
         Perception finds objects by hue. White, black and grey have none, so a camera cannot
@@ -103,7 +101,6 @@ class CameraFasterThanControl(LintRule):
     code = define(
         "W602",
         "camera-faster-than-control",
-        Severity.WARNING,
         "the camera rate is above the control rate",
         """
         Images are used at most once per control tick; rendering faster than the control rate

@@ -12,7 +12,7 @@ from collections.abc import Iterator
 
 from sotlang import ast, checked
 from sotlang.codes import define
-from sotlang.diagnostics import Diagnostic, Severity
+from sotlang.diagnostics import Diagnostic
 from sotlang.lint.base import LintContext, LintRule, register
 from sotlang.walk import iter_nodes, referenced_names
 
@@ -24,7 +24,6 @@ class DuplicateInStack(LintRule):
     code = define(
         "E403",
         "duplicate-in-stack",
-        Severity.ERROR,
         "a task appears twice in the stack",
         """
         A task has one priority. `stack a > b > a` gives `a` two; keep the one you mean.""",
@@ -49,7 +48,6 @@ class PushAnchoredToItself(LintRule):
     code = define(
         "E404",
         "push-anchored-to-itself",
-        Severity.ERROR,
         "`push x after x` or `push x before x`",
         """
         The anchor of `push x after y` must be another task: the one x goes just below
@@ -83,7 +81,6 @@ class UnusedDeclaration(LintRule):
     code = define(
         "W407",
         "unused-declaration",
-        Severity.WARNING,
         "a declaration that nothing uses",
         """
         A task that is never in the stack (not in `stack`, never pushed) is never
@@ -112,7 +109,6 @@ class PopNeverInStack(LintRule):
     code = define(
         "W408",
         "pop-never-in-stack",
-        Severity.WARNING,
         "a pop of a task that is never in the stack",
         """
         Popping a task that is not in the stack does nothing (the runtime logs it). A task
