@@ -116,8 +116,9 @@ class NoDofLeft(LintRule):
             if stmt is None or f.dof_left > 0:
                 continue
             by = ", ".join(f"'{t}'" for t in f.absorbed_by) or "the tasks above it"
+            verb = "takes" if len(f.absorbed_by) == 1 else "take"
             yield self.code(
                 stmt.name.span,
                 f"task '{f.task}' ({f.rows} rows) has no degree of freedom "
-                f"left at the initial posture: {by} take them",
+                f"left at the initial posture: {by} {verb} them all",
             )

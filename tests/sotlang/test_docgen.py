@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import sotlang
+from sotlang.api import parse_text
 from sotlang.codes import CODES
 from sotlang.diagnostics import render_text
 from sotlang.docgen import PAGES
@@ -46,3 +47,11 @@ def test_the_readme_diagnostic_example_is_real(root: Path, showcase_text: str) -
     example = readme[start : readme.index("```", start)].rstrip("\n")
     text = showcase_text.replace("push e_3D after e_theta", "push e_3D after e_thta")
     assert render_text(sotlang.lint_text(text, "missions/x.sot")) == example
+
+
+def test_the_language_reference_examples_parse(root: Path) -> None:
+    text = (root / "docs" / "language.md").read_text(encoding="utf-8")
+    blocks = text.split("```sot\n")[1:]
+    assert blocks
+    for block in blocks:
+        assert not parse_text(block[: block.index("```")]).diagnostics

@@ -28,7 +28,7 @@ def test_a_task_without_dof_names_the_tasks_that_absorb_it(showcase_text: str) -
     (d,) = sotlang.lint_text(showcase_text, model=model)
     assert d.code == "W501" and d.span.line == 21
     assert "'e_G' (2 rows) has no degree of freedom left" in d.message
-    assert "'e_walk', 'e_chest' take them" in d.message
+    assert "'e_walk', 'e_chest' take them all" in d.message
     assert calls == ["grasp_while_walking"]  # computed once for the whole lint run
 
 
@@ -40,9 +40,15 @@ def test_an_unavailable_model_is_a_note_not_a_failure(showcase_text: str) -> Non
     assert d.code == "I501" and str(d.severity) == "info" and "no URDF here" in d.message
 
 
-def test_the_default_context_reports_a_missing_runtime_entry_point(showcase_text: str) -> None:
+def test_the_runtime_entry_point_finds_a_task_left_without_dof(minimal: str) -> None:
+    """With the runtime's analysis (or, without it, a note naming the entry point)."""
+    text = minimal.replace(
+        "stack e_chest", "task e_up = posture(torso, 5 deg) gain 1 /s\nstack e_chest > e_up"
+    )
+    diags = sotlang.lint_text(text, model=True)
     module, attr = ENTRY_POINT
-    diags = sotlang.lint_text(showcase_text, model=True)
-    assert all(d.code in {"I501", "W501"} for d in diags)
-    if diags and diags[0].code == "I501":
+    if [d.code for d in diags] == ["I501"]:
         assert f"{module}.{attr}" in diags[0].message
+    else:
+        (d,) = diags
+        assert d.code == "W501" and d.span.line == 4 and "'e_chest' takes them all" in d.message
