@@ -161,6 +161,7 @@ def _fmt(args: argparse.Namespace) -> int:
                 )
             )
         if args.check or args.diff:
+            sys.stdout.flush()
             print(f"would reformat {name}", file=sys.stderr)
             status = max(status, 1) if args.check else status
         else:

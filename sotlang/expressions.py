@@ -114,20 +114,23 @@ class Expressions:
 
     # --- leaves -----------------------------------------------------------------------------
 
-    def unit(self, u: ast.Unit | None) -> tuple[Dimension, float] | None:
+    def unit(self, u: ast.Unit | None, before: str = "") -> tuple[Dimension, float] | None:
         if u is None:
             return NUMBER, 1.0
         try:
             return parse_unit(u.text)
         except UnitError as err:
             hint = f"did you mean '{err.suggestion}'?" if err.suggestion else None
-            if u.text in self.consts or u.text in self.later_consts:
-                hint = f"to multiply by the constant, write '* {u.text}'"
+            if hint is None or u.text in self.consts or u.text in self.later_consts:
+                product = f"{before} * {u.text}" if before else f"* {u.text}"
+                hint = (
+                    f"a name right after a number is read as a unit; to multiply, write '{product}'"
+                )
             self.error(codes.UNKNOWN_UNIT, u, f"unknown unit '{err.atom}'", help=hint)
             return None
 
     def number(self, e: ast.Number) -> Typed | None:
-        u = self.unit(e.unit)
+        u = self.unit(e.unit, e.text)
         if u is None:
             return None
         dim, factor = u

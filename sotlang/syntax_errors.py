@@ -54,6 +54,7 @@ class _Context:
     first: bool  # the token starts the statement
     after_colon: bool  # in a rule, the token comes after the ':'
     after_bracket: bool  # the token follows a ')'
+    previous: str  # the word or symbol just before the token
 
 
 def _word(terminal: str) -> str:
@@ -146,9 +147,26 @@ def _declaration(c: _Context) -> tuple[Code, str, str | None] | None:
     return None
 
 
+def _what_follows(c: _Context) -> tuple[Code, str, str | None] | None:
+    """A name, a value or one keyword is expected after the previous word."""
+    after = f" after '{c.previous}'" if c.previous else ""
+    if c.accepts == {"NAME"}:
+        if c.value in KEYWORDS:
+            return codes.SYNTAX, f"'{c.value}' is a keyword and cannot be a name", None
+        return codes.SYNTAX, f"expected a name{after}, found {c.found}", None
+    if c.accepts >= _VALUE_START:
+        what = "a condition" if c.previous in {"when", "and", "or", "not"} else "a value"
+        return codes.SYNTAX, f"expected {what}{after}, found {c.found}", None
+    if len(c.accepts) == 1 and next(iter(c.accepts)) in terminal_text():
+        return (
+            codes.SYNTAX,
+            f"expected {_word(next(iter(c.accepts)))}{after}, found {c.found}",
+            None,
+        )
+    return None
+
+
 def _end(c: _Context) -> tuple[Code, str, str | None] | None:
-    if c.kind == "$END" and c.accepts & _VALUE_START:
-        return codes.SYNTAX, "expected a value, but the line ends here", None
     if c.accepts == {"$END"}:
         what = f"the '{c.keyword}' statement" if c.keyword else "the statement"
         return codes.SYNTAX, f"unexpected {c.found} after the end of {what}", None
@@ -174,6 +192,7 @@ _PHRASEBOOK: tuple[Phrase, ...] = (
     _in_brackets,
     _rule,
     _declaration,
+    _what_follows,
     _end,
 )
 
@@ -192,6 +211,11 @@ def _bracket_depth(text: str, offset: int) -> tuple[int, bool]:
             depth = max(depth - 1, 0)
     colon = colon or (depth == 0 and ":" in text[last:offset])
     return depth, colon
+
+
+def _previous(text: str, offset: int) -> str:
+    m = re.search(r"(\w+|[^\w\s])\s*$", text[:offset])
+    return m.group(1) if m else ""
 
 
 def _after_grouping_bracket(text: str, offset: int) -> bool:
@@ -259,6 +283,7 @@ def explain(exc: UnexpectedInput, text: str) -> SyntaxProblem:
         first=offset == 0,
         after_colon=after_colon,
         after_bracket=_after_grouping_bracket(text, offset),
+        previous=_previous(text, offset),
     )
     for phrase in _PHRASEBOOK:
         said = phrase(context)

@@ -107,7 +107,7 @@ def test_strings_decode_their_escapes() -> None:
         ("when x: push a, b", "E101", 17, "expected an action after ','"),
         ("when x: fail oops", "E101", 14, "expected a message in double quotes"),
         ("control 200 Hz;", "E105", 15, "unexpected character ';'"),
-        ("const x = 1 +", "E101", 14, "the line ends here"),
+        ("const x = 1 +", "E101", 14, "expected a value after '+', found the end of the line"),
     ],
 )
 def test_syntax_errors_are_phrased_for_people(
