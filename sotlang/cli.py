@@ -168,10 +168,11 @@ def _fmt(args: argparse.Namespace) -> int:
             Path(path).write_bytes(formatted.encode("utf-8"))
             print(f"reformatted {name}", file=sys.stderr)
     verb = "would be reformatted" if args.check or args.diff else "reformatted"
-    print(
-        f"{changed} file{'s' if changed != 1 else ''} {verb}, {unchanged} left unchanged.",
-        file=sys.stderr,
-    )
+    if changed + unchanged:
+        print(
+            f"{changed} file{'s' if changed != 1 else ''} {verb}, {unchanged} left unchanged.",
+            file=sys.stderr,
+        )
     return status
 
 
