@@ -1,7 +1,7 @@
 """Binding a call's arguments to a signature, and checking each against its parameter's type.
 
 Positional arguments fill parameters in order, then keyword arguments by name; defaults fill
-the rest. Each argument is then coerced to its parameter's type (:mod:`sotlang.types`): a
+the rest. Each argument is then coerced to its parameter's type (:mod:`sotlang.paramtypes`): a
 reference is resolved in the namespaces the type accepts; a quantity is folded to SI and its
 dimension, tuple size and range checked. Every problem is reported; the bound arguments are
 returned keyed by parameter name, with ``ok`` False if anything was wrong.
@@ -12,9 +12,9 @@ from __future__ import annotations
 from sotlang import ast, checked, codes
 from sotlang.diagnostics import Diagnostic
 from sotlang.expressions import Expressions, Typed
+from sotlang.paramtypes import OneOf, Quantity, Ref, Text
 from sotlang.scope import Scope, suggest
 from sotlang.signatures import Param, Signature
-from sotlang.types import OneOf, Quantity, Ref, Text
 from sotlang.units import format_quantity
 
 __all__ = ["Binder"]

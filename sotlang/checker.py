@@ -31,13 +31,13 @@ from sotlang.declarations import (
 from sotlang.diagnostics import Diagnostic, has_errors
 from sotlang.expressions import Expressions
 from sotlang.overrides import apply_override, parse_overrides
+from sotlang.paramtypes import Range, Ref
 from sotlang.parser import ParseResult
 from sotlang.rule_check import check_rule
 from sotlang.scope import Scope, suggest
 from sotlang.signatures import TASK_KINDS
 from sotlang.spans import SourceSpan
 from sotlang.state import CheckState
-from sotlang.types import Range, Ref
 from sotlang.units import FREQUENCY, NUMBER, RATE
 
 __all__ = ["CheckResult", "check"]

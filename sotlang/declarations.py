@@ -11,10 +11,10 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 from sotlang import ast, checked, codes
+from sotlang.paramtypes import Ref
 from sotlang.scope import suggest
 from sotlang.signatures import CONSTRAINTS, MOTIONS, PLANS, SHAPES, TASK_KINDS, Signature
 from sotlang.state import CheckState
-from sotlang.types import Ref
 from sotlang.units import RATE
 
 __all__ = ["check_avoid", "check_motion", "check_object", "check_plan", "check_stack", "check_task"]

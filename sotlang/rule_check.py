@@ -12,8 +12,8 @@ from collections.abc import Callable
 from typing import Any
 
 from sotlang import ast, checked, codes
+from sotlang.paramtypes import Ref
 from sotlang.state import CheckState
-from sotlang.types import Ref
 from sotlang.units import RATE, TIME
 
 __all__ = ["check_rule"]

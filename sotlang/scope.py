@@ -2,10 +2,10 @@
 
 Namespaces: the mission's ``task``, ``object``, ``plan`` and ``const`` declarations; the robot
 profile's joint ``group``\\ s, ``frame``\\ s, ``gripper``\\ s and ``camera``\\ s; the ``color``
-names of :mod:`runtime.colors`. A reference is resolved by the type of the place it appears
-in (:class:`sotlang.types.Ref`): ``right_gripper`` is a frame for ``position`` and a gripper for
-``close``. Suggestions come from :func:`difflib.get_close_matches` over the namespaces the
-place accepts, never over the others.
+names of :mod:`runtime.colors`. A reference is resolved by the type of the place it
+appears in (:class:`sotlang.paramtypes.Ref`): ``right_gripper`` is a frame for ``position``
+and a gripper for ``close``. Suggestions come from :func:`difflib.get_close_matches` over
+the namespaces the place accepts, never over the others.
 """
 
 from __future__ import annotations
@@ -18,9 +18,9 @@ from runtime.robots.profile import RobotProfile
 from sotlang import ast, checked, codes
 from sotlang.diagnostics import Diagnostic
 from sotlang.keywords import KEYWORDS
+from sotlang.paramtypes import Ref
 from sotlang.signatures import FUNCTIONS
 from sotlang.spans import SourceSpan
-from sotlang.types import Ref
 
 __all__ = ["PROFILE_KINDS", "Scope", "suggest"]
 

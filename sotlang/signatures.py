@@ -3,7 +3,7 @@
 Task kinds (``task e = KIND(...)``), functions of conditions, object shapes, motions,
 walking plans and constraints. The runtime registers its implementations under the same
 names and parameter names; a test checks both registries agree. Every parameter has a
-name, a type (:mod:`sotlang.types`), optionally a default (in SI units; ``None`` where the
+name, a type (:mod:`sotlang.paramtypes`), optionally a default (in SI units; ``None`` where the
 runtime computes it from the robot, e.g. the feet's width at the initial posture) and a
 range. Arguments are positional or keyword. ``docs/signatures.md`` is generated from here.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sotlang.types import ANY_SIZE, OneOf, ParamType, Quantity, Range, Ref
+from sotlang.paramtypes import ANY_SIZE, OneOf, ParamType, Quantity, Range, Ref
 from sotlang.units import ANGLE, LENGTH, NUMBER, SPEED, TIME, Dimension
 
 __all__ = [

@@ -94,6 +94,7 @@ def test_strings_decode_their_escapes() -> None:
     [
         ("when time > 1 s push e", "E101", 17, "expected ':' after the condition of this rule"),
         ("when x: pusj e", "E101", 9, "expected an action"),
+        ("when time < 1 push e", "E101", 15, "after the condition of this rule, found 'push'"),
         ("tsak e = walk(p)", "E101", 1, "expected a statement"),
         ("task e = walk(p) gian 3 /s", "E101", 18, "expected 'gain' or the end of the line"),
         ("task e walk(p)", "E101", 8, "expected '=' after the name"),

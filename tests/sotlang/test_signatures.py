@@ -7,8 +7,8 @@ import dataclasses
 import pytest
 
 from sotlang import signatures
+from sotlang.paramtypes import OneOf, Quantity, Ref
 from sotlang.signatures import FUNCTIONS, PLANS, TASK_KINDS, Function, Signature
-from sotlang.types import OneOf, Quantity, Ref
 from sotlang.units import ANGLE, LENGTH, NUMBER, TIME
 
 REGISTRIES = ("TASK_KINDS", "FUNCTIONS", "SHAPES", "MOTIONS", "PLANS", "CONSTRAINTS")
