@@ -3,10 +3,11 @@
 Each image is converted to HSV once; each object is segmented by its colour's hue
 (:mod:`segmentation`); the shared pipeline (:mod:`base`) triangulates and filters.
 
-The detector's own centroid error, ``detector_sigma_px`` = 0.12 px per axis, is the error
+The detector's own centroid error, ``detector_sigma_px`` = 0.16 px per axis, bounds the error
 measured on MuJoCo renders of a 4 cm ball at 1–2 m (320×240, 50° fovy, 4× multisampling, light
-from above): 0.07 px rms across the light and 0.11 px rms along it, of which 0.08 px is a shading
-bias toward the light, common to both cameras (so it hardly moves the triangulated depth).
+from above): 0.07–0.08 px rms across the light and 0.10–0.15 px rms along it (more when the
+cameras look down, as Talos's 20°-pitched mount does), mostly a shading bias toward the light
+common to both cameras (so it hardly moves the triangulated depth).
 tests/runtime/perception/test_segmentation.py keeps the rms below this value.
 """
 
@@ -32,7 +33,7 @@ class CameraPerception(Perception):
 
     kind = "camera"
     needs_images = True
-    detector_sigma_px = 0.12
+    detector_sigma_px = 0.16
 
     def __init__(
         self,

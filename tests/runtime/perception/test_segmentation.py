@@ -52,13 +52,13 @@ def test_ball_on_the_optical_axis_lands_on_the_principal_point(scene):
 
 
 def test_centroid_matches_the_pinhole_projection(scene):
-    """24 placements at 1–2 m over the image: every centroid within 0.5 px of the projection of
+    """48 placements at 1–2 m over the image: every centroid within 0.5 px of the projection of
     the sphere, rms per axis within the detector's declared sigma."""
     _park(scene, "green", "orange")
     rng = np.random.default_rng(3)
     left = scene.render()["left"]
     errors = []
-    for _ in range(24):
+    for _ in range(48):
         p = _point_at(left, rng.uniform([30, 30], [290, 210]), rng.uniform(1.0, 2.0))
         scene.set_ball("ball", p)
         for view in scene.render().values():
@@ -70,7 +70,7 @@ def test_centroid_matches_the_pinhole_projection(scene):
                     view.focal_px * 0.04 / np.linalg.norm(view.to_camera(p)), rel=0.25
                 )
     errors = np.array(errors)
-    assert len(errors) >= 40
+    assert len(errors) >= 80
     assert np.abs(errors).max() < 0.5
     rms = np.sqrt(np.mean(errors**2, axis=0))
     assert np.all(rms < CameraPerception.detector_sigma_px), rms

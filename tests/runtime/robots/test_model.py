@@ -69,13 +69,14 @@ def test_profile_frames_are_in_the_model(robot):
         robot.frame_id(name)
 
 
-def test_left_camera_looks_forward_with_image_axes(robot):
+def test_left_camera_looks_forward_and_down_with_image_axes(robot):
     data = robot.create_data()
     pin.framesForwardKinematics(robot.model, data, robot.q_reference)
     R = data.oMf[robot.frame_id("left")].rotation
-    np.testing.assert_allclose(R[:, 2], [1, 0, 0], atol=0.01)  # optical axis forward
+    down = np.radians(20.0)  # the mount's pitch (the torso leans 0.4 deg at half-sitting)
+    np.testing.assert_allclose(R[:, 2], [np.cos(down), 0, -np.sin(down)], atol=0.01)  # optical axis
     np.testing.assert_allclose(R[:, 0], [0, -1, 0], atol=0.01)  # image x to the robot's right
-    np.testing.assert_allclose(R[:, 1], [0, 0, -1], atol=0.01)  # image y down
+    np.testing.assert_allclose(R[:, 1], [-np.sin(down), 0, -np.cos(down)], atol=0.01)  # image y
 
 
 def test_unknown_names_list_choices(robot):
