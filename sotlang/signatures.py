@@ -214,8 +214,8 @@ FUNCTIONS: dict[str, Function] = {
         _fn(
             "approaching_limit",
             BOOL,
-            "A joint of the group will cross its activation threshold "
-            "(ρ of §II-D) within the given time, by linear prediction q + q̇·T.",
+            "A joint of the group is beyond its activation threshold (ρ of §II-D) now, or will "
+            "be within the given time by linear prediction q + q̇·T.",
             Param("group", _GROUP),
             Param("within", _q(TIME), range=POSITIVE),
         ),

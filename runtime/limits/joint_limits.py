@@ -97,13 +97,19 @@ class JointLimits:
     def predict(
         self, q: np.ndarray, qdot: np.ndarray, horizon: float, columns: np.ndarray | None = None
     ) -> LimitPrediction:
-        """Joints (among ``columns``, default all) with q + q̇·T beyond a threshold."""
+        """Joints (among ``columns``, default all) beyond a threshold at some time in [0, T] of
+        the linear prediction q + q̇·t: now (q) or at the horizon (q + q̇·T) — a line's extremes
+        are its ends. A joint still beyond its threshold is approaching it, even when it moves
+        back: the task that was removed to free it goes back only once it is clear (paper §II-D,
+        the second prediction of the execution controller). ``predicted`` gives q + q̇·T."""
         if horizon < 0:
             raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
         idx = np.arange(len(self.names)) if columns is None else np.asarray(columns)
-        q_pred = np.asarray(q)[idx] + horizon * np.asarray(qdot)[idx]
+        q_now = np.asarray(q)[idx]
+        q_pred = q_now + horizon * np.asarray(qdot)[idx]
         lo, hi = self.thresholds[0][idx], self.thresholds[1][idx]
-        below, above = q_pred < lo, q_pred > hi
+        below = (q_pred < lo) | (q_now < lo)
+        above = (q_pred > hi) | (q_now > hi)
         hit = np.flatnonzero(below | above)
         return LimitPrediction(
             tuple(self.names[int(idx[i])] for i in hit),

@@ -60,10 +60,14 @@ class PopBestOf:
     """Remove the one task among ``tasks`` whose removal best frees the motion toward a limit.
 
     The paper's "optimal criterion" (its ref. [15]): the task whose contribution to the joint
-    velocity toward the predicted limit is largest.
+    velocity toward the predicted limit is largest. The prediction looks ``horizon`` seconds ahead
+    over the joints of ``group`` (all controlled joints when None); the compiler takes both from
+    the rule's ``approaching_limit(group, within: T)`` when its condition has one.
     """
 
     tasks: tuple[str, ...]
+    horizon: float = 0.2  # s
+    group: str | None = None
 
     def text(self) -> str:
         return f"pop best of ({', '.join(self.tasks)})"

@@ -93,6 +93,18 @@ def test_prediction_of_a_group(robot, limits):
     assert not approaching_limit(robot, limits, q, qdot, "torso", within=0.2)
 
 
+def test_a_joint_beyond_its_threshold_is_approaching_even_moving_back(robot, limits):
+    q = robot.q_reference[robot.group_q("controlled")].copy()
+    qdot = np.zeros(30)
+    col = 14  # head_1_joint, the neck's pitch
+    hi = limits.thresholds[1][col]
+    q[col] = hi + 0.02
+    qdot[col] = -1.0  # back inside within 0.02 s, well inside at the horizon
+    assert approaching_limit(robot, limits, q, qdot, "neck", within=0.5)
+    q[col] = hi - 0.01
+    assert not approaching_limit(robot, limits, q, qdot, "neck", within=0.5)
+
+
 def test_velocity_bounds_combine_speed_and_position(limits):
     n = 30
     q = (limits.lower + limits.upper) / 2

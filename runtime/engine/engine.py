@@ -1,0 +1,268 @@
+"""One control tick of a mission (DESIGN.md §4.1): sense → rules → tasks → solve → act → log.
+
+The stack runs on the *commanded* joint configuration (the integral of the q̇ it sent) with the
+*measured* base pose and grippers, as the stack of tasks did on HRP-2's position-controlled
+joints: the balance stabiliser below it (:mod:`runtime.sim.stabilizer`) corrects the leg
+references it sends, and the walk task must not see, and undo, that correction. The measured
+configuration is logged as ``q``; the commanded one as ``q_ref``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from runtime.engine.options import RunOptions
+from runtime.engine.plan import MissionPlan
+from runtime.engine.rules_apply import Outcome, RuleEffects, apply_firings
+from runtime.engine.setup import Components, build_components
+from runtime.engine.world import EngineWorld
+from runtime.errors import RuntimeFault
+from runtime.perception.estimate import ObjectEstimate
+from runtime.perception.pinhole import CameraView
+from runtime.reports import channels as ch
+from runtime.robots.state import KinematicState
+from runtime.stack.controller import TickResult
+from runtime.walking.reference import LegReference
+
+__all__ = ["Engine", "EngineFault"]
+
+
+class EngineFault(RuntimeFault):
+    """The run cannot go on: a NaN, a solver failure, a task that cannot be evaluated."""
+
+
+@dataclass(frozen=True)
+class TickTiming:
+    solve_ms: float
+    tick_ms: float
+
+
+class Engine:
+    """A mission being run. Build it, then call :meth:`tick` until :attr:`outcome` is set."""
+
+    def __init__(self, plan: MissionPlan, options: RunOptions) -> None:
+        self.plan = plan
+        self.options = options
+        self.c: Components = build_components(plan, options)
+        self.robot = self.c.robot
+        self.sim = self.c.sim
+        self.dt = plan.control_dt
+        self.k = 0
+        self.stack = self.c.stack
+        self.q_ref = self.sim.q[self.c.controlled_q].copy()  # (nc,) commanded joints, rad
+        self.qdot = np.zeros_like(self.q_ref)  # (nc,) last joint velocity sent, rad/s
+        self.last_result: TickResult | None = None
+        self.outcome: Outcome | None = None
+        self.world = EngineWorld(
+            self.robot, self.sim, self.c.tasks, self.c.providers, self.c.controller.limits
+        )
+        self._data = self.robot.create_data()
+        self._next_camera = 0.0
+        self._next_video = 0.0
+        self._last_left: np.ndarray | None = None
+        self._pixels: dict[str, np.ndarray] = {}
+        self.grippers_held: dict[tuple[str, str], bool] = {}
+        self.on_event: Callable[[dict], None] = lambda record: None
+        self.on_tick: Callable[[dict], None] = lambda row: None
+        self.on_frames: Callable[[str, dict[str, np.ndarray]], None] = lambda label, imgs: None
+        self.on_video: Callable[[np.ndarray, np.ndarray | None], None] = lambda ext, inset: None
+
+    @property
+    def t(self) -> float:
+        return self.k * self.dt
+
+    # -- the tick ----------------------------------------------------------------------------------
+    def tick(self) -> None:
+        """Run one control tick at time t = k·dt, then advance the simulation by dt."""
+        start = time.perf_counter()
+        t = self.t
+        legs = {name: p.leg_reference(t) for name, p in self.c.providers.items()}
+        gait = legs[self.c.gait_plan]
+        q_kin = self.sim.q.copy()
+        q_kin[self.c.controlled_q] = self.q_ref
+        state = KinematicState(self.robot, q_kin, gait.support_foot, self._data)
+
+        self._sense(t, state)
+        self._observe_grasps(t)
+        self.world.refresh(
+            t, state, self.c.perception.estimates(), tuple(self.stack), self.q_ref, self.qdot, legs
+        )
+        effects = self._rules(t)
+        solve_start = time.perf_counter()
+        result = self._solve(state)
+        solve_ms = 1e3 * (time.perf_counter() - solve_start)
+        self.world.remember_errors(result.errors)
+
+        self.q_ref = np.clip(self.q_ref + self.dt * result.qdot, *self.c.joint_range)
+        self.qdot = result.qdot
+        self.last_result = result
+        self._video(t)
+        self.sim.step(
+            self.q_ref,
+            grippers=effects.grippers,
+            velocities=result.qdot,
+            support=gait.support,
+            support_foot=gait.support_foot,
+        )
+        tick_ms = 1e3 * (time.perf_counter() - start)
+        self.on_tick(self._row(t, state, result, gait, TickTiming(solve_ms, tick_ms)))
+        self.k += 1
+        self._judge(effects)
+
+    # -- stages --------------------------------------------------------------------------------
+    def _sense(self, t: float, state: KinematicState) -> None:
+        perception = self.c.perception
+        self._pixels = {}
+        if t + 1e-9 >= self._next_camera:
+            self._next_camera += 1.0 / self.plan.camera_hz
+            views = []
+            for cam in self.plan.cameras:
+                pose = self.sim.camera_pose(cam)
+                image = self.sim.render(cam) if perception.needs_images else None
+                if cam == "left" and image is not None:
+                    self._last_left = image
+                views.append(
+                    CameraView(
+                        cam, self.robot.profile.cameras[cam], pose.rotation, pose.translation, image
+                    )
+                )
+            truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
+            perception.observe(t, views, truth)
+            self._pixels = {
+                ch.pixel(cam, name): est.pixels.get(cam, np.full(2, np.nan))
+                for name, est in perception.estimates().items()
+                for cam in self.plan.cameras
+            }
+        perception.predict(t)
+
+    def _rules(self, t: float) -> RuleEffects:
+        firings = self.c.rules.step(self.world)
+        effects = apply_firings(self, firings)
+        self.stack = effects.stack
+        for record in effects.events:
+            self.on_event(record)
+        if effects.key_frame:
+            self.on_frames(f"t{t:06.2f}s_tick{self.k:05d}", self.key_images())
+        return effects
+
+    def _solve(self, state: KinematicState) -> TickResult:
+        try:
+            result = self.c.controller.step(self.stack, state, self.world)
+        except RuntimeFault as exc:
+            raise EngineFault(f"t = {self.t:.3f} s: {exc}") from exc
+        if not np.all(np.isfinite(result.qdot)):
+            bad = [self.c.controlled[i] for i in np.flatnonzero(~np.isfinite(result.qdot))]
+            raise EngineFault(
+                f"t = {self.t:.3f} s: the solver returned a non-finite joint velocity for "
+                f"{', '.join(bad)} (stack: {' > '.join(self.stack)})"
+            )
+        return result
+
+    def _observe_grasps(self, t: float) -> None:
+        for gripper in self.robot.profile.grippers:
+            for obj in self.plan.objects:
+                key = (gripper, obj.name)
+                now = self.sim.holding(gripper, obj.name)
+                if now != self.grippers_held.get(key, False):
+                    self.grippers_held[key] = now
+                    self.on_event(
+                        {
+                            "t": t,
+                            "tick": self.k,
+                            "rule": None,
+                            "action": "holding" if now else "released",
+                            "task": None,
+                            "gripper": gripper,
+                            "object": obj.name,
+                            "stack": list(self.stack),
+                            "why": [f"holding({gripper}, {obj.name}) is {str(now).lower()}"],
+                        }
+                    )
+
+    def _video(self, t: float) -> None:
+        if not self.options.video or t + 1e-9 < self._next_video:
+            return
+        self._next_video += 1.0 / self.options.video_fps
+        inset = self._last_left if self._last_left is not None else self.sim.render("left")
+        self.on_video(self.sim.render_external(), inset)
+
+    def key_images(self) -> dict[str, np.ndarray]:
+        """The external view and the left camera's image now (paper Figs. 6–7)."""
+        return {"external": self.sim.render_external(), "left": self.sim.render("left")}
+
+    def _judge(self, effects: RuleEffects) -> None:
+        if effects.outcome is not None:
+            self.outcome = effects.outcome
+        elif self.sim.fell():
+            self.outcome = Outcome("failure", f"the robot fell at t = {self.t:.2f} s")
+        elif self.t >= self.options.max_time - 1e-9:
+            self.outcome = Outcome(
+                "failure", f"no rule ended the mission within {self.options.max_time:g} s"
+            )
+
+    # -- the log row ---------------------------------------------------------------------------
+    def _row(
+        self,
+        t: float,
+        state: KinematicState,
+        result: TickResult,
+        gait: LegReference,
+        timing: TickTiming,
+    ) -> dict:
+        sim = self.sim
+        base = sim.base_pose
+        quat = _quaternion_xyzw(base.rotation)
+        row: dict = {
+            "t": t,
+            "q": sim.q,
+            "q_ref": self.q_ref,
+            "qdot": result.qdot,
+            "com": sim.com(),
+            "zmp": sim.zmp(),
+            "zmp_ref": self.c.zmp_reference(t),
+            "base": np.r_[base.translation, quat],
+            "support": _SUPPORT_CODES[gait.support],
+            "active": np.array([name in self.stack for name in self.c.tasks]),
+            "solve_ms": timing.solve_ms,
+            "tick_ms": timing.tick_ms,
+        }
+        for name, task in self.c.tasks.items():
+            e = result.errors.get(name)
+            row[ch.error(name)] = e if e is not None else np.full(task.dim, np.nan)
+        for obj in self.plan.objects:
+            est = self.world.estimates[obj.name]
+            row[ch.object_world(obj.name)] = sim.object_position(obj.name)
+            row[ch.object_estimate(obj.name)] = est.position
+            for gripper in self.c.logged_grippers:
+                frame = self.robot.profile.grippers[gripper].frame
+                M = state.placement(frame)
+                row[ch.object_in_frame(obj.name, gripper)] = est.position_in(
+                    M.rotation, M.translation
+                )
+            for cam in self.plan.cameras:
+                row[ch.pixel(cam, obj.name)] = self._pixels.get(
+                    ch.pixel(cam, obj.name), np.full(2, np.nan)
+                )
+                row[f"pixel_estimate/{cam}/{obj.name}"] = self._projected(state, cam, est)
+        return row
+
+    def _projected(self, state: KinematicState, cam: str, est: ObjectEstimate) -> np.ndarray:
+        """The estimate's pixel in ``cam`` now; NaN when it is behind or far outside the image."""
+        spec = self.robot.profile.cameras[cam]
+        M = state.placement(cam)
+        px = est.pixel_in(CameraView(cam, spec, M.rotation, M.translation))
+        inside = -spec.width <= px[0] <= 2 * spec.width and -spec.height <= px[1] <= 2 * spec.height
+        return px if inside else np.full(2, np.nan)
+
+
+_SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
+
+
+def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
+    import pinocchio as pin
+
+    return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w

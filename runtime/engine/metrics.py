@@ -1,0 +1,107 @@
+"""Mission metrics for ``summary.json``, computed from the log and the events of a run.
+
+- ``tick_ms`` / ``solve_ms``: median, p99 and max of the wall time per control tick (ms).
+- ``centering_px``: for each ``center`` task, the distance (px) of the measured image point from
+  the image centre while the task was in the stack (median, p95, max; the paper's Fig. 3).
+- ``grasps``: for each time a gripper came to hold an object, the time since the last push of a
+  ``position`` task of that gripper (the paper: e_3D pushed at iteration 3650, object in the hand
+  at 3800, 0.75 s at 200 Hz).
+- ``final_errors``: the norm of each task's error on the last tick it was in the stack.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from runtime.engine.plan import MissionPlan
+from runtime.reports import channels as ch
+from runtime.robots.profile import RobotProfile
+
+__all__ = ["mission_metrics", "timing_stats"]
+
+
+def timing_stats(ms: np.ndarray) -> dict[str, float]:
+    if ms.size == 0:
+        return {"median": float("nan"), "p99": float("nan"), "max": float("nan")}
+    return {
+        "median": float(np.median(ms)),
+        "p99": float(np.percentile(ms, 99)),
+        "max": float(np.max(ms)),
+    }
+
+
+def _stats(x: np.ndarray) -> dict[str, float] | None:
+    x = x[np.isfinite(x)]
+    if x.size == 0:
+        return None
+    return {
+        "median": float(np.median(x)),
+        "p95": float(np.percentile(x, 95)),
+        "max": float(np.max(x)),
+        "samples": int(x.size),
+    }
+
+
+def mission_metrics(
+    plan: MissionPlan,
+    profile: RobotProfile,
+    log: Mapping[str, np.ndarray],
+    events: Sequence[Mapping[str, Any]],
+) -> dict[str, Any]:
+    names = list(plan.tasks)
+    active = np.asarray(log.get("active", np.zeros((0, len(names)), bool)), bool)
+    out: dict[str, Any] = {}
+
+    centering: dict[str, Any] = {}
+    for i, (name, task) in enumerate(plan.tasks.items()):
+        if task.kind != "center" or active.size == 0:
+            continue
+        cam, obj = str(task.args["camera"]), str(task.args["object"])
+        px = np.asarray(log.get(ch.pixel(cam, obj), np.empty((0, 2))), float)
+        if px.shape[0] != active.shape[0]:
+            continue
+        spec = profile.cameras[cam]
+        centre = np.array([spec.width / 2.0, spec.height / 2.0])
+        distance = np.linalg.norm(px - centre, axis=1)[active[:, i]]
+        centering[name] = _stats(distance)
+    if centering:
+        out["centering_px"] = centering
+
+    grasps = []
+    for k, e in enumerate(events):
+        if e.get("action") != "holding":
+            continue
+        gripper = e.get("gripper")
+        pushes = [
+            p
+            for p in events[:k]
+            if p.get("action") == "push"
+            and p.get("changed")
+            and p.get("task") in plan.tasks
+            and plan.tasks[str(p["task"])].kind == "position"
+            and plan.tasks[str(p["task"])].args.get("frame") == gripper
+        ]
+        since = pushes[-1] if pushes else None
+        grasps.append(
+            {
+                "gripper": gripper,
+                "object": e.get("object"),
+                "t": e["t"],
+                "task": since["task"] if since else None,
+                "push_to_hold_s": e["t"] - since["t"] if since else None,
+            }
+        )
+    out["grasps"] = grasps
+
+    final: dict[str, float] = {}
+    for i, name in enumerate(names):
+        err = log.get(ch.error(name))
+        if err is None or active.size == 0 or not active[:, i].any():
+            continue
+        last = int(np.flatnonzero(active[:, i])[-1])
+        final[name] = float(np.linalg.norm(np.asarray(err)[last]))
+    out["final_errors"] = final
+    return out

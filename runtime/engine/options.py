@@ -1,0 +1,50 @@
+"""How a mission is run (not what it says): simulation mode, perception, solver, outputs, limits."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from runtime.errors import RuntimeFault
+
+__all__ = ["MODES", "SOLVERS", "RunOptions"]
+
+MODES = ("dynamic", "kinematic")
+SOLVERS = ("nullspace", "hqp")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """Options of one run.
+
+    ``max_time`` (s) ends a mission that has no way to end by itself (outcome ``failure``).
+    ``video_fps`` is the rate of the external view in ``video.mp4``; ``video`` False skips it.
+    ``seed`` overrides the mission's seed when given. ``perception_noise`` holds the perception's
+    fault options (pixel noise, dropped frames, latency; see :mod:`runtime.perception.noise`).
+    """
+
+    out: Path
+    mode: str = "dynamic"
+    perception: str = "camera"
+    solver: str = "nullspace"
+    qp_solver: str = "osqp"
+    seed: int | None = None
+    video: bool = True
+    video_fps: float = 15.0
+    frames: bool = True
+    plots: bool = True
+    max_time: float = 120.0
+    physics_dt: float = 0.001
+    pixel_noise: float = 0.0  # px, standard deviation added to each centroid
+    drop_rate: float = 0.0  # fraction of camera frames lost
+    latency: float = 0.0  # s, delay of each camera frame
+
+    def __post_init__(self) -> None:
+        for label, value, choices in (
+            ("mode", self.mode, MODES),
+            ("solver", self.solver, SOLVERS),
+        ):
+            if value not in choices:
+                raise RuntimeFault(f"unknown {label} {value!r}; choices: {', '.join(choices)}")
+        if not self.max_time > 0.0:
+            raise RuntimeFault(f"max_time must be > 0 s, got {self.max_time!r}")

@@ -1,0 +1,172 @@
+"""Apply the actions of the rules that fired on one tick (DESIGN.md §3.2).
+
+Every rule has been evaluated on the same state before this runs; the actions are then applied
+in file order: stack edits one after the other (each sees the previous edit's stack), gripper
+commands, gains, log messages, and the outcome (the first ``succeed`` or ``fail`` wins). Each
+action becomes one record of ``events.jsonl`` — one per task for a ``pop`` of several — with the
+stack after the edit and the facts that made the rule fire.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal
+
+from runtime.robots.state import group_columns
+from runtime.rules.actions import (
+    Action,
+    Close,
+    Fail,
+    Log,
+    Open,
+    Pop,
+    PopBestOf,
+    Push,
+    SetGain,
+    Succeed,
+)
+from runtime.rules.engine import Firing
+from runtime.stack.best_of import pop_best_of
+from runtime.stack.stack import Stack
+
+if TYPE_CHECKING:
+    from runtime.engine.engine import Engine
+
+__all__ = ["Outcome", "RuleEffects", "apply_firings"]
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """How a mission ended: ``success``, ``failure`` or ``error``, and why."""
+
+    status: Literal["success", "failure", "error"]
+    reason: str
+
+
+@dataclass
+class RuleEffects:
+    """What the firings of one tick changed."""
+
+    stack: Stack
+    grippers: dict[str, Literal["open", "close"]] = field(default_factory=dict)
+    outcome: Outcome | None = None
+    events: list[dict[str, Any]] = field(default_factory=list)
+    key_frame: bool = False  # a stack or gripper change worth a key image
+
+
+@dataclass
+class _Context:
+    engine: Engine
+    firing: Firing
+    effects: RuleEffects
+
+    def record(self, action: str, task: str | None, changed: bool, message: str = "") -> None:
+        e = self.engine
+        self.effects.events.append(
+            {
+                "t": e.t,
+                "tick": e.k,
+                "rule": self.firing.rule.line,
+                "rule_text": self.firing.rule.text,
+                "action": action,
+                "task": task,
+                "changed": changed,
+                "message": message,
+                "stack": list(self.effects.stack),
+                "why": list(self.firing.why),
+            }
+        )
+        if changed and action in _KEY_ACTIONS:
+            self.effects.key_frame = True
+
+
+_KEY_ACTIONS = {"push", "pop", "pop best of", "close", "open"}
+
+
+def _push(a: Push, c: _Context) -> None:
+    edit = c.effects.stack.push(a.task, after=a.after, before=a.before)
+    c.effects.stack = edit.stack
+    c.record("push", a.task, edit.changed, edit.message)
+
+
+def _pop(a: Pop, c: _Context) -> None:
+    for task in a.tasks:
+        edit = c.effects.stack.pop(task)
+        c.effects.stack = edit.stack
+        c.record("pop", task, edit.changed, edit.message)
+
+
+def _pop_best_of(a: PopBestOf, c: _Context) -> None:
+    e = c.engine
+    last = e.last_result
+    contributions = dict(last.contributions) if last is not None else {}
+    columns = group_columns(e.robot, a.group) if a.group else None
+    best = pop_best_of(
+        a.tasks, contributions, e.c.controller.limits, e.q_ref, e.qdot, a.horizon, columns
+    )
+    if best.task is None:
+        c.record("pop best of", None, False, "pop best of: no candidate is in the stack")
+        return
+    edit = c.effects.stack.pop(best.task)
+    c.effects.stack = edit.stack
+    scores = ", ".join(f"{n} {s:+.3g} rad/s" for n, s in best.scores.items())
+    c.record("pop best of", best.task, edit.changed, f"scores toward the limit: {scores}")
+
+
+def _close(a: Close, c: _Context) -> None:
+    c.effects.grippers[a.gripper] = "close"
+    c.record("close", None, True, f"close {a.gripper}")
+
+
+def _open(a: Open, c: _Context) -> None:
+    c.effects.grippers[a.gripper] = "open"
+    c.record("open", None, True, f"open {a.gripper}")
+
+
+def _set_gain(a: SetGain, c: _Context) -> None:
+    c.engine.c.controller.set_gain(a.task, a.gain)
+    c.record("set gain", a.task, True, a.text())
+
+
+def _succeed(a: Succeed, c: _Context) -> None:
+    if c.effects.outcome is None:
+        c.effects.outcome = Outcome("success", f"rule at line {c.firing.rule.line} succeeded")
+    c.record("succeed", None, True)
+
+
+def _fail(a: Fail, c: _Context) -> None:
+    if c.effects.outcome is None:
+        c.effects.outcome = Outcome("failure", a.reason)
+    c.record("fail", None, True, a.reason)
+
+
+def _log(a: Log, c: _Context) -> None:
+    c.record("log", None, False, a.message)
+
+
+_APPLY: dict[type, Callable[[Any, _Context], None]] = {
+    Push: _push,
+    Pop: _pop,
+    PopBestOf: _pop_best_of,
+    Close: _close,
+    Open: _open,
+    SetGain: _set_gain,
+    Succeed: _succeed,
+    Fail: _fail,
+    Log: _log,
+}
+
+
+def apply_firings(engine: Engine, firings: Sequence[Firing]) -> RuleEffects:
+    """Apply every action of ``firings`` in order; the stack starts from the engine's."""
+    effects = RuleEffects(engine.stack)
+    for firing in firings:
+        context = _Context(engine, firing, effects)
+        for action in firing.rule.actions:
+            _apply(action, context)
+    return effects
+
+
+def _apply(action: Action, context: _Context) -> None:
+    _APPLY[type(action)](action, context)

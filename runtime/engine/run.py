@@ -1,0 +1,216 @@
+"""Run a mission to its end and write its run directory (DESIGN.md §5.3).
+
+:func:`run_mission` never loses what it wrote: events are durable as they happen, the log is
+checkpointed while running and saved in a ``finally``, and ``summary.json`` is written whatever
+happened — a success, a failure (a ``fail`` rule, a fall, the time limit), an internal error
+(outcome ``error``, with ``error.txt`` holding the traceback), or an interrupt (Ctrl-C or
+SIGTERM, outcome ``error``, reason ``interrupted``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+import traceback
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from runtime.engine.engine import Engine
+from runtime.engine.metrics import mission_metrics, timing_stats
+from runtime.engine.options import RunOptions
+from runtime.engine.plan import MissionPlan
+from runtime.engine.recorder import Recorder
+from runtime.engine.rules_apply import Outcome
+from runtime.errors import RuntimeFault
+
+__all__ = ["LABELS", "Progress", "run_mission"]
+
+LABELS = {
+    "camera": "camera (rendered stereo images, OpenCV segmentation, Kalman filter)",
+    "oracle": "oracle (true positions projected geometrically, no pixels)",
+    "dynamic": "dynamic (full MuJoCo physics)",
+    "kinematic": "kinematic (MuJoCo as a kinematic world; support foot held fixed, no physics)",
+}
+"""How summaries label each mode and perception: a fast run is never taken for the real one."""
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What a progress display shows, every tenth of a simulated second."""
+
+    t: float  # simulated time, s
+    ticks: int
+    wall_s: float
+    stack: tuple[str, ...]
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.t / self.wall_s if self.wall_s > 0 else float("nan")
+
+
+def run_mission(
+    plan: MissionPlan,
+    options: RunOptions,
+    progress: Callable[[Progress], None] | None = None,
+) -> dict[str, Any]:
+    """Run ``plan`` with ``options``; write ``options.out``; return the summary."""
+    wall0 = time.perf_counter()
+    recorder = Recorder(options.out, options.video_fps if options.video else None, options.frames)
+    events: list[dict[str, Any]] = []
+    engine: Engine | None = None
+    outcome: Outcome
+
+    def on_event(record: dict[str, Any]) -> None:
+        recorder.event(record)
+        events.append(record)
+
+    try:
+        with _sigterm_as_interrupt():
+            engine = Engine(plan, options)
+            engine.on_event = on_event
+            engine.on_tick = recorder.tick
+            engine.on_frames = recorder.key_frames
+            engine.on_video = recorder.video_frame
+            _static_channels(recorder, engine)
+            on_event(
+                {
+                    "t": 0.0,
+                    "tick": 0,
+                    "rule": None,
+                    "action": "start",
+                    "task": None,
+                    "stack": list(engine.stack),
+                    "why": [],
+                }
+            )
+            if options.frames:
+                recorder.key_frames("t000.00s_start", engine.key_images())
+            every = max(1, round(0.1 / plan.control_dt))
+            while engine.outcome is None:
+                engine.tick()
+                if progress is not None and engine.k % every == 0:
+                    progress(
+                        Progress(
+                            engine.t, engine.k, time.perf_counter() - wall0, tuple(engine.stack)
+                        )
+                    )
+            outcome = engine.outcome
+            if options.frames:
+                recorder.key_frames(f"t{engine.t:06.2f}s_end", engine.key_images())
+    except KeyboardInterrupt:
+        outcome = Outcome("error", "interrupted")
+    except RuntimeFault as exc:
+        outcome = Outcome("error", str(exc))
+        (options.out / "error.txt").write_text(traceback.format_exc(), encoding="utf-8")
+    except Exception as exc:  # an internal fault: keep the run directory readable
+        outcome = Outcome("error", f"internal error: {type(exc).__name__}: {exc}")
+        (options.out / "error.txt").write_text(traceback.format_exc(), encoding="utf-8")
+    finally:
+        with contextlib.suppress(Exception):
+            recorder.finish()
+    if engine is not None:
+        on_event(
+            {
+                "t": engine.t,
+                "tick": engine.k,
+                "rule": None,
+                "action": outcome.status,
+                "task": None,
+                "stack": list(engine.stack),
+                "why": [outcome.reason],
+            }
+        )
+    wall = time.perf_counter() - wall0
+    summary = _summary(plan, options, engine, outcome, events, recorder, wall)
+    recorder.summary(summary)
+    if options.plots:
+        _plots(recorder, events, summary)
+    recorder.events.close()
+    return summary
+
+
+def _static_channels(recorder: Recorder, engine: Engine) -> None:
+    log = recorder.log
+    log.set_static("task_names", list(engine.c.tasks))
+    log.set_static("controlled_joints", list(engine.c.controlled))
+    for group, joints in engine.robot.profile.joint_groups.items():
+        if set(joints) <= set(engine.c.controlled):
+            cols = [engine.c.controlled.index(j) for j in joints]
+            log.set_static(f"group/{group}", np.array(cols, dtype=np.int64))
+
+
+def _summary(
+    plan: MissionPlan,
+    options: RunOptions,
+    engine: Engine | None,
+    outcome: Outcome,
+    events: list[dict[str, Any]],
+    recorder: Recorder,
+    wall: float,
+) -> dict[str, Any]:
+    log = recorder.log.arrays()
+    sim_time = engine.t if engine is not None else 0.0
+    fell = bool(engine is not None and engine.sim.fell())
+    held = sorted(
+        {obj for (_, obj), now in (engine.grippers_held.items() if engine else []) if now}
+    )
+    seed = plan.seed if options.seed is None else options.seed
+    summary: dict[str, Any] = {
+        "mission": plan.name,
+        "outcome": outcome.status,
+        "reason": outcome.reason,
+        "mode": options.mode,
+        "mode_label": LABELS[options.mode],
+        "perception": options.perception,
+        "perception_label": LABELS.get(options.perception, options.perception),
+        "solver": options.solver,
+        "seed": seed,
+        "sim_time_s": sim_time,
+        "wall_time_s": wall,
+        "real_time_factor": sim_time / wall if wall > 0 else None,
+        "ticks": engine.k if engine is not None else 0,
+        "fell": fell,
+        "held": held,
+        "tick_ms": timing_stats(np.asarray(log.get("tick_ms", []), float)),
+        "solve_ms": timing_stats(np.asarray(log.get("solve_ms", []), float)),
+        "events": len(events),
+        "source": plan.source_path,
+    }
+    if engine is not None:
+        summary.update(mission_metrics(plan, engine.robot.profile, log, events))
+        summary["perception_stats"] = engine.c.perception.summary()
+    return summary
+
+
+def _plots(recorder: Recorder, events: list[dict[str, Any]], summary: dict[str, Any]) -> None:
+    from runtime.reports.plots import write_plots
+
+    try:
+        _, skipped = write_plots(recorder.log.arrays(), events, recorder.out / "plots")
+    except Exception as exc:  # a figure must never hide the outcome of the run
+        skipped = {"*": f"plotting failed: {type(exc).__name__}: {exc}"}
+    if skipped:
+        summary["plots_skipped"] = skipped
+        recorder.summary(summary)
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """Turn SIGTERM into KeyboardInterrupt while running, so the same cleanup runs."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)

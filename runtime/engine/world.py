@@ -1,0 +1,133 @@
+"""The world as tasks and rules see it during one tick (:class:`TaskWorld` and :class:`RuleState`).
+
+The engine refreshes one :class:`EngineWorld` at the start of every tick with that tick's
+kinematic state, perception estimates and leg references; tasks and rule conditions read from it.
+Task errors that rules ask for (``norm(task)``) are computed on demand and cached for the tick,
+so a task outside the stack costs nothing unless a rule reads it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from runtime.limits.joint_limits import JointLimits, LimitPrediction, approaching_limit
+from runtime.perception.estimate import ObjectEstimate
+from runtime.robots.model import RobotModel
+from runtime.robots.state import KinematicState
+from runtime.tasks.base import Task
+from runtime.tasks.world import UnknownWorldName
+from runtime.walking.reference import LegReference, LegReferenceProvider
+
+if TYPE_CHECKING:
+    from runtime.sim.simulation import Simulation
+
+__all__ = ["EngineWorld"]
+
+
+class EngineWorld:
+    """Read-only view of the running mission for one tick; :meth:`refresh` moves it on."""
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        sim: Simulation,
+        tasks: Mapping[str, Task],
+        providers: Mapping[str, LegReferenceProvider],
+        limits: JointLimits,
+    ) -> None:
+        self.robot = robot
+        self.sim = sim
+        self.tasks = tasks
+        self.providers = providers
+        self.limits = limits
+        self.time = 0.0
+        self.state: KinematicState | None = None
+        self.estimates: dict[str, ObjectEstimate] = {}
+        self.stack: tuple[str, ...] = ()
+        self.q_controlled = np.zeros(0)  # (nc,) rad, the joint configuration the stack sees
+        self.qdot = np.zeros(0)  # (nc,) rad/s, the last joint velocity sent
+        self._legs: dict[str, LegReference] = {}
+        self._errors: dict[str, np.ndarray] = {}
+
+    def refresh(
+        self,
+        t: float,
+        state: KinematicState,
+        estimates: dict[str, ObjectEstimate],
+        stack: tuple[str, ...],
+        q_controlled: np.ndarray,
+        qdot: np.ndarray,
+        legs: dict[str, LegReference],
+    ) -> None:
+        self.time = t
+        self.state = state
+        self.estimates = estimates
+        self.stack = stack
+        self.q_controlled = q_controlled
+        self.qdot = qdot
+        self._legs = legs
+        self._errors = {}
+
+    def remember_errors(self, errors: Mapping[str, np.ndarray]) -> None:
+        """Errors the controller computed this tick (so rules need not recompute them)."""
+        self._errors.update(errors)
+
+    # -- TaskWorld -------------------------------------------------------------------------------
+    def object_position(self, name: str) -> np.ndarray:
+        try:
+            return self.estimates[name].position
+        except KeyError:
+            known = ", ".join(self.estimates) or "none"
+            raise UnknownWorldName(f"no estimate of object {name!r}; objects: {known}") from None
+
+    def leg_reference(self, plan: str) -> LegReference:
+        try:
+            return self._legs[plan]
+        except KeyError:
+            known = ", ".join(self._legs) or "none"
+            raise UnknownWorldName(f"no leg reference for plan {plan!r}; plans: {known}") from None
+
+    # -- RuleState -------------------------------------------------------------------------------
+    def _point(self, name: str) -> np.ndarray:
+        if name in self.estimates:
+            return self.estimates[name].position
+        assert self.state is not None
+        return self.state.position(name)
+
+    def distance(self, a: str, b: str) -> float:
+        return float(np.linalg.norm(self._point(a) - self._point(b)))
+
+    def error(self, task: str) -> np.ndarray:
+        """The current error of a declared task, whether or not it is in the stack."""
+        e = self._errors.get(task)
+        if e is None:
+            assert self.state is not None
+            e = self.tasks[task].error(self.state, self)
+            self._errors[task] = e
+        return e
+
+    def error_norm(self, task: str) -> float:
+        return float(np.linalg.norm(self.error(task)))
+
+    def approaching_limit(self, group: str, within: float) -> bool:
+        return bool(self.limit_prediction(group, within))
+
+    def limit_prediction(self, group: str, within: float) -> LimitPrediction:
+        return approaching_limit(
+            self.robot, self.limits, self.q_controlled, self.qdot, group, within
+        )
+
+    def holding(self, gripper: str, obj: str) -> bool:
+        return self.sim.holding(gripper, obj)
+
+    def visible(self, obj: str, camera: str) -> bool:
+        return self.estimates[obj].detected(camera)
+
+    def finished(self, plan: str) -> bool:
+        return self.providers[plan].finished(self.time)
+
+    def active(self, task: str) -> bool:
+        return task in self.stack
