@@ -6,7 +6,7 @@ Each image is converted to HSV once; each object is segmented by its colour's hu
 The detector's own centroid error, ``detector_sigma_px`` = 0.16 px per axis, bounds the error
 measured on MuJoCo renders of a 4 cm ball at 1–2 m (320×240, 50° fovy, 4× multisampling, light
 from above): 0.07–0.08 px rms across the light and 0.10–0.15 px rms along it (more when the
-cameras look down, as Talos's 20°-pitched mount does), mostly a shading bias toward the light
+cameras look down, as Talos's 30°-pitched mount does), mostly a shading bias toward the light
 common to both cameras (so it hardly moves the triangulated depth).
 tests/runtime/perception/test_segmentation.py keeps the rms below this value.
 """

@@ -72,16 +72,16 @@ frames:                                # operational frames; added to the models
     rpy: [0.0, 0.0, 0.0]
 
 cameras:                               # optical frames: Z forward, X right, Y down (image axes)
-  left:                                # pitched 20 deg down (roll -90-20 deg): Talos's neck
+  left:                                # pitched 30 deg down (roll -90-30 deg): Talos's neck
     parent: head_2_link                # pitches only 45 deg down, too little to look at a hand
     xyz: [0.066, 0.072, 0.1982]        # beside the RGB-D sensor; baseline 0.144 m as on HRP-2
-    rpy: [-1.9198621771937625, 0.0, -1.5707963267948966]
+    rpy: [-2.0943951023931953, 0.0, -1.5707963267948966]
     resolution: [320, 240]             # width, height in pixels
     fovy_deg: 50.0                     # vertical field of view
   right:
     parent: head_2_link
     xyz: [0.066, -0.072, 0.1982]
-    rpy: [-1.9198621771937625, 0.0, -1.5707963267948966]
+    rpy: [-2.0943951023931953, 0.0, -1.5707963267948966]
     resolution: [320, 240]
     fovy_deg: 50.0
 

@@ -1,5 +1,5 @@
 """A small MuJoCo world for perception tests: coloured spheres on a grey floor, seen by the
-profile's stereo pair mounted on a free-floating "head" (no robot).
+profile's stereo pair (its baseline, mounted level) on a free-floating "head" (no robot).
 
 MuJoCo cameras look along −Z with Y up; the optical frame (Z forward, X right, Y down) is that
 frame turned by π about X: R_optical = R_mujoco · diag(1, −1, −1).
@@ -24,6 +24,11 @@ from runtime.perception.pinhole import CameraView
 from runtime.robots.profile import CameraSpec, load_profile
 
 FLIP = np.diag([1.0, -1.0, -1.0])  # MuJoCo camera frame <-> optical frame
+# The profile pitches the cameras down on Talos's head (roll −90° − pitch about the head's x).
+# This scene's head is the cameras' level carrier: the mount's pitch is taken out, so that a
+# test aims the optical axes with the head's +X (``look_rotation``).
+MOUNT_PITCH = -(load_profile("talos").cameras["left"].rpy[0] + math.pi / 2)
+LEVEL = Rotation.from_euler("y", -MOUNT_PITCH).as_matrix()
 
 
 @dataclass(frozen=True)
@@ -68,7 +73,7 @@ class StereoScene:
             c = head.add_camera()
             c.name = name
             c.pos = list(cam.xyz)
-            r_head_optical = Rotation.from_euler("xyz", cam.rpy).as_matrix()
+            r_head_optical = LEVEL @ Rotation.from_euler("xyz", cam.rpy).as_matrix()
             c.quat = _wxyz(r_head_optical @ FLIP)
             c.fovy = cam.fovy_deg
         self.balls = {b.name: b for b in balls}

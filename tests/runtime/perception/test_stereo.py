@@ -19,7 +19,6 @@ from runtime.perception.stereo import (
     linear_triangulation,
     triangulate,
 )
-from runtime.robots.profile import load_profile
 
 BASELINE = 0.144
 
@@ -113,13 +112,11 @@ def test_arguments_are_checked():
 
 def test_rendered_pairs_triangulate_within_a_centimetre(red_scene):
     """30 placements at 1–2 m from a tilted, turned head: median < 5 mm, 90 % < 1 cm, all < 2 cm
-    (at 2 m one pixel of disparity is 11 cm of depth: 1 cm needs 0.09 px). The cameras look
-    down by 0.1–0.45 rad (the head's pitch less the mount's, with the light overhead)."""
-    mount_pitch = -(load_profile("talos").cameras["left"].rpy[0] + math.pi / 2)
+    (at 2 m one pixel of disparity is 11 cm of depth: 1 cm needs 0.09 px)."""
     rng = np.random.default_rng(5)
     cfg, errors = SegmentationConfig(), []
     for _ in range(30):
-        yaw, pitch = rng.uniform(-0.5, 0.5), rng.uniform(0.1, 0.45) - mount_pitch
+        yaw, pitch = rng.uniform(-0.5, 0.5), rng.uniform(0.1, 0.45)
         forward = np.array([math.cos(yaw), math.sin(yaw), -math.tan(pitch)])
         red_scene.set_head(np.array([0.0, 0.0, 1.35]), look_rotation(forward))
         left = red_scene.render()["left"]

@@ -73,7 +73,7 @@ def test_left_camera_looks_forward_and_down_with_image_axes(robot):
     data = robot.create_data()
     pin.framesForwardKinematics(robot.model, data, robot.q_reference)
     R = data.oMf[robot.frame_id("left")].rotation
-    down = np.radians(20.0)  # the mount's pitch (the torso leans 0.4 deg at half-sitting)
+    down = np.radians(30.0)  # the mount's pitch (the torso leans 0.4 deg at half-sitting)
     np.testing.assert_allclose(R[:, 2], [np.cos(down), 0, -np.sin(down)], atol=0.01)  # optical axis
     np.testing.assert_allclose(R[:, 0], [0, -1, 0], atol=0.01)  # image x to the robot's right
     np.testing.assert_allclose(R[:, 1], [-np.sin(down), 0, -np.cos(down)], atol=0.01)  # image y
