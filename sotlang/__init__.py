@@ -23,12 +23,11 @@ from sotlang.api import (
 )
 from sotlang.checked import CheckedMission
 from sotlang.diagnostics import Diagnostic, Note, Severity
-from sotlang.errors import ExecutionUnavailable, MissionError, SotlangError
+from sotlang.errors import MissionError, SotlangError
 
 __all__ = [
     "CheckedMission",
     "Diagnostic",
-    "ExecutionUnavailable",
     "MissionError",
     "Note",
     "Severity",

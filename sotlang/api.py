@@ -151,12 +151,24 @@ def run(
     overrides: Overrides = None,
     video: bool = True,
     view: bool = False,
+    solver: str = "nullspace",
+    progress: bool | None = None,
 ) -> Mapping[str, object]:
-    """Run a mission (checked, or a path to load) and return its summary (DESIGN.md §5.3)."""
+    """Run a mission (checked, or a path to load) and return its summary (DESIGN.md §5.3).
+
+    ``out`` is the run directory (default: a new one under ``runs/``); ``progress`` shows a live
+    line on stderr (default: when stderr is a terminal)."""
     from sotlang.execution import RunOptions, execute
 
     options = RunOptions(
-        Path(out) if out is not None else None, mode, perception, seed, video, view
+        Path(out) if out is not None else None,
+        mode,
+        perception,
+        seed,
+        video,
+        view,
+        solver,
+        progress,
     )
     if not isinstance(mission, CheckedMission):
         mission = load(mission, overrides)

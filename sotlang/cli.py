@@ -6,8 +6,9 @@ Exit codes:
   unreadable file);
 * ``fmt`` — 0 done, 1 with ``--check`` some file would change, or some file cannot be parsed,
   2 misuse;
-* ``run`` — 0 the mission succeeded, 1 it failed, 2 the mission is invalid or the command is
-  misused (and, until the runtime lands, "execution is not available yet"), 3 internal fault.
+* ``run`` — 0 the mission succeeded, 1 it failed (a ``fail`` rule, a fall, the time limit), 2 the
+  mission is invalid or the command is misused, 3 internal fault (the run directory is still
+  written; its ``summary.json`` and ``error.txt`` say what happened).
 
 Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
 """
@@ -181,7 +182,7 @@ def _fmt(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from sotlang.api import lint_text, run
-    from sotlang.errors import ExecutionUnavailable, MissionError
+    from sotlang.errors import MissionError
 
     overrides = _overrides(args.set)
     data = _read(args.mission)
@@ -204,16 +205,18 @@ def _run(args: argparse.Namespace) -> int:
             overrides=overrides,
             video=not args.no_video,
             view=args.view,
+            solver=args.solver,
         )
-    except ExecutionUnavailable as exc:
-        print(f"sotlang run: {exc}", file=sys.stderr)
-        return 2
     except MissionError as exc:
         print(render_text(exc.diagnostics, colour), file=sys.stderr)
+        print(f"error: the runtime refuses {args.mission}; nothing was run", file=sys.stderr)
         return 2
     except Exception as exc:  # a fault of the runtime: exit 3, the run directory says more
         print(f"sotlang run: internal fault: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 3
+    from sotlang.summary_text import describe
+
+    print(describe(summary))
     outcome = summary.get("outcome")
     return {"success": 0, "failure": 1}.get(str(outcome), 3)
 
@@ -222,7 +225,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from sotlang.execution import MODES, PERCEPTIONS
+    from sotlang.execution import MODES, PERCEPTIONS, SOLVERS
 
     top = argparse.ArgumentParser(
         prog="sotlang", description="Stack-of-tasks missions: check, format, run."
@@ -277,6 +280,12 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--perception", choices=PERCEPTIONS, default="camera")
     run.add_argument("--seed", type=int, metavar="N", help="override the mission's seed")
     sets(run)
+    run.add_argument(
+        "--solver",
+        choices=SOLVERS,
+        default="nullspace",
+        help="recursive null-space projection (eq. 1) or a hierarchy of QPs with joint bounds",
+    )
     run.add_argument("--no-video", action="store_true", help="do not write video.mp4")
     run.add_argument("--view", action="store_true", help="open MuJoCo's viewer (needs a display)")
     common(run)

@@ -8,7 +8,8 @@ Families (the first digit):
 * ``E3xx`` units, types and call signatures;
 * ``E4xx``/``W4xx`` gains and rates, the stack, rules (lint rules in :mod:`sotlang.lint`);
 * ``W5xx``/``I5xx`` model-aware checks at the initial posture (``--model``);
-* ``E6xx``/``W6xx`` cameras and perception.
+* ``E6xx``/``W6xx`` cameras and perception;
+* ``E7xx`` what the runtime refuses when the mission is compiled for a run.
 
 Codes of the parser and the checker are defined here; lint rules define theirs next to the
 rule (:class:`sotlang.lint.base.LintRule`). ``docs/lint-codes.md`` is generated from this
@@ -379,4 +380,18 @@ POSITIONAL_AFTER = define(
     "a positional argument after a keyword one",
     """
     Positional arguments come first, then keyword arguments.""",
+)
+
+
+# --- E7xx: compiling for a run --------------------------------------------------------------
+
+RUNTIME_REFUSED = define(
+    "E701",
+    "runtime-refused",
+    "the runtime cannot build a task or plan as written",
+    """
+    Before a run, the compiler builds every task on the robot's model and every walking plan,
+    so that a combination the signatures allow but the robot does not (a frame a task kind
+    cannot use, a step longer than the legs, a goal the planner cannot reach) is reported at
+    its declaration instead of failing mid-run. The message is the runtime's own.""",
 )

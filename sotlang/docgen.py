@@ -41,6 +41,7 @@ _FAMILIES = {
     "4": "Gains, rates, the stack and rules",
     "5": "Model-aware checks (`--model`)",
     "6": "Cameras and perception",
+    "7": "Compiling for a run (`sotlang run`)",
 }
 
 

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from sotlang.diagnostics import Diagnostic
 
-__all__ = ["ExecutionUnavailable", "MissionError", "SotlangError"]
+__all__ = ["MissionError", "SotlangError"]
 
 
 class SotlangError(Exception):
@@ -24,7 +24,3 @@ class MissionError(SotlangError):
         more = f"\n  ... and {len(errors) - 5} more" if len(errors) > 5 else ""
         noun = "error" if len(errors) == 1 else "errors"
         super().__init__(f"{path}: {len(errors)} {noun}\n{shown}{more}")
-
-
-class ExecutionUnavailable(SotlangError):
-    """Running missions needs the runtime's execution engine, which is not there yet."""

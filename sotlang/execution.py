@@ -1,26 +1,29 @@
-"""Running a checked mission: the one entry point the runtime replaces.
+"""Running a checked mission: compile it, run it in simulation, report.
 
-:func:`execute` receives a valid :class:`~sotlang.checked.CheckedMission` and the run options
-of DESIGN.md §5.1 and returns the run summary (§5.3). Until the execution engine lands
-(the compiler, the rules engine and the simulation), it raises
-:class:`~sotlang.errors.ExecutionUnavailable`; ``sotlang run`` turns that into a clear
-message and exit code 2. Heavy imports (MuJoCo, Pinocchio...) belong inside this function,
-never at module level, so that ``sotlang lint`` stays fast.
+:func:`execute` receives a valid :class:`~sotlang.checked.CheckedMission` and the run options of
+DESIGN.md §5.1, compiles it (:mod:`sotlang.compiler`), runs it with
+:func:`runtime.engine.run_mission`, and returns the run summary (§5.3). Heavy imports (MuJoCo,
+Pinocchio...) happen inside this function, never at module level, so that ``sotlang lint`` stays
+fast.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import os
+import sys
+import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from sotlang.checked import CheckedMission
-from sotlang.errors import ExecutionUnavailable
 
-__all__ = ["MODES", "PERCEPTIONS", "RunOptions", "execute"]
+__all__ = ["MODES", "PERCEPTIONS", "RunOptions", "default_run_dir", "execute"]
 
 MODES = ("dynamic", "kinematic")
 PERCEPTIONS = ("camera", "oracle")
+SOLVERS = ("nullspace", "hqp")
 
 
 @dataclass(frozen=True)
@@ -31,20 +34,90 @@ class RunOptions:
     seed: int | None = None  # overrides the mission's seed
     video: bool = True  # write video.mp4
     view: bool = False  # open MuJoCo's passive viewer
+    solver: str = "nullspace"  # one of SOLVERS
+    progress: bool | None = None  # show progress; None: on a terminal
 
     def __post_init__(self) -> None:
-        if self.mode not in MODES:
-            raise ValueError(f"mode must be one of {', '.join(MODES)}, not {self.mode!r}")
-        if self.perception not in PERCEPTIONS:
-            raise ValueError(
-                f"perception must be one of {', '.join(PERCEPTIONS)}, not {self.perception!r}"
-            )
+        for label, value, choices in (
+            ("mode", self.mode, MODES),
+            ("perception", self.perception, PERCEPTIONS),
+            ("solver", self.solver, SOLVERS),
+        ):
+            if value not in choices:
+                raise ValueError(f"{label} must be one of {', '.join(choices)}, not {value!r}")
+
+
+def default_run_dir(mission: str, root: Path = Path("runs")) -> Path:
+    """``runs/<mission>-<date>-<time>``, with a numeric suffix if it already exists."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    out = root / f"{mission}-{stamp}"
+    k = 1
+    while out.exists():
+        k += 1
+        out = root / f"{mission}-{stamp}-{k}"
+    return out
 
 
 def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object]:
     """Run ``mission`` and return its summary (``summary.json``'s content)."""
-    raise ExecutionUnavailable(
-        f"mission '{mission.name}' is valid ({len(mission.tasks)} tasks, {len(mission.rules)} "
-        "rules), but execution is not available yet: the runtime's execution engine "
-        "(compiler, rules engine, simulation) has not landed. 'sotlang lint' checks missions."
+    from runtime.engine import RunOptions as EngineOptions
+    from runtime.engine import run_mission
+    from sotlang.compiler import compile_mission
+
+    plan = compile_mission(mission)
+    out = options.out or default_run_dir(mission.name)
+    engine_options = EngineOptions(
+        out=out,
+        mode=options.mode,
+        perception=options.perception,
+        solver=options.solver,
+        seed=options.seed,
+        video=options.video,
     )
+    if options.view:
+        _explain_view()
+    show = sys.stderr.isatty() if options.progress is None else options.progress
+    if not show:
+        return run_mission(plan, engine_options)
+    with _ProgressDisplay(mission.name, engine_options.mode, engine_options.perception) as bar:
+        return run_mission(plan, engine_options, bar.update)
+
+
+def _explain_view() -> None:
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        print(
+            "sotlang run: --view needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+            "running headless — the run directory has the video and key frames",
+            file=sys.stderr,
+        )
+    else:
+        print(
+            "sotlang run: --view is not available in this version; running headless — "
+            "watch video.mp4 in the run directory",
+            file=sys.stderr,
+        )
+
+
+class _ProgressDisplay:
+    """A one-line live display on stderr: simulated time, real-time factor, current stack."""
+
+    def __init__(self, mission: str, mode: str, perception: str) -> None:
+        from rich.console import Console
+        from rich.live import Live
+
+        self.title = f"{mission} [{mode}, {perception}]"
+        self._live = Live(console=Console(stderr=True), refresh_per_second=4, transient=True)
+        self.update: Callable[[Any], None] = self._update
+
+    def _update(self, p: Any) -> None:
+        stack = " > ".join(p.stack) or "(empty)"
+        self._live.update(
+            f"{self.title}  t = {p.t:6.2f} s  ×{p.real_time_factor:4.2f} real time  stack: {stack}"
+        )
+
+    def __enter__(self) -> _ProgressDisplay:
+        self._live.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._live.__exit__(None, None, None)

@@ -180,6 +180,7 @@ def _summary(
         "solve_ms": timing_stats(np.asarray(log.get("solve_ms", []), float)),
         "events": len(events),
         "source": plan.source_path,
+        "out": str(options.out),
     }
     if engine is not None:
         summary.update(mission_metrics(plan, engine.robot.profile, log, events))

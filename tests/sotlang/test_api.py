@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -42,13 +43,22 @@ def test_check_text_gives_the_partial_mission(minimal: str) -> None:
     )
 
 
-def test_run_validates_options_and_reports_missing_execution(missions: list[Path]) -> None:
+def test_run_validates_options(missions: list[Path]) -> None:
     with pytest.raises(ValueError, match="mode must be one of dynamic, kinematic"):
         sotlang.run(missions[0], mode="fast")
-    with pytest.raises(sotlang.ExecutionUnavailable):
-        sotlang.run(sotlang.load(missions[0]), mode="kinematic", perception="oracle")
+    with pytest.raises(ValueError, match="solver must be one of nullspace, hqp"):
+        sotlang.run(missions[0], solver="simplex")
+
+
+def test_run_returns_the_summary_it_writes(tmp_path: Path) -> None:
+    mission = Path(__file__).parent / "fixtures" / "run" / "stand_and_succeed.sot"
+    summary = sotlang.run(
+        mission, out=tmp_path, mode="kinematic", perception="oracle", video=False, progress=False
+    )
+    assert summary["outcome"] == "success"
+    assert summary["perception"] == "oracle" and "oracle" in str(summary["perception_label"])
+    assert json.loads((tmp_path / "summary.json").read_text()) == summary
 
 
 def test_exceptions_share_one_root() -> None:
     assert issubclass(sotlang.MissionError, sotlang.SotlangError)
-    assert issubclass(sotlang.ExecutionUnavailable, sotlang.SotlangError)

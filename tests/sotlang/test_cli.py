@@ -138,28 +138,41 @@ def test_fmt_keeps_crlf_and_refuses_syntax_errors(
     assert run(["fmt", str(tmp_path / "nope.sot")], capsys)[0] == 2
 
 
-def test_run_checks_then_says_execution_is_not_available(
-    missions: list[Path], capsys: pytest.CaptureFixture[str]
+RUN = Path(__file__).parent / "fixtures" / "run"
+FAST = ["--mode", "kinematic", "--perception", "oracle", "--no-video"]
+
+
+@pytest.mark.parametrize(
+    ("mission", "code", "outcome"),
+    [
+        ("stand_and_succeed", 0, "success"),
+        ("stand_and_fail", 1, "failure"),
+        ("ball_behind", 3, "error"),
+    ],
+)
+def test_run_exit_code_follows_the_outcome(
+    mission: str, code: int, outcome: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    code, _, err = run(
-        [
-            "run",
-            str(missions[0]),
-            "--mode",
-            "kinematic",
-            "--perception",
-            "oracle",
-            "--seed",
-            "3",
-            "--set",
-            "d_max=0.7 m",
-            "--no-video",
-            "--out",
-            "x",
-        ],
-        capsys,
-    )
-    assert code == 2 and "execution is not available yet" in err
+    out_dir = tmp_path / "run"
+    got, out, _ = run(["run", str(RUN / f"{mission}.sot"), *FAST, "--out", str(out_dir)], capsys)
+    assert got == code
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert summary["outcome"] == outcome
+    assert f"{mission}: {outcome.upper()}" in out and f"Run directory: {out_dir}" in out
+    assert (out_dir / "events.jsonl").is_file() and (out_dir / "log.npz").is_file()
+
+
+def test_run_applies_set_and_seed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out_dir = tmp_path / "run"
+    args = ["run", str(RUN / "stand_and_succeed.sot"), *FAST, "--out", str(out_dir)]
+    code, _, _ = run([*args, "--set", "wait=100 ms", "--seed", "5"], capsys)
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert code == 0 and summary["seed"] == 5
+    assert summary["sim_time_s"] == pytest.approx(
+        0.105, abs=0.006
+    )  # fires on the first tick > 0.1 s
+    code, _, err = run([*args, "--set", "wait=3 m"], capsys)
+    assert code == 2 and "E302" in err
 
 
 def test_run_refuses_invalid_missions(capsys: pytest.CaptureFixture[str]) -> None:

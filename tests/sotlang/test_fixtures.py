@@ -13,8 +13,9 @@ from sotlang.codes import CODES
 
 BAD = Path(__file__).parent / "fixtures" / "bad"
 FIXTURES = sorted(BAD.glob("*.sot"))
-# Codes that a file alone cannot produce: internal errors, --set, and --model.
-NOT_FROM_A_FILE = {"E000", "E208", "I501", "W501"}
+# Codes that lint of a file alone cannot produce: internal errors, --set, --model, and what the
+# runtime refuses when compiling for a run (tests/sotlang/test_compiler.py).
+NOT_FROM_A_FILE = {"E000", "E208", "I501", "W501", "E701"}
 
 
 def expected(path: Path) -> list[tuple[str, int]]:

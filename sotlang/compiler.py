@@ -1,0 +1,188 @@
+"""The compiler: a checked mission becomes the runtime's :class:`~runtime.engine.MissionPlan`.
+
+The only module that knows both sides (DESIGN.md §2). Values are already in SI and references
+resolved (:mod:`sotlang.checked`); compiling is a change of vocabulary — ``Ref`` to names,
+condition trees to :mod:`runtime.rules` expressions, actions to runtime actions — plus the
+checks only the runtime can make: each task is built on the robot's model and each walking plan
+is constructed, so a bad combination of arguments is reported at its span, before anything
+runs (code E701). Importing this module loads the runtime (numpy, Pinocchio): the lint path
+never does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from runtime import rules as rt
+from runtime.engine.plan import (
+    JointLimitPlan,
+    MissionPlan,
+    MotionPlan,
+    ObjectPlan,
+    TaskPlan,
+    WalkPlanSpec,
+)
+from runtime.errors import RuntimeFault
+from sotlang import checked as ck
+from sotlang.codes import RUNTIME_REFUSED
+from sotlang.diagnostics import Diagnostic, attach_source
+from sotlang.errors import MissionError
+from sotlang.signatures import FUNCTIONS
+
+__all__ = ["compile_mission"]
+
+DEFAULT_CAMERA_HZ = 30.0  # the paper's camera rate (§IV), when the mission names no camera rate
+DEFAULT_CAMERAS = ("left", "right")
+
+
+def compile_mission(mission: ck.CheckedMission, *, validate: bool = True) -> MissionPlan:
+    """The runtime plan of ``mission``; :class:`MissionError` lists what the runtime refuses."""
+    plan = MissionPlan(
+        name=mission.name,
+        robot=mission.robot,
+        control_hz=mission.control_hz,
+        cameras=mission.cameras or DEFAULT_CAMERAS,
+        camera_hz=mission.camera_hz or DEFAULT_CAMERA_HZ,
+        seed=mission.seed,
+        objects=tuple(_object(o) for o in mission.objects.values()),
+        motions={name: _motion(m) for name, m in mission.motions.items()},
+        plans={
+            name: WalkPlanSpec(name, p.kind, _args(p.args)) for name, p in mission.plans.items()
+        },
+        tasks={
+            name: TaskPlan(name, t.kind, _args(t.args), t.gain) for name, t in mission.tasks.items()
+        },
+        stack=mission.stack,
+        rules=tuple(_rule(r) for r in mission.rules),
+        smooth_rate=mission.smooth_rate,
+        joint_limits=_joint_limits(mission.constraints),
+        source_path=mission.path,
+    )
+    if validate:
+        problems = _validate(mission, plan)
+        if problems:
+            raise MissionError(mission.path, attach_source(problems, mission.source, mission.path))
+    return plan
+
+
+# --- values ---------------------------------------------------------------------------------
+
+
+def _value(v: ck.Value) -> Any:
+    return v.name if isinstance(v, ck.Ref) else v
+
+
+def _args(args: Mapping[str, ck.Value]) -> dict[str, Any]:
+    """Arguments by name, references as names; ``None`` (the runtime's default) left out."""
+    return {k: _value(v) for k, v in args.items() if v is not None}
+
+
+def _object(o: ck.Object) -> ObjectPlan:
+    at = o.args["at"]
+    assert isinstance(at, tuple)
+    return ObjectPlan(o.name, float(o.args["radius"]), str(_value(o.args["color"])), at)  # type: ignore[arg-type]
+
+
+def _motion(m: ck.Motion) -> MotionPlan:
+    args = _args(m.args)
+    return MotionPlan(m.kind, float(args.get("speed", 0.0)), float(args.get("within", 0.0)))
+
+
+def _joint_limits(constraints: tuple[ck.Constraint, ...]) -> JointLimitPlan | None:
+    for c in constraints:
+        if c.kind == "joint_limits":
+            return JointLimitPlan(float(c.args["margin"]), c.gain)  # type: ignore[arg-type]
+    return None
+
+
+# --- conditions -----------------------------------------------------------------------------
+
+
+def _signal(s: ck.Signal) -> rt.Call:
+    params = FUNCTIONS[s.function].params
+    return rt.Call(s.function, tuple(_value(s.args[p.name]) for p in params))
+
+
+_CONDITIONS: dict[type, Callable[[Any], rt.Expr]] = {
+    ck.Literal: lambda c: rt.Const(c.value),
+    ck.Signal: _signal,
+    ck.Arith: lambda c: rt.BinOp(c.op, _condition(c.left), _condition(c.right)),
+    ck.Neg: lambda c: rt.BinOp("-", rt.Const(0.0), _condition(c.operand)),
+    ck.Compare: lambda c: rt.Compare(c.op, _condition(c.left), _condition(c.right)),
+    ck.BoolOp: lambda c: (rt.And if c.op == "and" else rt.Or)(
+        tuple(_condition(o) for o in c.operands)
+    ),
+    ck.Not: lambda c: rt.Not(_condition(c.operand)),
+}
+
+
+def _condition(c: ck.Condition) -> rt.Expr:
+    return _CONDITIONS[type(c)](c)
+
+
+def _limit_watch(c: ck.Condition) -> tuple[str, float] | None:
+    """(group, horizon) of the condition's first ``approaching_limit``, for ``pop best of``."""
+    match c:
+        case ck.Signal(function="approaching_limit", args=args):
+            return str(_value(args["group"])), float(args["within"])  # type: ignore[arg-type]
+        case ck.Arith(left=a, right=b) | ck.Compare(left=a, right=b):
+            return _limit_watch(a) or _limit_watch(b)
+        case ck.BoolOp(operands=operands):
+            return next((w for w in map(_limit_watch, operands) if w), None)
+        case ck.Not(operand=o) | ck.Neg(operand=o):
+            return _limit_watch(o)
+    return None
+
+
+# --- actions --------------------------------------------------------------------------------
+
+
+def _pop_best(a: ck.PopBest, rule: ck.Rule) -> rt.PopBestOf:
+    watch = _limit_watch(rule.condition)
+    if watch is None:
+        return rt.PopBestOf(a.tasks)
+    group, horizon = watch
+    return rt.PopBestOf(a.tasks, horizon=horizon, group=group)
+
+
+_ACTIONS: dict[type, Callable[[Any, ck.Rule], rt.Action]] = {
+    ck.Push: lambda a, r: rt.Push(a.task, after=a.after, before=a.before),
+    ck.Pop: lambda a, r: rt.Pop(a.tasks),
+    ck.PopBest: _pop_best,
+    ck.Close: lambda a, r: rt.Close(a.gripper),
+    ck.Open: lambda a, r: rt.Open(a.gripper),
+    ck.SetGain: lambda a, r: rt.SetGain(a.task, a.gain),
+    ck.Succeed: lambda a, r: rt.Succeed(),
+    ck.Fail: lambda a, r: rt.Fail(a.reason),
+    ck.Log: lambda a, r: rt.Log(a.message),
+}
+
+
+def _rule(r: ck.Rule) -> rt.Rule:
+    actions = tuple(_ACTIONS[type(a)](a, r) for a in r.actions)
+    return rt.Rule(_condition(r.condition), actions, hold=r.hold, line=r.line, text=r.text)
+
+
+# --- what only the runtime can check --------------------------------------------------------
+
+
+def _validate(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]:
+    """Build every task on the robot model and every walking plan; report refusals at spans."""
+    from runtime.robots.model import load_robot
+    from runtime.tasks.base import make_task
+    from runtime.walking.registry import plan_from_args
+
+    problems: list[Diagnostic] = []
+    robot = load_robot(plan.robot)
+    for name, task in plan.tasks.items():
+        try:
+            make_task(task.kind, robot, **dict(task.args))
+        except RuntimeFault as exc:
+            problems.append(RUNTIME_REFUSED(mission.tasks[name].span, f"task {name}: {exc}"))
+    for name, spec in plan.plans.items():
+        try:
+            plan_from_args(spec.kind, dict(spec.args))
+        except RuntimeFault as exc:
+            problems.append(RUNTIME_REFUSED(mission.plans[name].span, f"plan {name}: {exc}"))
+    return problems
