@@ -92,7 +92,7 @@ def test_conditions_keep_their_meaning(root: Path) -> None:
 def test_negation_and_hold_compile(minimal: str) -> None:
     text = minimal.replace(
         'when time > 10 s: fail "time out"',
-        "when -time < -2 s and not active(e_chest) for 50 ms: log \"late\"\n"
+        'when -time < -2 s and not active(e_chest) for 50 ms: log "late"\n'
         'when time > 10 s: fail "time out"',
     )
     rule = compile_mission(sotlang.loads(text)).rules[0]
