@@ -1,0 +1,66 @@
+"""A run killed or interrupted midway keeps what it wrote (DESIGN.md §5.3)."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from runtime.io import read_events
+
+MISSION = Path(__file__).resolve().parents[3] / "missions" / "look_while_walking.sot"
+
+
+def start(out: Path) -> subprocess.Popen:
+    args = ["run", str(MISSION), "--mode", "kinematic", "--perception", "oracle", "--no-video"]
+    return subprocess.Popen(
+        [sys.executable, "-m", "sotlang", *args, "--out", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+
+
+def wait_for_events(proc: subprocess.Popen, events: Path, count: int, timeout: float = 120.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if events.is_file() and len(events.read_text().splitlines()) >= count:
+            return
+        if proc.poll() is not None:
+            pytest.fail(f"the run ended before {count} events: {proc.stderr.read().decode()}")
+        time.sleep(0.05)
+    proc.kill()
+    pytest.fail(f"no {count} events within {timeout} s")
+
+
+@pytest.mark.slow
+def test_a_killed_run_keeps_every_event_it_wrote(tmp_path):
+    proc = start(tmp_path)
+    wait_for_events(proc, tmp_path / "events.jsonl", 4)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    lines = (tmp_path / "events.jsonl").read_text().splitlines()
+    assert len(lines) >= 4
+    records = [json.loads(line) for line in lines]  # every line is a complete record
+    assert records[0]["action"] == "start"
+    assert [r["tick"] for r in records] == sorted(r["tick"] for r in records)
+
+
+@pytest.mark.slow
+def test_sigterm_ends_the_run_cleanly_with_its_files(tmp_path):
+    proc = start(tmp_path)
+    wait_for_events(proc, tmp_path / "events.jsonl", 4)
+    proc.send_signal(signal.SIGTERM)
+    code = proc.wait(timeout=60)
+    assert code == 3
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["outcome"] == "error" and summary["reason"] == "interrupted"
+    events = read_events(tmp_path / "events.jsonl")
+    assert events[-1]["action"] == "error" and events[-1]["why"] == ["interrupted"]
+    log = np.load(tmp_path / "log.npz")
+    assert log["t"].size == summary["ticks"] > 0

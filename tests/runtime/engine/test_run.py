@@ -1,0 +1,135 @@
+"""A run writes the run directory of DESIGN.md §5.3 and applies rules as §3.2 says."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from engine_plans import look_plan
+
+from runtime.engine import RunOptions, run_mission
+from runtime.io import read_events
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    options = RunOptions(out=out, mode="kinematic", perception="oracle", video_fps=10.0)
+    return run_mission(look_plan(), options), out
+
+
+def test_summary_has_the_contract_fields(finished):
+    summary, out = finished
+    assert json.loads((out / "summary.json").read_text()) == summary
+    for key in (
+        "mission",
+        "outcome",
+        "reason",
+        "mode",
+        "perception",
+        "seed",
+        "sim_time_s",
+        "wall_time_s",
+        "real_time_factor",
+        "ticks",
+        "fell",
+        "held",
+        "tick_ms",
+        "events",
+    ):
+        assert key in summary, key
+    assert set(summary["tick_ms"]) == {"median", "p99", "max"}
+    assert summary["outcome"] == "success" and summary["reason"] == "rule at line 13 succeeded"
+    assert summary["mode"] == "kinematic" and "no physics" in summary["mode_label"]
+    assert summary["perception"] == "oracle" and "no pixels" in summary["perception_label"]
+    assert summary["ticks"] == 162 and summary["sim_time_s"] == pytest.approx(0.81)
+    assert summary["fell"] is False and summary["held"] == []
+
+
+def test_log_channels(finished):
+    summary, out = finished
+    log = np.load(out / "log.npz")
+    n = summary["ticks"]
+    for name, shape in {
+        "t": (n,),
+        "q": (n, 39),
+        "qdot": (n, 30),
+        "q_ref": (n, 30),
+        "com": (n, 3),
+        "zmp_ref": (n, 3),
+        "zmp": (n, 3),
+        "base": (n, 7),
+        "active": (n, 3),
+        "solve_ms": (n,),
+        "error/e_G": (n, 2),
+        "error/e_chest": (n, 2),
+        "error/e_legs": (n, 12),
+        "object/ball/world": (n, 3),
+        "object/ball/estimate": (n, 3),
+        "pixel/left/ball": (n, 2),
+        "pixel/right/ball": (n, 2),
+    }.items():
+        assert log[name].shape == shape, name
+    assert log["task_names"].tolist() == ["e_legs", "e_G", "e_chest"]
+    t, active = log["t"], log["active"]
+    np.testing.assert_allclose(np.diff(t), 0.005)
+    # e_chest is in the stack from the tick after t > 0.2 s until the one after t > 0.5 s
+    on = t[active[:, 2]]
+    assert on[0] == pytest.approx(0.205) and on[-1] == pytest.approx(0.5)
+    assert np.isnan(log["error/e_chest"][~active[:, 2]]).all()
+    assert np.isfinite(log["error/e_chest"][active[:, 2]]).all()
+    seen = np.isfinite(log["pixel/left/ball"][:, 0])
+    assert 20 <= seen.sum() <= 26  # 30 Hz camera over 0.81 s; NaN between frames
+    # the centring task converges: the ball ends near the image centre
+    assert np.linalg.norm(log["error/e_G"][-1]) < 0.5 * np.linalg.norm(log["error/e_G"][0])
+
+
+def test_events_record_every_action_with_its_reason(finished):
+    _, out = finished
+    events = read_events(out / "events.jsonl")
+    for e in events:
+        assert {"t", "tick", "rule", "action", "task", "stack", "why"} <= set(e)
+    rows = [(e["action"], e["task"], e.get("changed")) for e in events]
+    assert rows[0] == ("start", None, None)
+    assert ("push", "e_chest", True) in rows
+    assert ("push", "e_chest", False) in rows  # already in the stack: a logged no-op
+    assert ("pop", "e_3D_absent", False) in rows
+    push = next(e for e in events if e["action"] == "push" and e["changed"])
+    assert push["rule"] == 10 and push["stack"] == ["e_legs", "e_chest", "e_G"]
+    assert push["why"] == ["time = 0.205 > 0.2"]
+    log = next(e for e in events if e["action"] == "log")
+    assert log["message"] == "hello"
+
+
+def test_first_outcome_in_file_order_wins(finished):
+    """Both the succeed (line 13) and the fail (line 14) fire on the same tick."""
+    summary, out = finished
+    events = read_events(out / "events.jsonl")
+    assert [e["action"] for e in events[-3:]] == ["succeed", "fail", "success"]
+    assert summary["outcome"] == "success"
+
+
+def test_run_directory_has_plots_frames_and_video(finished):
+    _, out = finished
+    assert {p.name for p in (out / "plots").glob("*.png")} >= {"stack.png", "image.png"}
+    frames = sorted(p.name for p in (out / "frames").glob("*.png"))
+    assert "t000.00s_start_external.png" in frames and "t000.00s_start_left.png" in frames
+    assert any("tick00041" in f for f in frames)  # the push of e_chest at t = 0.205 s
+    assert (out / "video.mp4").stat().st_size > 1000
+
+
+def test_max_time_ends_a_mission_without_an_ending(tmp_path):
+    plan = look_plan(rules=())
+    options = RunOptions(
+        out=tmp_path,
+        mode="kinematic",
+        perception="oracle",
+        video=False,
+        frames=False,
+        plots=False,
+        max_time=0.1,
+    )
+    summary = run_mission(plan, options)
+    assert summary["outcome"] == "failure"
+    assert summary["reason"] == "no rule ended the mission within 0.1 s"
