@@ -251,12 +251,17 @@ class Engine:
         return row
 
     def _projected(self, state: KinematicState, cam: str, est: ObjectEstimate) -> np.ndarray:
-        """The estimate's pixel in ``cam`` now; NaN when it is behind or far outside the image."""
+        """The estimate's centre in ``cam``'s image now (pinhole of :mod:`runtime.perception.
+        pinhole`); NaN when it is behind the camera or far outside the image."""
         spec = self.robot.profile.cameras[cam]
         M = state.placement(cam)
-        px = est.pixel_in(CameraView(cam, spec, M.rotation, M.translation))
-        inside = -spec.width <= px[0] <= 2 * spec.width and -spec.height <= px[1] <= 2 * spec.height
-        return px if inside else np.full(2, np.nan)
+        X, Y, Z = M.rotation.T @ (est.position - M.translation)
+        if Z <= 1e-3:
+            return np.full(2, np.nan)
+        f = spec.focal_px
+        u, v = 0.5 * spec.width + f * X / Z, 0.5 * spec.height + f * Y / Z
+        w, h = spec.width, spec.height
+        return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else np.full(2, np.nan)
 
 
 _SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}

@@ -45,7 +45,7 @@ class Progress:
 
     t: float  # simulated time, s
     ticks: int
-    wall_s: float
+    wall_s: float  # wall time of the control loop so far
     stack: tuple[str, ...]
 
     @property
@@ -58,12 +58,18 @@ def run_mission(
     options: RunOptions,
     progress: Callable[[Progress], None] | None = None,
 ) -> dict[str, Any]:
-    """Run ``plan`` with ``options``; write ``options.out``; return the summary."""
+    """Run ``plan`` with ``options``; write ``options.out``; return the summary.
+
+    ``real_time_factor`` is simulated time over the wall time of the control loop; the setup
+    (the scene, the walking pattern) and the whole run are timed apart (``setup_s``,
+    ``wall_time_s``).
+    """
     wall0 = time.perf_counter()
     recorder = Recorder(options.out, options.video_fps if options.video else None, options.frames)
     events: list[dict[str, Any]] = []
     engine: Engine | None = None
     outcome: Outcome
+    timing = {"setup_s": 0.0, "loop_s": 0.0}
 
     def on_event(record: dict[str, Any]) -> None:
         recorder.event(record)
@@ -77,28 +83,12 @@ def run_mission(
             engine.on_frames = recorder.key_frames
             engine.on_video = recorder.video_frame
             _static_channels(recorder, engine)
-            on_event(
-                {
-                    "t": 0.0,
-                    "tick": 0,
-                    "rule": None,
-                    "action": "start",
-                    "task": None,
-                    "stack": list(engine.stack),
-                    "why": [],
-                }
-            )
+            on_event(_record(engine, "start", []))
             if options.frames:
                 recorder.key_frames("t000.00s_start", engine.key_images())
-            every = max(1, round(0.1 / plan.control_dt))
-            while engine.outcome is None:
-                engine.tick()
-                if progress is not None and engine.k % every == 0:
-                    progress(
-                        Progress(
-                            engine.t, engine.k, time.perf_counter() - wall0, tuple(engine.stack)
-                        )
-                    )
+            timing["setup_s"] = time.perf_counter() - wall0
+            _loop(engine, plan.control_dt, progress, timing)
+            assert engine.outcome is not None  # the loop ends only with an outcome
             outcome = engine.outcome
             if options.frames:
                 recorder.key_frames(f"t{engine.t:06.2f}s_end", engine.key_images())
@@ -114,24 +104,45 @@ def run_mission(
         with contextlib.suppress(Exception):
             recorder.finish()
     if engine is not None:
-        on_event(
-            {
-                "t": engine.t,
-                "tick": engine.k,
-                "rule": None,
-                "action": outcome.status,
-                "task": None,
-                "stack": list(engine.stack),
-                "why": [outcome.reason],
-            }
-        )
-    wall = time.perf_counter() - wall0
-    summary = _summary(plan, options, engine, outcome, events, recorder, wall)
+        on_event(_record(engine, outcome.status, [outcome.reason]))
+    summary = _summary(plan, options, engine, outcome, events, recorder, timing)
+    summary["wall_time_s"] = time.perf_counter() - wall0
     recorder.summary(summary)
     if options.plots:
         _plots(recorder, events, summary)
     recorder.events.close()
     return summary
+
+
+def _loop(
+    engine: Engine,
+    dt: float,
+    progress: Callable[[Progress], None] | None,
+    timing: dict[str, float],
+) -> None:
+    every = max(1, round(0.1 / dt))
+    loop0 = time.perf_counter()
+    try:
+        while engine.outcome is None:
+            engine.tick()
+            if progress is not None and engine.k % every == 0:
+                wall = time.perf_counter() - loop0
+                progress(Progress(engine.t, engine.k, wall, tuple(engine.stack)))
+    finally:
+        timing["loop_s"] = time.perf_counter() - loop0
+
+
+def _record(engine: Engine, action: str, why: list[str]) -> dict[str, Any]:
+    """An event that no rule made: the start and the outcome."""
+    return {
+        "t": engine.t,
+        "tick": engine.k,
+        "rule": None,
+        "action": action,
+        "task": None,
+        "stack": list(engine.stack),
+        "why": why,
+    }
 
 
 def _static_channels(recorder: Recorder, engine: Engine) -> None:
@@ -151,7 +162,7 @@ def _summary(
     outcome: Outcome,
     events: list[dict[str, Any]],
     recorder: Recorder,
-    wall: float,
+    timing: dict[str, float],
 ) -> dict[str, Any]:
     log = recorder.log.arrays()
     sim_time = engine.t if engine is not None else 0.0
@@ -171,8 +182,10 @@ def _summary(
         "solver": options.solver,
         "seed": seed,
         "sim_time_s": sim_time,
-        "wall_time_s": wall,
-        "real_time_factor": sim_time / wall if wall > 0 else None,
+        "wall_time_s": None,  # the whole run: set by run_mission once the summary is built
+        "setup_s": timing["setup_s"],  # models, scene, walking pattern, first images
+        "loop_s": timing["loop_s"],  # the control loop
+        "real_time_factor": sim_time / timing["loop_s"] if timing["loop_s"] > 0 else None,
         "ticks": engine.k if engine is not None else 0,
         "fell": fell,
         "held": held,
