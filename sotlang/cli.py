@@ -1,4 +1,4 @@
-"""The command line: ``sotlang lint``, ``sotlang fmt``, ``sotlang run`` (DESIGN.md §5.1).
+"""The command line: ``sotlang lint``, ``fmt``, ``run`` (DESIGN.md §5.1) and ``sweep``.
 
 Exit codes:
 
@@ -8,7 +8,9 @@ Exit codes:
   2 misuse;
 * ``run`` — 0 the mission succeeded, 1 it failed (a ``fail`` rule, a fall, the time limit), 2 the
   mission is invalid or the command is misused, 3 internal fault (the run directory is still
-  written; its ``summary.json`` and ``error.txt`` say what happened).
+  written; its ``summary.json`` and ``error.txt`` say what happened);
+* ``sweep`` — 0 every run succeeded, 1 some run did not, 2 misuse, 3 the sweep itself broke
+  (:mod:`sotlang.sweep.command`).
 
 Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
 """
@@ -290,6 +292,10 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--view", action="store_true", help="open MuJoCo's viewer (needs a display)")
     common(run)
     run.set_defaults(handler=_run)
+
+    from sotlang.sweep.command import add_sweep_parser
+
+    add_sweep_parser(sub, common, sets)
     return top
 
 

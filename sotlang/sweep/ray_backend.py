@@ -1,0 +1,94 @@
+"""The Ray backend: the same work items as Ray tasks, on a local Ray or a cluster (``--address``).
+
+Each :class:`~sotlang.sweep.work.WorkItem` becomes one task of :func:`run_item` with
+``num_cpus=1`` and ``max_retries=0``: a task whose worker process dies fails alone
+(``WorkerCrashedError``) and is recorded as that run's ``error``; it is not retried, so a run
+that kills its worker cannot kill more. At most ``jobs`` tasks are in flight, so a run's
+timeout is counted from its submission, which is its start when the cluster has at least
+``jobs`` free CPUs; a task past it is cancelled (``ray.cancel(force=True)``).
+
+Without ``--address`` a local Ray is started with ``jobs`` CPUs and shut down at the end. On
+a cluster every node needs sotlang installed and the sweep directory on a shared file system
+(the runs write their directories where they run; the records come back to the driver, which
+writes ``sweep.json``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from sotlang.sweep.work import WorkItem, error_record, run_item
+
+__all__ = ["INSTALL_HINT", "RayMissing", "require_ray", "run_ray"]
+
+INSTALL_HINT = "pip install 'sotlang[ray]'"
+_POLL_S = 0.5
+
+
+class RayMissing(RuntimeError):
+    """``--backend ray`` without Ray installed (exit code 2)."""
+
+
+def require_ray() -> Any:
+    """The ``ray`` module, or RayMissing with the command that installs it."""
+    try:
+        import ray
+    except ImportError as exc:
+        raise RayMissing(
+            f"the ray backend needs Ray, which is not installed ({exc}); "
+            f"install it with: {INSTALL_HINT}"
+        ) from None
+    return ray
+
+
+def run_ray(
+    items: Sequence[WorkItem],
+    jobs: int,
+    report: Callable[[dict[str, Any]], None],
+    timeout: float | None = None,
+    address: str | None = None,
+) -> None:
+    """Run ``items`` as Ray tasks, at most ``jobs`` at a time; ``report(record)`` as each ends."""
+    ray = require_ray()
+    started_here = not ray.is_initialized()
+    if started_here:
+        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        if address:
+            kwargs["address"] = address
+        else:
+            kwargs["num_cpus"] = jobs
+        ray.init(**kwargs)
+    task = ray.remote(num_cpus=1, max_retries=0)(run_item)
+    pending = list(reversed(items))
+    in_flight: dict[Any, tuple[WorkItem, float]] = {}
+    try:
+        while pending or in_flight:
+            while pending and len(in_flight) < max(1, jobs):
+                item = pending.pop()
+                in_flight[task.remote(item)] = (item, time.monotonic())
+            ready, _ = ray.wait(list(in_flight), num_returns=1, timeout=_POLL_S)
+            for ref in ready:
+                item, t0 = in_flight.pop(ref)
+                try:
+                    report(ray.get(ref))
+                except Exception as exc:  # the task's worker died, or Ray lost it
+                    reason = f"ray task failed: {type(exc).__name__}: {_first_line(exc)}"
+                    report(error_record(item, reason, time.monotonic() - t0))
+            now = time.monotonic()
+            for ref, (item, t0) in list(in_flight.items()):
+                if timeout is not None and now - t0 > timeout:
+                    ray.cancel(ref, force=True)
+                    del in_flight[ref]
+                    report(error_record(item, f"timed out after {timeout:g} s", now - t0))
+    finally:
+        for ref in in_flight:
+            ray.cancel(ref, force=True)
+        if started_here:
+            ray.shutdown()
+
+
+def _first_line(exc: Exception) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else ""

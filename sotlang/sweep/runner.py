@@ -1,0 +1,326 @@
+"""A whole sweep: check, draw, run on a backend, aggregate, write ``sweep.json`` and the plot.
+
+:func:`sweep` checks the mission with the fixed ``--set`` overrides, resolves every ``--vary``
+against it (units checked), checks that the mission is still valid at the low and the high
+corner of the ranges, draws every run's seed and values from the master seed
+(:mod:`sotlang.sweep.draws`), then hands the work items to the backend (``local``: worker
+processes; ``ray``: Ray tasks). Each finished run updates ``sweep.json``; at the end the
+aggregate (:mod:`sotlang.sweep.stats`) and ``sweep.png`` are written and the report returned.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from sotlang.checked import CheckedMission
+from sotlang.sweep.draws import Draw, draw_runs
+from sotlang.sweep.report import write_report
+from sotlang.sweep.stats import aggregate
+from sotlang.sweep.vary import SweepUsageError, Varied, resolve_vary, si_text
+from sotlang.sweep.work import WorkItem, faults_supported
+
+__all__ = ["BACKENDS", "SweepOptions", "default_jobs", "sweep"]
+
+BACKENDS = ("local", "ray")
+SWEEP_FORMAT = 1
+
+
+def default_jobs() -> int:
+    """The CPUs this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    runs: int
+    jobs: int | None = None  # worker processes (or Ray tasks in flight); None: the CPUs
+    vary: tuple[str, ...] = ()  # "NAME=LOW..HIGH" or "NAME=±DELTA"
+    seed: int | None = None  # the master seed; None: the mission's seed
+    out: Path | None = None  # the sweep directory; None: runs/<mission>-sweep-<date>-<time>
+    backend: str = "local"  # one of BACKENDS
+    address: str | None = None  # a Ray cluster to join
+    mode: str = "dynamic"
+    perception: str = "camera"
+    solver: str = "nullspace"
+    sets: Mapping[str, str] = field(default_factory=dict)  # fixed const overrides
+    faults: Mapping[str, str] = field(default_factory=dict)  # --fault NAME=VALUE, forwarded
+    video: bool = False
+    timeout: float | None = None  # s of wall time per run; None: no limit
+    progress: bool | None = None  # None: a live bar on a terminal, plain lines elsewhere
+
+
+def _validate(o: SweepOptions) -> None:
+    from sotlang.execution import RunOptions
+
+    if o.runs < 1:
+        raise SweepUsageError(f"--runs must be at least 1, got {o.runs}")
+    if o.jobs is not None and o.jobs < 1:
+        raise SweepUsageError(f"--jobs must be at least 1, got {o.jobs}")
+    if o.backend not in BACKENDS:
+        raise SweepUsageError(f"--backend must be one of {', '.join(BACKENDS)}, not {o.backend!r}")
+    if o.timeout is not None and not o.timeout > 0:
+        raise SweepUsageError(f"--timeout must be > 0 s, got {o.timeout}")
+    if o.seed is not None and not 0 <= o.seed < 2**63:
+        raise SweepUsageError(f"--seed must be a whole number ≥ 0, got {o.seed}")
+    try:
+        RunOptions(mode=o.mode, perception=o.perception, solver=o.solver)
+    except ValueError as exc:
+        raise SweepUsageError(str(exc)) from None
+
+
+def _overrides(o: SweepOptions, varied: list[Varied], d: Draw) -> dict[str, str]:
+    out = dict(o.sets)
+    for v in varied:
+        if v.kind == "const":
+            out[v.target] = si_text(d.values[v.name], v.dimension)
+    return out
+
+
+def _positions(varied: list[Varied], d: Draw) -> dict[str, tuple[float, float, float]]:
+    return {v.target: d.values[v.name] for v in varied if v.kind == "object"}  # type: ignore[misc]
+
+
+def _corners(text: str, path: str, o: SweepOptions, varied: list[Varied]) -> None:
+    """The mission must stay valid at both ends of every range (e.g. a radius stays > 0)."""
+    from sotlang.api import loads
+    from sotlang.errors import MissionError
+    from sotlang.sweep.placement import with_object_positions
+
+    for label, pick in (("LOW", 0), ("HIGH", 1)):
+        values = {v.name: v.value((v.low, v.high)[pick]) for v in varied}
+        corner = Draw(-1, 0, values)
+        try:
+            with_object_positions(
+                loads(text, path, _overrides(o, varied, corner)), _positions(varied, corner)
+            )
+        except MissionError as exc:
+            first = next((d for d in exc.diagnostics if d.is_error), None)
+            raise SweepUsageError(
+                f"the mission is invalid with every varied value at its {label} end: {first}"
+            ) from None
+
+
+def _prepare(path: Path, o: SweepOptions) -> tuple[str, CheckedMission, list[Varied]]:
+    from sotlang.api import loads
+    from sotlang.source import decode
+
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise SweepUsageError(f"cannot read {path}: {exc.strerror or exc}") from None
+    text, problem = decode(data, str(path))
+    if text is None:
+        raise SweepUsageError(f"cannot read {path}: {problem}")
+    mission = loads(text, str(path), dict(o.sets))  # MissionError: the caller shows it
+    varied = [resolve_vary(spec, mission) for spec in o.vary]
+    names = [v.name for v in varied]
+    for name in names:
+        if names.count(name) > 1:
+            raise SweepUsageError(f"--vary {name} is given twice")
+    for v in varied:
+        if v.kind == "const" and v.target in o.sets:
+            raise SweepUsageError(f"{v.target} is both fixed (--set) and varied (--vary)")
+    _corners(text, str(path), o, varied)
+    return text, mission, varied
+
+
+def _out_dir(o: SweepOptions, mission: CheckedMission) -> Path:
+    from sotlang.execution import default_run_dir
+
+    out = o.out or default_run_dir(f"{mission.name}-sweep")
+    if (out / "sweep.json").exists():
+        raise SweepUsageError(f"{out} already holds a sweep (sweep.json); choose another --out")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SweepUsageError(f"cannot create the sweep directory {out}: {exc}") from None
+    return out
+
+
+def _vary_entry(v: Varied) -> dict[str, Any]:
+    return {
+        "name": v.name,
+        "kind": v.kind,
+        "target": v.target,
+        "range": v.text,
+        "low": list(v.low),
+        "high": list(v.high),
+        "unit": v.dimension.si_unit,
+        "labels": list(v.labels()),
+    }
+
+
+def _skeleton(
+    path: Path, mission: CheckedMission, o: SweepOptions, varied: list[Varied], jobs: int
+) -> dict[str, Any]:
+    return {
+        "sweep_format": SWEEP_FORMAT,
+        "mission": {"name": mission.name, "path": str(path), "seed": mission.seed},
+        "options": {
+            "runs": o.runs,
+            "jobs": jobs,
+            "backend": o.backend,
+            "address": o.address,
+            "mode": o.mode,
+            "perception": o.perception,
+            "solver": o.solver,
+            "set": dict(o.sets),
+            "fault": dict(o.faults),
+            "faults_forwarded": not o.faults or faults_supported(),
+            "video": o.video,
+            "timeout_s": o.timeout,
+            "vary": [_vary_entry(v) for v in varied],
+        },
+        "master_seed": o.seed if o.seed is not None else mission.seed,
+        "out": "",
+        "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "wall_time_s": 0.0,
+        "complete": False,
+        "interrupted": False,
+        "unfinished": [],
+        "runs": [],
+        "aggregate": {},
+    }
+
+
+def sweep(mission_path: str | os.PathLike[str], options: SweepOptions) -> dict[str, Any]:
+    """Run a sweep and return its report (``sweep.json``'s content).
+
+    Raises SweepUsageError (or RayMissing) when it cannot start as asked, MissionError when
+    the mission is invalid; KeyboardInterrupt stops the workers, leaves ``sweep.json``
+    (``complete`` false) and propagates.
+    """
+    _validate(options)
+    if options.backend == "ray":
+        from sotlang.sweep.ray_backend import require_ray
+
+        require_ray()
+    path = Path(mission_path)
+    text, mission, varied = _prepare(path, options)
+    jobs = min(options.jobs or default_jobs(), options.runs)
+    report = _skeleton(path, mission, options, varied, jobs)
+    draws = draw_runs(report["master_seed"], options.runs, varied)
+    out = _out_dir(options, mission)
+    report["out"] = str(out)
+    width = max(4, len(str(options.runs - 1)))
+    names = {d.index: f"run-{d.index:0{width}d}" for d in draws}
+    items = [_item(options, text, path, varied, d, out / names[d.index]) for d in draws]
+    if options.faults and not report["options"]["faults_forwarded"]:
+        print(
+            "sotlang sweep: warning: this sotlang run takes no faults yet; "
+            f"--fault {', '.join(options.faults)} recorded in sweep.json but not applied",
+            file=sys.stderr,
+        )
+    return _execute(report, items, draws, names, out, options, jobs)
+
+
+def _item(
+    o: SweepOptions, text: str, path: Path, varied: list[Varied], d: Draw, run_dir: Path
+) -> WorkItem:
+    return WorkItem(
+        index=d.index,
+        name=run_dir.name,
+        out=str(run_dir),
+        seed=d.seed,
+        source=text,
+        path=str(path),
+        overrides=_overrides(o, varied, d),
+        positions=_positions(varied, d),
+        mode=o.mode,
+        perception=o.perception,
+        solver=o.solver,
+        video=o.video,
+        faults=dict(o.faults),
+    )
+
+
+def _execute(
+    report: dict[str, Any],
+    items: list[WorkItem],
+    draws: tuple[Draw, ...],
+    names: dict[int, str],
+    out: Path,
+    o: SweepOptions,
+    jobs: int,
+) -> dict[str, Any]:
+    from sotlang.sweep.progress import SweepProgress
+
+    wall0 = time.perf_counter()
+    by_index: dict[int, dict[str, Any]] = {}
+    json_path = out / "sweep.json"
+
+    def entries() -> list[dict[str, Any]]:
+        return [_entry(by_index[i], draws[i], names[i]) for i in sorted(by_index)]
+
+    def update() -> None:
+        report["runs"] = entries()
+        report["aggregate"] = aggregate(report["runs"])
+        report["unfinished"] = [d.index for d in draws if d.index not in by_index]
+        report["wall_time_s"] = time.perf_counter() - wall0
+        write_report(json_path, report)
+
+    update()
+    with SweepProgress(f"{report['mission']['name']} ×{o.runs}", o.runs, o.progress) as bar:
+
+        def on_record(record: dict[str, Any]) -> None:
+            index = int(record["index"])
+            if index in by_index:
+                return
+            by_index[index] = record
+            bar.done(record, names[index])
+            update()
+
+        try:
+            _backend(o, items, jobs, on_record)
+        except KeyboardInterrupt:
+            report["interrupted"] = True
+            update()
+            raise
+    report["complete"] = True
+    update()
+    _plot(report, out)
+    return report
+
+
+def _backend(o: SweepOptions, items: list[WorkItem], jobs: int, on_record: Any) -> None:
+    if o.backend == "ray":
+        from sotlang.sweep.ray_backend import run_ray
+
+        run_ray(items, jobs, on_record, o.timeout, o.address)
+    else:
+        from sotlang.sweep.local import run_local
+
+        run_local(items, jobs, on_record, o.timeout)
+
+
+def _entry(record: Mapping[str, Any], d: Draw, name: str) -> dict[str, Any]:
+    return {
+        "index": d.index,
+        "name": name,
+        "seed": d.seed,
+        "varied": {k: list(v) if isinstance(v, tuple) else v for k, v in d.values.items()},
+        "outcome": record["outcome"],
+        "reason": record.get("reason", ""),
+        "metrics": record.get("metrics", {}),
+        "run_dir": name,
+        "worker_wall_s": record.get("worker_wall_s"),
+    }
+
+
+def _plot(report: dict[str, Any], out: Path) -> None:
+    from sotlang.sweep.plot import plot_sweep
+
+    try:
+        plot_sweep(report, out / "sweep.png")
+    except Exception as exc:  # a figure must never hide the outcome of the sweep
+        report["plot_error"] = f"{type(exc).__name__}: {exc}"
+        write_report(out / "sweep.json", report)
