@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import mujoco
 
+from runtime.sim.contact import DEFAULT_GRIP_CONTACT, GripContact
 from runtime.sim.objects import ObjectSpec
 
 __all__ = ["CONTACT_FLOOR", "CONTACT_GRIP", "HAND_SOLREF", "add_object"]
@@ -21,8 +22,11 @@ CONTACT_GRIP = 2  # bit: gripper fingers and palm <-> objects
 HAND_SOLREF = (0.02, 1.0)  # s, damping ratio: a person's grip, softer than the robot's fingers
 
 
-def add_object(spec: mujoco.MjSpec, obj: ObjectSpec) -> None:
-    """Add the ball ``obj`` at its start position, with its hand and the hand's equality."""
+def add_object(
+    spec: mujoco.MjSpec, obj: ObjectSpec, grip: GripContact = DEFAULT_GRIP_CONTACT
+) -> None:
+    """Add the ball ``obj`` at its start position, with its hand and the hand's equality;
+    its contacts follow ``grip`` (:mod:`runtime.sim.contact`) with the object's own friction."""
     body = spec.worldbody.add_body()
     body.name = obj.name
     body.pos = list(obj.position)
@@ -34,8 +38,7 @@ def add_object(spec: mujoco.MjSpec, obj: ObjectSpec) -> None:
     geom.size = [obj.radius, 0.0, 0.0]
     geom.mass = obj.mass
     geom.rgba = [*obj.rgb, 1.0]
-    geom.friction = [obj.friction, 0.01, 0.0001]
-    geom.condim = 4
+    grip.apply(geom, obj.friction)
     geom.contype = CONTACT_FLOOR | CONTACT_GRIP
     geom.conaffinity = CONTACT_FLOOR | CONTACT_GRIP
     hand = spec.worldbody.add_body()

@@ -27,6 +27,8 @@ import pinocchio as pin
 from runtime.robots.mujoco_model import load_mujoco_spec
 from runtime.robots.profile import RobotProfile
 from runtime.sim.cameras import ExternalView, add_external_camera, add_robot_camera
+from runtime.sim.contact import DEFAULT_GRIP_CONTACT, GripContact
+from runtime.sim.convex import mesh_pieces
 from runtime.sim.errors import SimulationError
 from runtime.sim.grippers import add_finger_joints, read_urdf
 from runtime.sim.objects import ObjectSpec
@@ -47,6 +49,7 @@ class SceneConfig:
     floor_friction: float = 1.0  # rubber sole on a floor
     sole_thickness: float = 0.02  # m, height of the sole contact boxes
     external: ExternalView = field(default_factory=ExternalView)
+    grip: GripContact = DEFAULT_GRIP_CONTACT  # fingers and palm <-> objects
     gains: Mapping[str, ServoGains] = field(default_factory=lambda: dict(DEFAULT_GAINS))
 
 
@@ -81,7 +84,7 @@ def build_scene(
     _add_environment(spec, config)
     _add_soles(spec, profile, config)
     fingers = add_finger_joints(spec, profile, read_urdf(profile))
-    _enable_grip_contacts(spec, profile, fingers)
+    _enable_grip_contacts(spec, profile, fingers, config.grip)
     actuated = add_servos(spec, profile, config.gains)
     _add_frame_sites(spec, profile)
     for camera in profile.cameras.values():
@@ -90,7 +93,7 @@ def build_scene(
     for obj in objects:
         if obj.name in {b.name for b in spec.bodies}:
             raise SimulationError(f"object name {obj.name!r} is already a body of the robot")
-        add_object(spec, obj)
+        add_object(spec, obj, config.grip)
     widths = [c.width for c in profile.cameras.values()] + [config.external.resolution[0]]
     heights = [c.height for c in profile.cameras.values()] + [config.external.resolution[1]]
     spec.visual.global_.offwidth = max(widths)
@@ -104,6 +107,7 @@ def _set_options(spec: mujoco.MjSpec, config: SceneConfig) -> None:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    spec.option.impratio = config.grip.impratio
 
 
 def _add_environment(spec: mujoco.MjSpec, config: SceneConfig) -> None:
@@ -168,17 +172,56 @@ def _add_soles(spec: mujoco.MjSpec, profile: RobotProfile, config: SceneConfig) 
 
 
 def _enable_grip_contacts(
-    spec: mujoco.MjSpec, profile: RobotProfile, fingers: Mapping[str, tuple[str, ...]]
+    spec: mujoco.MjSpec,
+    profile: RobotProfile,
+    fingers: Mapping[str, tuple[str, ...]],
+    grip: GripContact,
 ) -> None:
-    """Palm and finger collision meshes (their convex hulls) touch the objects."""
+    """Palm and finger collision meshes touch the objects, through nearly convex pieces.
+
+    MuJoCo collides a mesh through its convex hull; the arched bars of the linkage would then
+    fill the inside of the hand. A concave mesh is split (:func:`runtime.sim.convex.mesh_pieces`):
+    its geom stays drawn but no longer collides, and each piece is a hidden geom of the same
+    body that touches the objects. The pieces carry no mass (the URDF's inertials stand).
+    """
     for name, gripper in profile.grippers.items():
         palm = profile.frames[gripper.frame].parent
         for body_name in (palm, *fingers[name]):
-            for geom in spec.body(body_name).geoms:
-                if geom.group == COLLISION_GROUP:
-                    geom.contype = CONTACT_GRIP
-                    geom.conaffinity = 0
-                    geom.friction = [1.0, 0.01, 0.0001]
+            body = spec.body(body_name)
+            for geom in list(body.geoms):
+                if geom.group != COLLISION_GROUP:
+                    continue
+                mesh = spec.mesh(geom.meshname) if geom.meshname else None
+                pieces = mesh_pieces(mesh.file, tuple(mesh.scale)) if mesh is not None else ()
+                if len(pieces) <= 1:
+                    _grip_contact(geom, grip)
+                    continue
+                for i, piece in enumerate(pieces):
+                    part = body.add_geom()
+                    part.name = f"{body_name}:piece{i}"
+                    part.type = mujoco.mjtGeom.mjGEOM_MESH
+                    part.meshname = _piece_mesh(spec, geom.meshname, i, piece)
+                    part.pos, part.quat = list(geom.pos), list(geom.quat)
+                    part.group = HIDDEN_GROUP
+                    part.mass = part.density = 0.0
+                    _grip_contact(part, grip)
+                geom.contype = geom.conaffinity = 0
+
+
+def _grip_contact(geom: mujoco.MjsGeom, grip: GripContact) -> None:
+    geom.contype = CONTACT_GRIP
+    geom.conaffinity = 0
+    grip.apply(geom)
+
+
+def _piece_mesh(spec: mujoco.MjSpec, mesh: str, index: int, vertices: np.ndarray) -> str:
+    """The name of the mesh asset of piece ``index`` of ``mesh`` (added on first use)."""
+    name = f"{mesh}:piece{index}"
+    if spec.mesh(name) is None:
+        asset = spec.add_mesh()
+        asset.name = name
+        asset.uservert = np.asarray(vertices, dtype=float).ravel().tolist()
+    return name
 
 
 def _add_frame_sites(spec: mujoco.MjSpec, profile: RobotProfile) -> None:
