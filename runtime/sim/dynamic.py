@@ -3,8 +3,9 @@
 Each control tick of length T runs n = T/dt physics steps. Before each step the hands' mocap
 bodies move along their paths and the servos get their command (:class:`ServoBank`); the
 stabiliser, if any, has corrected the leg references once at the start of the tick. After the
-tick, each gripper's jaw forces are checked against :class:`GraspCriteria`; once a gripper holds
-an object, the hand lets go of it (its equality is deactivated and it no longer carries its weight).
+tick, each closing gripper's grip on each object (jaw forces, slip, distance) feeds its
+:class:`GraspMonitor`; once a gripper holds an object, the hand lets go of it (its equality is
+deactivated and it no longer carries its weight).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from collections.abc import Mapping
 import mujoco
 import numpy as np
 
-from runtime.sim.grasp import GraspCriteria, jaw_forces
+from runtime.sim.grasp import GraspCriteria, GraspMonitor, jaw_forces, relative_speed
 from runtime.sim.hand import HandPath
 from runtime.sim.servos import ServoBank
 from runtime.sim.truth import FootContact, foot_contacts, zmp
@@ -42,8 +43,7 @@ class DynamicMode:
         self.dt = float(world.model.opt.timestep)
         self.held_by_hand: dict[str, bool] = {}
         self.closing: dict[str, bool] = {}
-        self._grip_since: dict[tuple[str, str], float] = {}
-        self._holding: set[tuple[str, str]] = set()
+        self._monitors: dict[tuple[str, str], GraspMonitor] = {}
         self._contacts: dict[str, FootContact] | None = None
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
@@ -61,8 +61,8 @@ class DynamicMode:
             w.data.eq_active[s.equality] = 1
             w.data.xfrc_applied[s.body, 2] = s.mass * gravity  # the hand carries the weight
             self.held_by_hand[name] = True
-        self._grip_since.clear()
-        self._holding.clear()
+        for monitor in self._monitors.values():
+            monitor.reset()
         mujoco.mj_forward(w.model, w.data)
         self._contacts = None
 
@@ -102,19 +102,19 @@ class DynamicMode:
         w = self.world
         for gripper, sides in w.jaws.items():
             closing = self.closing.get(gripper, False)
+            site = w.frame_sites[w.robot.profile.grippers[gripper].frame]
             for obj, s in w.objects.items():
-                key = (gripper, obj)
-                plus, minus = jaw_forces(w.model, w.data, sides, s.geom) if closing else (0.0, 0.0)
-                if min(plus, minus) >= self.criteria.min_force:
-                    since = self._grip_since.setdefault(key, t)
-                    if t - since >= self.criteria.settle - 1e-9:
-                        self._holding.add(key)
-                else:
-                    self._grip_since.pop(key, None)
-                    self._holding.discard(key)
-        for _, obj in self._holding:
-            if self.held_by_hand[obj]:
-                self.release(obj)
+                monitor = self._monitors.get((gripper, obj))
+                if monitor is None:
+                    monitor = self._monitors[(gripper, obj)] = GraspMonitor(self.criteria)
+                firm = False
+                if closing:
+                    plus, minus = jaw_forces(w.model, w.data, sides, s.geom)
+                    if min(plus, minus) > 0.0:
+                        slip, distance = relative_speed(w.model, w.data, site, s.body)
+                        firm = monitor.firm(plus, minus, slip, distance)
+                if monitor.update(t, firm, closing) and self.held_by_hand[obj]:
+                    self.release(obj)
 
     def set_closing(self, gripper: str, closing: bool) -> None:
         """Whether ``gripper`` is commanded closed (only a closing gripper can hold)."""
@@ -128,7 +128,8 @@ class DynamicMode:
         self.held_by_hand[obj] = False
 
     def holding(self, gripper: str, obj: str) -> bool:
-        return (gripper, obj) in self._holding
+        monitor = self._monitors.get((gripper, obj))
+        return monitor is not None and monitor.holding
 
     # -- ground truth ---------------------------------------------------------------------------
     def foot_contacts(self) -> dict[str, FootContact]:
