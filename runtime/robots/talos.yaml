@@ -34,13 +34,13 @@ joint_groups:                          # an entry may name joints or other group
   controlled: [legs, torso, neck, right_arm, left_arm]
 
 frames:                                # operational frames; added to the models by name
-  right_gripper:                       # grip centre, Z along the opening (paper Fig. 1): where
-    parent: gripper_right_base_link    # a 4 cm ball settles between the three closed fingertips
-    xyz: [0.0, 0.0, -0.147]
+  right_gripper:                       # grip centre, Z along the opening (paper Fig. 1): a 4 cm
+    parent: gripper_right_base_link    # ball closed on here sits deep, 5 mm from the inner bars
+    xyz: [0.0, 0.0, -0.105]
     rpy: [3.141592653589793, 0.0, 0.0]
   left_gripper:
     parent: gripper_left_base_link
-    xyz: [0.0, 0.0, -0.147]
+    xyz: [0.0, 0.0, -0.105]
     rpy: [3.141592653589793, 0.0, 0.0]
   right_shoulder:                      # intersection of the first two shoulder axes
     parent: arm_right_2_link

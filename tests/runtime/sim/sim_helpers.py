@@ -9,9 +9,9 @@ from runtime.robots.model import RobotModel
 def grasp_point(
     robot: RobotModel, gripper: str = "right_gripper", depth: float = 0.0
 ) -> np.ndarray:
-    """Where a 4 cm ball sits in the closed gripper at half-sitting: the grip frame's origin
-    (the profile puts it where the grasp settles, between the three fingertips, clear of the
-    palm), or ``depth`` (m) further out along the frame's Z."""
+    """Where a 4 cm ball is grasped at half-sitting: the grip frame's origin (the profile puts it
+    deep in the hand, where closing wraps the fingers around the ball), or ``depth`` (m) further
+    out along the frame's Z."""
     data = robot.create_data()
     pin.framesForwardKinematics(robot.model, data, robot.q_reference)
     frame = data.oMf[robot.frame_id(robot.profile.grippers[gripper].frame)]
