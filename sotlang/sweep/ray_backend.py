@@ -7,7 +7,8 @@ that kills its worker cannot kill more. At most ``jobs`` tasks are in flight, so
 timeout is counted from its submission, which is its start when the cluster has at least
 ``jobs`` free CPUs; a task past it is cancelled (``ray.cancel(force=True)``).
 
-Without ``--address`` a local Ray is started with ``jobs`` CPUs and shut down at the end. On
+Without ``--address`` a local Ray is started with ``jobs`` CPUs, on the loopback interface
+only, and shut down at the end. On
 a cluster every node needs sotlang installed and the sweep directory on a shared file system
 (the runs write their directories where they run; the records come back to the driver, which
 writes ``sweep.json``).
@@ -15,6 +16,10 @@ writes ``sweep.json``).
 
 from __future__ import annotations
 
+import importlib.util
+import logging
+import os
+import sys
 import time
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -25,21 +30,37 @@ __all__ = ["INSTALL_HINT", "RayMissing", "require_ray", "run_ray"]
 
 INSTALL_HINT = "pip install 'sotlang[ray]'"
 _POLL_S = 0.5
+_LOOPBACK_ONLY = "RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"
 
 
 class RayMissing(RuntimeError):
     """``--backend ray`` without Ray installed (exit code 2)."""
 
 
-def require_ray() -> Any:
-    """The ``ray`` module, or RayMissing with the command that installs it."""
+def require_ray() -> None:
+    """RayMissing, with the command that installs it, unless ``ray`` can be imported."""
     try:
-        import ray
-    except ImportError as exc:
+        found = importlib.util.find_spec("ray") is not None
+    except (ImportError, ValueError):
+        found = False
+    if not found:
         raise RayMissing(
-            f"the ray backend needs Ray, which is not installed ({exc}); "
-            f"install it with: {INSTALL_HINT}"
-        ) from None
+            f"the ray backend needs Ray, which is not installed; install it with: {INSTALL_HINT}"
+        )
+
+
+def _import_ray(local: bool) -> Any:
+    """``ray``; a Ray started here (``local``) keeps every connection on the loopback.
+
+    Ray gives its nodes the machine's network address unless its cluster mode is off
+    (``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``, read when ``ray`` is imported); a one-machine
+    Ray needs no other address, so that is how a local sweep starts it.
+    """
+    require_ray()
+    if local and "ray" not in sys.modules:
+        os.environ.setdefault(_LOOPBACK_ONLY, "0")
+    import ray
+
     return ray
 
 
@@ -51,10 +72,14 @@ def run_ray(
     address: str | None = None,
 ) -> None:
     """Run ``items`` as Ray tasks, at most ``jobs`` at a time; ``report(record)`` as each ends."""
-    ray = require_ray()
+    ray = _import_ray(local=not address)
     started_here = not ray.is_initialized()
     if started_here:
-        kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        kwargs: dict[str, Any] = {
+            "include_dashboard": False,
+            "log_to_driver": False,
+            "logging_level": logging.WARNING,
+        }
         if address:
             kwargs["address"] = address
         else:

@@ -1,0 +1,64 @@
+"""sotlang sweep end to end, on worker processes: the drawn values reach the runs, and a worker
+that dies costs its run only. Short missions in kinematic/oracle mode: seconds per sweep."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sotlang.cli import main
+from sotlang.sweep.work import CRASH_ENV
+
+FIXTURE = str(Path(__file__).parent / "fixtures" / "run" / "stand_and_succeed.sot")
+FAST = ["--mode", "kinematic", "--perception", "oracle"]
+
+pytestmark = pytest.mark.slow
+
+
+def test_varied_values_and_seeds_reach_every_run(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    args = ["--runs", "4", "--jobs", "2", "--seed", "11", "--out", str(out)]
+    code = main(
+        ["sweep", FIXTURE, *FAST, *args, "--vary", "wait=0.3s..0.6s", "--vary", "ball.at=±10cm"]
+    )
+    assert code == 0
+    report = json.loads((out / "sweep.json").read_text())
+    assert report["complete"] and report["aggregate"]["counts"]["success"] == 4
+    assert (out / "sweep.png").exists()
+    waits = set()
+    for e in report["runs"]:
+        run = out / e["run_dir"]
+        summary = json.loads((run / "summary.json").read_text())
+        assert summary["outcome"] == "success" and summary["seed"] == e["seed"]
+        assert summary["mode"] == "kinematic" and summary["perception"] == "oracle"
+        assert e["metrics"]["sim_time_s"] == summary["sim_time_s"]
+        wait = e["varied"]["wait"]
+        waits.add(wait)
+        # The rule `when time > wait: succeed` fired against the drawn threshold ...
+        events = [json.loads(line) for line in (run / "events.jsonl").read_text().splitlines()]
+        (fired,) = [ev for ev in events if ev["action"] == "succeed"]
+        assert fired["why"] == [f"time = {fired['t']:.4g} > {wait:.4g}"]
+        assert wait < fired["t"] <= wait + 0.006  # the first tick (5 ms) past it
+        # ... and the ball started where it was drawn.
+        with np.load(run / "log.npz") as log:
+            start = log["object/ball/world"][0]
+        np.testing.assert_allclose(start, e["varied"]["ball.at"], atol=1e-9)
+        assert (run / "output.log").exists() and not (run / "video.mp4").exists()
+    assert len(waits) == 4
+
+
+def test_a_dying_worker_costs_one_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv(CRASH_ENV, "0:kill,1:exit")
+    out = tmp_path / "sweep"
+    code = main(["sweep", FIXTURE, *FAST, "--runs", "3", "--jobs", "2", "--out", str(out)])
+    assert code == 1
+    report = json.loads((out / "sweep.json").read_text())
+    runs = report["runs"]
+    assert report["complete"] and [e["outcome"] for e in runs] == ["error", "error", "success"]
+    assert runs[0]["reason"] == "worker process killed by SIGKILL"
+    assert runs[1]["reason"] == "worker process died (exit code 70)"
+    assert json.loads((out / "run-0002" / "summary.json").read_text())["outcome"] == "success"
+    assert report["aggregate"]["counts"] == {"success": 1, "failure": 0, "error": 2}
