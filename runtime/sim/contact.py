@@ -10,17 +10,19 @@ the contact *creep* at about
 
 (a_load: the acceleration the load would give the object alone). With MuJoCo's defaults
 (τ = 0.02 s, d = 0.95) a 0.1 kg ball loaded by 2 N (its weight and 10 m/s² of hand acceleration)
-creeps out of the fingers at 1-45 mm/s, depending on where they hold it: measured, the ball left
+creeps out of the fingers at 0.8-45 mm/s, depending on where they hold it: measured, the ball left
 a tip pinch in under 3 s of arm motion. A rubber ball between rubber-padded fingers does not slip
 below μ·N, so the grip contacts get
 
-- ``solref`` τ = 5 ms (5 physics steps, above MuJoCo's 2-step stability floor), ζ = 1: a stiff,
-  critically damped contact, 4× the default b;
+- ``solref`` τ = 2 ms (2 physics steps at 1 kHz: the stiffest MuJoCo keeps stable), ζ = 1: a
+  stiff, critically damped contact, 10× the default b; it also cut the slow outward ratchet of a
+  ball under 1 m/s arm swings from ≈ 1 mm/s (τ = 5 ms) to ≈ 0.3 mm/s;
 - ``solimp`` d from 0.99 to 0.999 within 1 mm of penetration: 1 − d is 5-50× smaller;
 - ``impratio`` 10: friction rows 10× stiffer than normal rows (the elliptic-cone option MuJoCo
   documents "to prevent slip" without raising μ). It is a global option: the soles creep less too.
 
-Together they take the creep under that 2 N load to ≤ 0.2 mm/s. Sliding friction μ = 1 (rubber on
+Together they take the creep under that 2 N load to ≤ 0.06 mm/s (measured, ball at the tips or
+deep in the hand). Sliding friction μ = 1 (rubber on
 rubber); the torsional (m) and rolling (m) coefficients of condim 6 stand for the contact patch of
 a soft ball (a few mm across) resisting spin and rolling.
 """
