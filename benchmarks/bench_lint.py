@@ -1,0 +1,147 @@
+"""Lint on huge and deeply nested inputs: time, and ratios against the showcase, in one run.
+
+    python benchmarks/bench_lint.py [--large] [--repeat 3]
+
+Each case is a mission text built here (10³–10⁵ statements of each kind, 10⁴ nested brackets,
+calls, negations and ``not``, one 1 MB line of several kinds, 10⁴ brackets left open or never
+opened). For each it prints the size, the median time of ``sotlang.lint_text`` over
+``--repeat`` runs, the diagnostics it gave (codes and counts), the time against the showcase's
+(``× showcase``), and the time per kB against the showcase's per kB (``per kB``): a flat
+``per kB`` column means lint time grows linearly with the input, a growing one means
+something superlinear. ``--large`` adds the 10⁵-statement cases (minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from collections import Counter
+from collections.abc import Callable
+from pathlib import Path
+
+import sotlang
+
+ROOT = Path(__file__).resolve().parents[1]
+HEADER = "mission m\nrobot talos\n"
+ENDS = 'when time > 30 s: fail "time out"\n'
+
+
+def consts(n: int) -> str:
+    return HEADER + "".join(f"const c{i} = {i} cm\n" for i in range(n)) + ENDS
+
+
+def tasks(n: int) -> str:
+    body = "".join(f"task t{i} = posture(torso, {i % 10} deg) gain 1 /s\n" for i in range(n))
+    return HEADER + body + "stack " + " > ".join(f"t{i}" for i in range(n)) + "\n" + ENDS
+
+
+def rules(n: int) -> str:
+    head = HEADER + "object ball = sphere(radius: 4 cm, color: red, at: (1, 0, 1) m)\n"
+    head += "task e = position(right_gripper, ball) gain 1 /s\nstack e\n"
+    body = "".join(f"when distance(ball, head) < {i} mm for 10 ms: pop e\n" for i in range(n))
+    return head + body + ENDS
+
+
+def mixed(n: int) -> str:
+    """n statements of every kind at once, in one file."""
+    parts = [HEADER, "plan rest = stand()\n"]
+    parts.append("object ball = sphere(radius: 4 cm, color: red, at: (1, 0, 1) m)\n")
+    for i in range(n // 4):
+        parts.append(f"const c{i} = {i} cm\n")
+        parts.append(f"task t{i} = posture(torso, {i % 10} deg) gain 1 /s\n")
+        parts.append(f"when time > {i} ms: push t{i}\n")
+        parts.append(f"when distance(ball, head) < c{i}: pop t{i}\n")
+    return "".join(parts) + ENDS
+
+
+def nested(opening: str, inner: str, closing: str, n: int, rule: bool = False) -> str:
+    """``const a = ((((1))))`` or, with ``rule``, ``when ((((time > 1 s)))): succeed``."""
+    start, end = ("when ", ": succeed") if rule else ("const a = ", "")
+    return HEADER + start + opening * n + inner + closing * n + end + "\n" + ENDS
+
+
+CASES: list[tuple[str, Callable[[], str], bool]] = [
+    ("showcase", lambda: (ROOT / "missions" / "grasp_while_walking.sot").read_text(), False),
+    ("10^3 consts", lambda: consts(1_000), False),
+    ("10^4 consts", lambda: consts(10_000), False),
+    ("10^5 consts", lambda: consts(100_000), True),
+    ("10^3 tasks + stack", lambda: tasks(1_000), False),
+    ("10^4 tasks + stack", lambda: tasks(10_000), False),
+    ("10^3 rules", lambda: rules(1_000), False),
+    ("10^4 rules", lambda: rules(10_000), False),
+    ("10^5 rules", lambda: rules(100_000), True),
+    ("10^4 mixed statements", lambda: mixed(10_000), False),
+    ("10^5 mixed statements", lambda: mixed(100_000), True),
+    ("10^4 nested ( )", lambda: nested("(", "1", ")", 10_000), False),
+    ("10^4 nested calls", lambda: nested("f(", "1", ")", 10_000), False),
+    ("10^4 nested -( )", lambda: nested("-(", "1", ")", 10_000), False),
+    ("10^4 nested tuples", lambda: nested("(1, ", "1", ")", 10_000), False),
+    ("10^4 nested not", lambda: nested("not ", "time > 1 s", "", 10_000, rule=True), False),
+    ("10^4 ( ) around a rule", lambda: nested("(", "time > 1 s", ")", 10_000, rule=True), False),
+    ("10^4 unclosed (", lambda: HEADER + "const a = " + "(" * 10_000 + "\n" + ENDS, False),
+    ("10^4 stray )", lambda: HEADER + ")" * 10_000 + "\n" + ENDS, False),
+    ("1 MB line: a + b + ...", lambda: HEADER + "const a = " + " + ".join(["1"] * 250_000), False),
+    (
+        "1 MB line: a and b ...",
+        lambda: HEADER + "when " + " and ".join(["x"] * 200_000) + ": succeed\n",
+        False,
+    ),
+    ("1 MB line: garbage", lambda: HEADER + "x" * 1_000_000 + "\n", False),
+    ("1 MB line: a string", lambda: HEADER + 'when time > 1 s: log "' + "y" * 10**6 + '"\n', False),
+    ("1 MB line: a comment", lambda: HEADER + "#" + "z" * 1_000_000 + "\n" + ENDS, False),
+    (
+        "1 MB line: a tuple",
+        lambda: HEADER + "const a = (" + ", ".join(["1"] * 333_000) + ") m\n",
+        False,
+    ),
+]
+
+
+def _time(text: str, repeat: int) -> tuple[float, Counter[str]]:
+    samples, found = [], Counter[str]()
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        diags = sotlang.lint_text(text, "bench.sot")
+        samples.append(time.perf_counter() - t0)
+        found = Counter(d.code for d in diags)
+    return statistics.median(samples), found
+
+
+def _codes(found: Counter[str]) -> str:
+    shown = ", ".join(f"{c}×{n}" if n > 1 else c for c, n in sorted(found.items()))
+    return shown or "clean"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--large", action="store_true", help="also the 10^5-statement cases")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per case (median); default 3")
+    args = ap.parse_args()
+    sotlang.lint_text(HEADER, "warm-up")  # the grammar tables and the robot profile, once
+    base_s = base_kb = 0.0
+    print(f"{'case':26s} {'size':>9s} {'lint':>10s} {'× showcase':>11s} {'per kB':>8s}  codes")
+    for label, build, large in CASES:
+        if large and not args.large:
+            continue
+        text = build()
+        repeat = args.repeat if len(text) < 200_000 else 1
+        seconds, found = _time(text, repeat)
+        kb = len(text.encode("utf-8")) / 1024
+        if label == "showcase":
+            base_s, base_kb = seconds, seconds / kb
+        internal = " INTERNAL ERROR" if "E000" in found else ""
+        print(
+            f"{label:26s} {kb:8.1f}k {seconds * 1e3:8.1f} ms {seconds / base_s:10.0f}× "
+            f"{seconds / kb / base_kb:7.2f}×  {_codes(found)}{internal}",
+            flush=True,
+        )
+    print(
+        f"\nshowcase: {base_s * 1e3:.2f} ms, {base_kb * 1e3:.2f} ms per kB "
+        f"(Python {sys.version.split()[0]}); per kB = (time / kB) / showcase's (time / kB)"
+    )
+
+
+if __name__ == "__main__":
+    main()
