@@ -16,8 +16,16 @@ As in the paper, y_ref is a reference: it is re-computed from the current z_rh e
 fixed in J (the frozen-reference Jacobian of :meth:`Task.frozen`). L_vert has 3 rows and rank 2
 (rotations about y_rh leave y_rh unchanged). The sign of y_ref is the one closest to y_rh because
 a plane's normal is defined up to sign; the paper's eq. (25) differs from ours by the sign
-convention of its cross-product matrix. When z_rh is parallel to a the plane is undefined and
-y_ref = y_rh (no error).
+convention of its cross-product matrix.
+
+**Near the singularity.** When the opening axis z_rh comes close to a (a hand pointing down, as
+Talos's hangs at half-sitting) the plane (a, z_rh) is ill-defined: y_ref swings round as z_rh
+passes by a, and the error with it. The task fades out there: e and J are scaled by
+
+    w = min(1, ‖z_rh × a‖ / sin 30°)²
+
+(1 when the opening axis is more than 30° from a), a weight held fixed in J like y_ref. When z_rh
+is parallel to a, w = 0: no error.
 """
 
 from __future__ import annotations
@@ -35,6 +43,7 @@ from runtime.tasks.world import TaskWorld
 __all__ = ["Vertical", "vertical_reference"]
 
 _PARALLEL = 1e-9
+_FADE = 0.5  # sin 30°: below this ‖z_rh × a‖ the task fades out
 
 
 def vertical_reference(y_rh: np.ndarray, z_rh: np.ndarray, axis: np.ndarray) -> np.ndarray:
@@ -54,6 +63,9 @@ class Vertical(Task):
     gripper: str
     axis: Any = (0.0, 0.0, 1.0)  # world axis a contained in the reference plane
     normal: Any = None  # a fixed y_ref (3,), world; None: from the current z_rh each tick
+    # a fixed fade weight w (the frozen task's); None: from the current z_rh each tick. Not a
+    # mission parameter: metadata "internal" keeps it out of the language's signature.
+    weight: Any = field(default=None, metadata={"internal": True})
     _frame: str = field(init=False, repr=False, compare=False)
     _axis: np.ndarray = field(init=False, repr=False, compare=False)
     _ref: np.ndarray | None = field(init=False, repr=False, compare=False)
@@ -78,16 +90,24 @@ class Vertical(Task):
             self._ref if self._ref is not None else vertical_reference(R[:, 1], R[:, 2], self._axis)
         )
 
+    def _weight(self, R: np.ndarray) -> float:
+        if self.weight is not None:
+            return float(self.weight)
+        s = float(np.linalg.norm(pin.skew(R[:, 2]) @ self._axis)) / _FADE
+        return min(1.0, s) ** 2
+
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
         R = state.placement(self._frame).rotation
-        return R[:, 1] - self._y_ref(R)
+        return self._weight(R) * (R[:, 1] - self._y_ref(R))
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        return self._jacobian(state.placement(self._frame).rotation, state)
+        R = state.placement(self._frame).rotation
+        return self._weight(R) * self._jacobian(R, state)
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         R = state.placement(self._frame).rotation
-        return R[:, 1] - self._y_ref(R), self._jacobian(R, state)
+        w = self._weight(R)
+        return w * (R[:, 1] - self._y_ref(R)), w * self._jacobian(R, state)
 
     def _jacobian(self, R: np.ndarray, state: KinematicState) -> np.ndarray:
         # −[y]× R ω_l = −R (e_y × ω_l) = −R (ω_z, 0, −ω_x): from the local Jacobian, which the
@@ -97,4 +117,6 @@ class Vertical(Task):
 
     def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
         R = state.placement(self._frame).rotation
-        return Vertical(self.robot, self.gripper, tuple(self._axis), tuple(self._y_ref(R)))
+        return Vertical(
+            self.robot, self.gripper, tuple(self._axis), tuple(self._y_ref(R)), self._weight(R)
+        )

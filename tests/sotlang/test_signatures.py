@@ -72,5 +72,9 @@ def test_the_runtime_registers_the_same_task_kinds_and_parameters() -> None:
     runtime_kinds = tasks.TASK_KINDS
     assert set(runtime_kinds) == set(TASK_KINDS)
     for name, cls in runtime_kinds.items():
-        fields = [f.name for f in dataclasses.fields(cls) if f.init and f.name != "robot"]
+        fields = [
+            f.name
+            for f in dataclasses.fields(cls)
+            if f.init and f.name != "robot" and not f.metadata.get("internal")
+        ]
         assert fields == [p.name for p in TASK_KINDS[name].params], name

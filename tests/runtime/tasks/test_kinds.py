@@ -83,14 +83,29 @@ def test_vertical_error_rank_and_sign(robot, state):
     assert np.linalg.matrix_rank(J, tol=1e-9) == 2
     R = state.rotation("right_gripper")
     e = task.error(state, world)
-    y_ref = R[:, 1] - e
+    frozen = task.frozen(state, world)
+    assert isinstance(frozen, Vertical)
+    y_ref, w = np.asarray(frozen.normal), frozen.weight
+    # the hand hangs down at half-sitting: the opening axis is within 30 deg of the vertical
+    s = np.linalg.norm(np.cross(R[:, 2], [0.0, 0.0, 1.0]))
+    assert w == pytest.approx((s / 0.5) ** 2) and 0 < w < 1
+    np.testing.assert_allclose(e, w * (R[:, 1] - y_ref), atol=1e-12)
     assert np.linalg.norm(y_ref) == pytest.approx(1.0)
     assert abs(y_ref @ R[:, 2]) < 1e-12  # the reference plane contains the opening axis
     assert abs(y_ref @ [0.0, 0.0, 1.0]) < 1e-12  # ... and the vertical
     assert y_ref @ R[:, 1] > 0  # the normal closest to the gripper's own
-    frozen = task.frozen(state, world)
-    assert isinstance(frozen, Vertical)
-    np.testing.assert_allclose(frozen.normal, y_ref)
+
+
+def test_vertical_fades_out_as_the_opening_axis_nears_the_vertical(robot, state):
+    """The plane (vertical, z_rh) is ill-defined when z_rh is vertical: the error goes to zero
+    there instead of swinging round, and is full once z_rh is 30 deg or more away."""
+    R = state.rotation("right_gripper")
+    for axis, expected in ((R[:, 2], 0.0), (-R[:, 2], 0.0)):
+        task = make_task("vertical", robot, gripper="right_gripper", axis=tuple(axis))
+        assert np.linalg.norm(task.error(state, StaticWorld())) == pytest.approx(expected)
+    tilted = R[:, 2] * np.cos(np.radians(40)) + R[:, 0] * np.sin(np.radians(40))
+    task = make_task("vertical", robot, gripper="right_gripper", axis=tuple(tilted))
+    assert task.frozen(state, StaticWorld()).weight == pytest.approx(1.0)
 
 
 def test_walk_reference_has_the_pattern_feed_forward(robot, state):
