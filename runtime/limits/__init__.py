@@ -7,6 +7,7 @@ from runtime.limits.joint_limits import (
     approaching_limit,
     controlled_limits,
 )
+from runtime.limits.saturation import saturate_below_top
 from runtime.limits.velocity_bounds import velocity_bounds
 
 __all__ = [
@@ -15,5 +16,6 @@ __all__ = [
     "LimitPrediction",
     "approaching_limit",
     "controlled_limits",
+    "saturate_below_top",
     "velocity_bounds",
 ]

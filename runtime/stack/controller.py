@@ -27,6 +27,7 @@ from typing import Literal
 import numpy as np
 
 from runtime.limits.joint_limits import JointLimits, controlled_limits
+from runtime.limits.saturation import saturate_below_top
 from runtime.limits.velocity_bounds import velocity_bounds
 from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState, group_q
@@ -53,6 +54,10 @@ class ControllerConfig:
     joint_limit_margin: float = 0.1  # ρ of eq. (26) (`avoid joint_limits(margin: ρ)`)
     dt: float = 0.005  # control period, for the QP's position bounds
     qp_solver: str = "osqp"  # qpsolvers backend for solver="hqp"
+    # nullspace: scale what the levels below the top one ask for, so that no joint exceeds its
+    # velocity limit (runtime.limits.saturation); off by default, so the controller is eq. (1)-(4)
+    # exactly; the engine turns it on (a robot's joints have limits). The QP always has them.
+    velocity_limits: bool = False
 
 
 @dataclass(frozen=True)
@@ -67,6 +72,7 @@ class TickResult:
     continuity: np.ndarray  # e^{−μ(t−τ)} δ
     joint_limits: np.ndarray  # −κ Pₙ g (the null-space formula; with the QP, before bounds)
     switch: Switch | None = None  # recorded at this tick, if the stack or its gains changed
+    velocity_scale: float = 1.0  # α of the saturation below the top level (1: not saturated)
 
 
 class StackController:
@@ -146,8 +152,12 @@ class StackController:
             self._last_key = key
         d = continuity_term(self.last_switch, t, self.config.smooth_rate)
         qdot = qdot_n if d is None else qdot_n + d
+        alpha = 1.0
         if hqp and d is not None:
             qdot = np.clip(qdot, lower, upper)
+        elif not hqp and self.config.velocity_limits:
+            top = sol.parts[0] if len(sol.parts) else np.zeros(self._nc)
+            qdot, alpha = saturate_below_top(qdot, top, self.limits.velocity)
         self.last_qdot = np.array(qdot)
         return TickResult(
             qdot=self.last_qdot,
@@ -158,6 +168,7 @@ class StackController:
             continuity=np.zeros(self._nc) if d is None else d,
             joint_limits=limit_term,
             switch=switch,
+            velocity_scale=alpha,
         )
 
     def _gradient(self, state: KinematicState) -> np.ndarray | None:
