@@ -227,6 +227,7 @@ class Engine:
             "base": np.r_[base.translation, quat],
             "support": _SUPPORT_CODES[gait.support],
             "active": np.array([name in self.stack for name in self.c.tasks]),
+            "velocity_scale": result.velocity_scale,
             "solve_ms": timing.solve_ms,
             "tick_ms": timing.tick_ms,
         }
@@ -247,14 +248,14 @@ class Engine:
                 row[ch.pixel(cam, obj.name)] = self._pixels.get(
                     ch.pixel(cam, obj.name), np.full(2, np.nan)
                 )
-                row[f"pixel_estimate/{cam}/{obj.name}"] = self._projected(state, cam, est)
+                row[f"pixel_estimate/{cam}/{obj.name}"] = self._projected(cam, est)
         return row
 
-    def _projected(self, state: KinematicState, cam: str, est: ObjectEstimate) -> np.ndarray:
-        """The estimate's centre in ``cam``'s image now (pinhole of :mod:`runtime.perception.
-        pinhole`); NaN when it is behind the camera or far outside the image."""
+    def _projected(self, cam: str, est: ObjectEstimate) -> np.ndarray:
+        """The estimate's centre in the image of the real camera now (the pinhole model of
+        :mod:`runtime.perception.pinhole`); NaN when behind it or far outside the image."""
         spec = self.robot.profile.cameras[cam]
-        M = state.placement(cam)
+        M = self.sim.camera_pose(cam)
         X, Y, Z = M.rotation.T @ (est.position - M.translation)
         if Z <= 1e-3:
             return np.full(2, np.nan)

@@ -23,9 +23,10 @@ from runtime.robots.profile import RobotProfile
 __all__ = ["mission_metrics", "timing_stats"]
 
 
-def timing_stats(ms: np.ndarray) -> dict[str, float]:
+def timing_stats(ms: np.ndarray) -> dict[str, float | None]:
+    """Median, 99th percentile and maximum of a timing channel (ms); None when there are none."""
     if ms.size == 0:
-        return {"median": float("nan"), "p99": float("nan"), "max": float("nan")}
+        return {"median": None, "p99": None, "max": None}
     return {
         "median": float(np.median(ms)),
         "p99": float(np.percentile(ms, 99)),

@@ -37,7 +37,8 @@ def _need(log: Log, *names: str) -> None:
 
 
 def _mark_events(ax: Any, events: Events) -> None:
-    for k, e in enumerate(ev for ev in events if ev.get("action") in _STACK_ACTIONS):
+    marked = (e for e in events if e.get("action") in _STACK_ACTIONS and e.get("changed", True))
+    for k, e in enumerate(marked):
         ax.axvline(e["t"], color="0.5", lw=0.8, ls="--")
         ax.annotate(
             f"({k + 1})",
