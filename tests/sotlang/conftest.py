@@ -23,6 +23,14 @@ def missions() -> list[Path]:
 
 @pytest.fixture(scope="session")
 def showcase_text() -> str:
+    """The showcase as DESIGN.md §3.1 writes it (verbatim): the language's reference text."""
+    path = ROOT / "tests" / "sotlang" / "fixtures" / "design" / "grasp_while_walking.sot"
+    return path.read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="session")
+def shipped_showcase_text() -> str:
+    """The showcase as shipped in missions/, with Talos's numbers."""
     return (ROOT / "missions" / "grasp_while_walking.sot").read_text(encoding="utf-8")
 
 

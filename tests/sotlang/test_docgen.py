@@ -32,20 +32,22 @@ def test_the_readme_has_its_set_up_commands_and_points_at_the_docs(root: Path) -
     assert "docs/lint-codes.md" in readme and "sotlang lint" in readme and "sotlang fmt" in readme
 
 
-def test_the_readme_tour_is_the_showcase_and_lints_clean(root: Path, showcase_text: str) -> None:
+def test_the_readme_tour_is_the_showcase_and_lints_clean(
+    root: Path, shipped_showcase_text: str
+) -> None:
     readme = (root / "README.md").read_text(encoding="utf-8")
     start = readme.index("```\nmission grasp_while_walking") + 4
     tour = readme[start : readme.index("```", start)]
     assert sotlang.lint_text(tour) == []
-    body = showcase_text[showcase_text.index("mission grasp_while_walking") :]
+    body = shipped_showcase_text[shipped_showcase_text.index("mission grasp_while_walking") :]
     assert tour == body
 
 
-def test_the_readme_diagnostic_example_is_real(root: Path, showcase_text: str) -> None:
+def test_the_readme_diagnostic_example_is_real(root: Path, shipped_showcase_text: str) -> None:
     readme = (root / "README.md").read_text(encoding="utf-8")
     start = readme.index("```\nmissions/x.sot:") + 4
     example = readme[start : readme.index("```", start)].rstrip("\n")
-    text = showcase_text.replace("push e_3D after e_theta", "push e_3D after e_thta")
+    text = shipped_showcase_text.replace("push e_3D after e_theta", "push e_3D after e_thta")
     assert render_text(sotlang.lint_text(text, "missions/x.sot")) == example
 
 
