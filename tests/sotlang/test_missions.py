@@ -37,9 +37,7 @@ def test_the_shipped_showcase_keeps_the_design_s_statements(shipped_showcase_tex
     design = sotlang.load(VERBATIM)
     shipped = sotlang.loads(shipped_showcase_text, "grasp_while_walking.sot")
     assert set(design.tasks) <= set(shipped.tasks)
-    assert [t.kind for t in design.tasks.values()] == [
-        shipped.tasks[n].kind for n in design.tasks
-    ]
+    assert [t.kind for t in design.tasks.values()] == [shipped.tasks[n].kind for n in design.tasks]
     assert shipped.stack[: len(design.stack)] == design.stack
     assert [type(a) for r in design.rules for a in r.actions] == [
         type(a) for r in shipped.rules for a in r.actions
