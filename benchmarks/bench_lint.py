@@ -5,10 +5,11 @@
 Each case is a mission text built here (10³–10⁵ statements of each kind, 10⁴ nested brackets,
 calls, negations and ``not``, one 1 MB line of several kinds, 10⁴ brackets left open or never
 opened). For each it prints the size, the median time of ``sotlang.lint_text`` over
-``--repeat`` runs, the diagnostics it gave (codes and counts), the time against the showcase's
-(``× showcase``), and the time per kB against the showcase's per kB (``per kB``): a flat
-``per kB`` column means lint time grows linearly with the input, a growing one means
-something superlinear. ``--large`` adds the 10⁵-statement cases (minutes).
+``--repeat`` runs (20 for the showcase, the baseline; 1 above 200 kB), the diagnostics it gave
+(codes and counts), the time against the showcase's (``× showcase``), and the time per kB
+against the showcase's per kB (``per kB``): a flat ``per kB`` column means lint time grows
+linearly with the input, a growing one means something superlinear. ``--large`` adds the
+10⁵-statement cases (minutes).
 """
 
 from __future__ import annotations
@@ -126,7 +127,7 @@ def main() -> None:
         if large and not args.large:
             continue
         text = build()
-        repeat = args.repeat if len(text) < 200_000 else 1
+        repeat = 20 if label == "showcase" else args.repeat if len(text) < 200_000 else 1
         seconds, found = _time(text, repeat)
         kb = len(text.encode("utf-8")) / 1024
         if label == "showcase":
