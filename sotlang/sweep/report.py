@@ -22,11 +22,20 @@ from __future__ import annotations
 import json
 import math
 import os
+import time
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-__all__ = ["describe_sweep", "write_report"]
+if TYPE_CHECKING:
+    from sotlang.checked import CheckedMission
+    from sotlang.sweep.draws import Draw
+    from sotlang.sweep.runner import SweepOptions
+    from sotlang.sweep.vary import Varied
+
+__all__ = ["SWEEP_FORMAT", "describe_sweep", "run_entry", "skeleton", "vary_entry", "write_report"]
+
+SWEEP_FORMAT = 1
 
 
 def _clean(x: Any) -> Any:
@@ -45,6 +54,70 @@ def write_report(path: Path, report: Mapping[str, Any]) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(_clean(report), indent=1) + "\n", encoding="utf-8")
     os.replace(tmp, path)
+
+
+def vary_entry(v: Varied) -> dict[str, Any]:
+    return {
+        "name": v.name,
+        "kind": v.kind,
+        "target": v.target,
+        "range": v.text,
+        "low": list(v.low),
+        "high": list(v.high),
+        "unit": v.dimension.si_unit,
+        "labels": list(v.labels()),
+    }
+
+
+def skeleton(
+    path: Path, mission: CheckedMission, o: SweepOptions, varied: list[Varied], jobs: int
+) -> dict[str, Any]:
+    """``sweep.json`` before any run: the mission, the options, the master seed."""
+    from sotlang.sweep.work import faults_supported
+
+    return {
+        "sweep_format": SWEEP_FORMAT,
+        "mission": {"name": mission.name, "path": str(path), "seed": mission.seed},
+        "options": {
+            "runs": o.runs,
+            "jobs": jobs,
+            "backend": o.backend,
+            "address": o.address,
+            "mode": o.mode,
+            "perception": o.perception,
+            "solver": o.solver,
+            "set": dict(o.sets),
+            "fault": dict(o.faults),
+            "faults_forwarded": not o.faults or faults_supported(),
+            "video": o.video,
+            "timeout_s": o.timeout,
+            "vary": [vary_entry(v) for v in varied],
+        },
+        "master_seed": o.seed if o.seed is not None else mission.seed,
+        "out": "",
+        "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        "wall_time_s": 0.0,
+        "complete": False,
+        "interrupted": False,
+        "unfinished": [],
+        "runs": [],
+        "aggregate": {},
+    }
+
+
+def run_entry(record: Mapping[str, Any], d: Draw, name: str) -> dict[str, Any]:
+    """One run of ``sweep.json``: its draw and what its worker reported."""
+    return {
+        "index": d.index,
+        "name": name,
+        "seed": d.seed,
+        "varied": {k: list(v) if isinstance(v, tuple) else v for k, v in d.values.items()},
+        "outcome": record["outcome"],
+        "reason": record.get("reason", ""),
+        "metrics": record.get("metrics", {}),
+        "run_dir": name,
+        "worker_wall_s": record.get("worker_wall_s"),
+    }
 
 
 def _pct(x: float | None) -> str:

@@ -20,15 +20,14 @@ from typing import Any
 
 from sotlang.checked import CheckedMission
 from sotlang.sweep.draws import Draw, draw_runs
-from sotlang.sweep.report import write_report
+from sotlang.sweep.report import run_entry, skeleton, write_report
 from sotlang.sweep.stats import aggregate
 from sotlang.sweep.vary import SweepUsageError, Varied, resolve_vary, si_text
-from sotlang.sweep.work import WorkItem, faults_supported
+from sotlang.sweep.work import WorkItem
 
 __all__ = ["BACKENDS", "SweepOptions", "default_jobs", "sweep"]
 
 BACKENDS = ("local", "ray")
-SWEEP_FORMAT = 1
 
 
 def default_jobs() -> int:
@@ -86,7 +85,13 @@ def _overrides(o: SweepOptions, varied: list[Varied], d: Draw) -> dict[str, str]
 
 
 def _positions(varied: list[Varied], d: Draw) -> dict[str, tuple[float, float, float]]:
-    return {v.target: d.values[v.name] for v in varied if v.kind == "object"}  # type: ignore[misc]
+    out = {}
+    for v in varied:
+        if v.kind == "object":
+            at = d.values[v.name]
+            assert isinstance(at, tuple)  # a position: a 3-tuple (vary.resolve_vary)
+            out[v.target] = (at[0], at[1], at[2])
+    return out
 
 
 def _corners(text: str, path: str, o: SweepOptions, varied: list[Varied]) -> None:
@@ -146,52 +151,6 @@ def _out_dir(o: SweepOptions, mission: CheckedMission) -> Path:
     return out
 
 
-def _vary_entry(v: Varied) -> dict[str, Any]:
-    return {
-        "name": v.name,
-        "kind": v.kind,
-        "target": v.target,
-        "range": v.text,
-        "low": list(v.low),
-        "high": list(v.high),
-        "unit": v.dimension.si_unit,
-        "labels": list(v.labels()),
-    }
-
-
-def _skeleton(
-    path: Path, mission: CheckedMission, o: SweepOptions, varied: list[Varied], jobs: int
-) -> dict[str, Any]:
-    return {
-        "sweep_format": SWEEP_FORMAT,
-        "mission": {"name": mission.name, "path": str(path), "seed": mission.seed},
-        "options": {
-            "runs": o.runs,
-            "jobs": jobs,
-            "backend": o.backend,
-            "address": o.address,
-            "mode": o.mode,
-            "perception": o.perception,
-            "solver": o.solver,
-            "set": dict(o.sets),
-            "fault": dict(o.faults),
-            "faults_forwarded": not o.faults or faults_supported(),
-            "video": o.video,
-            "timeout_s": o.timeout,
-            "vary": [_vary_entry(v) for v in varied],
-        },
-        "master_seed": o.seed if o.seed is not None else mission.seed,
-        "out": "",
-        "started_at": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        "wall_time_s": 0.0,
-        "complete": False,
-        "interrupted": False,
-        "unfinished": [],
-        "runs": [],
-        "aggregate": {},
-    }
-
-
 def sweep(mission_path: str | os.PathLike[str], options: SweepOptions) -> dict[str, Any]:
     """Run a sweep and return its report (``sweep.json``'s content).
 
@@ -207,7 +166,7 @@ def sweep(mission_path: str | os.PathLike[str], options: SweepOptions) -> dict[s
     path = Path(mission_path)
     text, mission, varied = _prepare(path, options)
     jobs = min(options.jobs or default_jobs(), options.runs)
-    report = _skeleton(path, mission, options, varied, jobs)
+    report = skeleton(path, mission, options, varied, jobs)
     draws = draw_runs(report["master_seed"], options.runs, varied)
     out = _out_dir(options, mission)
     report["out"] = str(out)
@@ -259,7 +218,7 @@ def _execute(
     json_path = out / "sweep.json"
 
     def entries() -> list[dict[str, Any]]:
-        return [_entry(by_index[i], draws[i], names[i]) for i in sorted(by_index)]
+        return [run_entry(by_index[i], draws[i], names[i]) for i in sorted(by_index)]
 
     def update() -> None:
         report["runs"] = entries()
@@ -300,20 +259,6 @@ def _backend(o: SweepOptions, items: list[WorkItem], jobs: int, on_record: Any) 
         from sotlang.sweep.local import run_local
 
         run_local(items, jobs, on_record, o.timeout)
-
-
-def _entry(record: Mapping[str, Any], d: Draw, name: str) -> dict[str, Any]:
-    return {
-        "index": d.index,
-        "name": name,
-        "seed": d.seed,
-        "varied": {k: list(v) if isinstance(v, tuple) else v for k, v in d.values.items()},
-        "outcome": record["outcome"],
-        "reason": record.get("reason", ""),
-        "metrics": record.get("metrics", {}),
-        "run_dir": name,
-        "worker_wall_s": record.get("worker_wall_s"),
-    }
 
 
 def _plot(report: dict[str, Any], out: Path) -> None:
