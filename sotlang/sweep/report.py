@@ -11,7 +11,7 @@
                     grasped_at_s, centering_px_median},
            run_dir (relative to the sweep directory), worker_wall_s}],
     aggregate {runs, counts {success, failure, error}, fell, success_rate,
-               wilson_95 [low, high], failures [{outcome, reason, count, runs}]}
+               wilson_95 [low, high], failures [{outcome, reason, count, runs, examples}]}
 
 It is rewritten (atomically) after every finished run, so an interrupted sweep leaves a
 readable record of what it did; ``complete`` says whether it ran to its end.

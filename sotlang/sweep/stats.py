@@ -15,13 +15,15 @@ when s = 0 or s = n (for n = 100, s = 100 it gives [0.963, 1]).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-__all__ = ["OUTCOMES", "Z95", "aggregate", "wilson_interval"]
+__all__ = ["OUTCOMES", "Z95", "aggregate", "reason_pattern", "wilson_interval"]
 
 OUTCOMES = ("success", "failure", "error")
 Z95 = 1.959963984540054  # Φ⁻¹(0.975)
+_DECIMAL = re.compile(r"(?<![\w.])-?(?:\d+\.\d*(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+)")
 
 
 def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -38,15 +40,24 @@ def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, floa
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+def reason_pattern(reason: str) -> str:
+    """A reason with its measured decimals replaced by ``<x>``, so that alike reasons group:
+    ``the robot fell at t = 7.54 s`` -> ``the robot fell at t = <x> s``. Whole numbers (a
+    rule's line, an exit code) are kept: they tell different causes apart."""
+    return _DECIMAL.sub("<x>", reason)
+
+
 def aggregate(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     """Counts, success rate and its 95 % Wilson interval, and the non-successes grouped.
 
-    ``failures`` lists one group per distinct (outcome, reason), most frequent first, with the
-    indices of its runs. Runs that ended in ``error`` count as not successful.
+    ``failures`` lists one group per outcome and :func:`reason_pattern`, most frequent first,
+    with the indices of its runs and up to three of its reasons as written. Runs that ended in
+    ``error`` count as not successful.
     """
     done = list(records)
     counts = dict.fromkeys(OUTCOMES, 0)
     groups: dict[tuple[str, str], list[int]] = {}
+    examples: dict[tuple[str, str], list[str]] = {}
     fell = 0
     for r in done:
         outcome = str(r.get("outcome"))
@@ -54,11 +65,22 @@ def aggregate(records: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
         if (r.get("metrics") or {}).get("fell"):
             fell += 1
         if outcome != "success":
-            groups.setdefault((outcome, str(r.get("reason", ""))), []).append(int(r["index"]))
+            reason = str(r.get("reason", ""))
+            key = (outcome, reason_pattern(reason))
+            groups.setdefault(key, []).append(int(r["index"]))
+            seen = examples.setdefault(key, [])
+            if reason not in seen and len(seen) < 3:
+                seen.append(reason)
     n = len(done)
     low, high = wilson_interval(counts["success"], n)
     failures = [
-        {"outcome": outcome, "reason": reason, "count": len(runs), "runs": sorted(runs)}
+        {
+            "outcome": outcome,
+            "reason": reason,
+            "count": len(runs),
+            "runs": sorted(runs),
+            "examples": examples[(outcome, reason)],
+        }
         for (outcome, reason), runs in sorted(
             groups.items(), key=lambda kv: (-len(kv[1]), kv[0][0], kv[0][1])
         )

@@ -114,7 +114,13 @@ def test_some_failure_exits_1_and_groups_reasons(
     code, r = _sweep(tmp_path, "--runs", "4", "--jobs", "1")
     assert code == 1
     assert r["aggregate"]["failures"] == [
-        {"outcome": "failure", "reason": "fake failure", "count": 2, "runs": [1, 3]}
+        {
+            "outcome": "failure",
+            "reason": "fake failure",
+            "count": 2,
+            "runs": [1, 3],
+            "examples": ["fake failure"],
+        }
     ]
     out = capsys.readouterr().out
     assert "2 succeeded, 2 failed" in out and "2× failure 'fake failure' (runs 1, 3)" in out

@@ -7,7 +7,7 @@ import math
 import pytest
 from scipy.stats import binomtest
 
-from sotlang.sweep.stats import aggregate, wilson_interval
+from sotlang.sweep.stats import aggregate, reason_pattern, wilson_interval
 
 
 @pytest.mark.parametrize(
@@ -40,10 +40,10 @@ def _run(i: int, outcome: str, reason: str = "", fell: bool = False) -> dict:
 def test_aggregate_counts_rate_and_groups() -> None:
     runs = [
         _run(0, "success"),
-        _run(1, "failure", "the robot fell", fell=True),
+        _run(1, "failure", "the robot fell at t = 7.54 s", fell=True),
         _run(2, "success"),
         _run(3, "error", "worker process killed by SIGKILL"),
-        _run(4, "failure", "the robot fell", fell=True),
+        _run(4, "failure", "the robot fell at t = 12.1 s", fell=True),
         _run(5, "failure", "rule at line 9 failed: time out"),
     ]
     agg = aggregate(runs)
@@ -53,7 +53,13 @@ def test_aggregate_counts_rate_and_groups() -> None:
     assert agg["success_rate"] == pytest.approx(2 / 6)
     assert agg["wilson_95"] == pytest.approx(list(wilson_interval(2, 6)))
     first = agg["failures"][0]
-    assert first == {"outcome": "failure", "reason": "the robot fell", "count": 2, "runs": [1, 4]}
+    assert first == {
+        "outcome": "failure",
+        "reason": "the robot fell at t = <x> s",
+        "count": 2,
+        "runs": [1, 4],
+        "examples": ["the robot fell at t = 7.54 s", "the robot fell at t = 12.1 s"],
+    }
     assert {(g["outcome"], g["count"]) for g in agg["failures"][1:]} == {
         ("error", 1),
         ("failure", 1),
@@ -64,3 +70,14 @@ def test_aggregate_of_nothing() -> None:
     agg = aggregate([])
     assert agg["runs"] == 0 and agg["success_rate"] is None and agg["wilson_95"] == [0.0, 1.0]
     assert not math.isnan(agg["wilson_95"][0])
+
+
+def test_reasons_group_by_their_words_and_whole_numbers() -> None:
+    assert reason_pattern("the robot fell at t = 7.54 s") == "the robot fell at t = <x> s"
+    assert reason_pattern("x = -1e-05, y = 2.") == "x = <x>, y = <x>"
+    for kept in ("rule at line 36 failed: ball not grasped", "worker process died (exit code 70)"):
+        assert reason_pattern(kept) == kept  # lines and exit codes tell causes apart
+    agg = aggregate(
+        [_run(0, "failure", "rule at line 36 failed"), _run(1, "failure", "rule at line 40 failed")]
+    )
+    assert [g["runs"] for g in agg["failures"]] == [[0], [1]]
