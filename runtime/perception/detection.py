@@ -10,9 +10,10 @@ __all__ = ["DETECTION_STATUSES", "Detection"]
 
 # "ok": usable; "absent": no blob / not in the image; "small": blob below the minimum area;
 # "partial": the blob touches the image border (its centroid is biased); "irregular": the blob
-# is not the ellipse a sphere makes (occluded or merged with something); "behind": the object is
-# behind the camera (oracle only).
-DETECTION_STATUSES = ("ok", "absent", "small", "partial", "irregular", "behind")
+# is not the ellipse a sphere makes (occluded or merged with something); "occluded": the blob
+# fills too little of its enclosing circle (something in front bites into it: a gripper closing
+# in); "behind": the object is behind the camera (oracle only).
+DETECTION_STATUSES = ("ok", "absent", "small", "partial", "irregular", "occluded", "behind")
 
 
 @dataclass(frozen=True)

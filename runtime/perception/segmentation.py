@@ -18,7 +18,12 @@ Pipeline, per image and object colour:
 5. Validity: area < ``min_area_px`` → "small"; bounding box within ``border_px`` of the image edge
    → "partial" (part of the ball is cut off, the centroid is biased inward); axis ratio above
    ``max_axis_ratio`` → "irregular" (a sphere images as an ellipse of ratio 1/cos θ ≤ 1.2 here,
-   so a larger one is occluded or merged with another blob). Only "ok" detections are used.
+   so a larger one is occluded or merged with another blob); area below ``min_fill`` of its
+   minimum enclosing circle (its radius plus half a pixel) → "occluded": a whole disc fills
+   0.85–0.91 of it at 0.6–2.5 m; a plate biting into a ball at 1 m brings the fill to 0.79 when
+   the centroid is 1.4 px off, far beyond the detector's 0.16 px, and a stereo pair of such
+   blobs triangulates centimetres off, which the filter would take for motion (the gripper
+   closing in on the ball). Only "ok" detections are used.
 """
 
 from __future__ import annotations
@@ -47,6 +52,7 @@ class SegmentationConfig:
     max_axis_ratio: float = 1.8  # above: "irregular"
     open_px: int = 3  # side of the opening's kernel, 1 disables it
     border_px: int = 1  # a blob this close to the edge is "partial"
+    min_fill: float = 0.8  # area / area of the minimum enclosing circle, below: "occluded"
 
     def __post_init__(self) -> None:
         checks = {
@@ -57,13 +63,15 @@ class SegmentationConfig:
             "max_axis_ratio": self.max_axis_ratio >= 1.0,
             "open_px": self.open_px >= 1,
             "border_px": self.border_px >= 0,
+            "min_fill": 0.0 <= self.min_fill < 1.0,
         }
         bad = [k for k, ok in checks.items() if not ok]
         if bad:
             raise PerceptionError(
                 f"segmentation: invalid {', '.join(f'{k}={getattr(self, k)!r}' for k in bad)}; "
                 "expected 0 < hue_tolerance_deg < 90, saturation and value in [0, 1), "
-                "min_area_px ≥ 1, max_axis_ratio ≥ 1, open_px ≥ 1, border_px ≥ 0"
+                "min_area_px ≥ 1, max_axis_ratio ≥ 1, open_px ≥ 1, border_px ≥ 0, "
+                "min_fill in [0, 1)"
             )
 
 
@@ -110,6 +118,10 @@ def segment(hsv: np.ndarray, hue_deg: float, config: SegmentationConfig) -> Dete
     pixel = np.array([x + m["m10"] / area + 0.5, y + m["m01"] / area + 0.5])  # (2,) px
     radius = math.sqrt(area / math.pi)
     status = _status(m, (x, y, w, h), hsv.shape, config)
+    if status == "ok" and config.min_fill > 0.0:
+        _, enclosing = cv2.minEnclosingCircle(max(contours, key=len))
+        if area < config.min_fill * math.pi * (enclosing + 0.5) ** 2:  # + half a pixel's rim
+            status = "occluded"
     return Detection(status, pixel if status == "ok" else np.full(2, np.nan), area, radius)
 
 

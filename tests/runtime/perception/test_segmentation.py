@@ -139,9 +139,9 @@ def test_subpixel_centroid_of_an_antialiased_disc():
 
 def test_hue_band_wraps_around_zero():
     img = _canvas()
-    img[100:110, 100:110] = (217, 20, 51)  # hue ≈ 352°: within 12° of red
+    cv2.circle(img, (105, 105), 6, (217, 20, 51), thickness=-1)  # hue ≈ 352°: within 12° of red
     assert segment(to_hsv(img), RED, CFG).ok
-    img[100:110, 100:110] = (217, 20, 110)  # hue ≈ 333°: outside
+    cv2.circle(img, (105, 105), 6, (217, 20, 110), thickness=-1)  # hue ≈ 333°: outside
     assert segment(to_hsv(img), RED, CFG).status == "absent"
 
 
@@ -168,3 +168,25 @@ def test_specular_hole_is_filled():
 def test_config_is_checked():
     with pytest.raises(PerceptionError, match=r"hue_tolerance_deg=0\.0"):
         SegmentationConfig(hue_tolerance_deg=0.0)
+
+
+def test_a_blob_bitten_by_an_occluder_is_rejected_before_its_centroid_drifts(red_scene):
+    """A grey plate slides in front of the ball: every blob accepted as "ok" has its centroid
+    within 1.5 px of the sphere's projection; once the bite biases it more, it is "occluded"
+    (and later irregular or absent), never "ok"."""
+    red_scene.set_head(np.array([0.0, 0.0, 1.3]), np.eye(3))
+    ball = np.array([1.0, 0.0, 1.3])
+    red_scene.set_ball("ball", ball)
+    statuses = []
+    for edge in np.arange(0.07, 0.0, -0.002):  # the plate's edge, m beside the line of sight
+        red_scene.set_occluder(np.array([0.5, edge + 0.15, 1.3]))
+        view = red_scene.render()["left"]
+        det = segment(to_hsv(view.image), RED, CFG)
+        statuses.append(det.status)
+        if det.ok:
+            assert np.abs(det.pixel - view.project(ball, 0.04)).max() < 1.5, edge
+    red_scene.set_occluder(None)
+    assert statuses[0] == "ok" and "occluded" in statuses
+    assert statuses[-1] != "ok"
+    first_bad = next(i for i, s in enumerate(statuses) if s != "ok")
+    assert "ok" not in statuses[first_bad:]
