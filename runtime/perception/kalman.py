@@ -13,7 +13,20 @@ Kirubarajan, *Estimation with Applications to Tracking and Navigation*, §6.2.2)
     F(dt) = [[I, dt·I], [0, I]],   Q(dt) = q·[[dt³/3·I, dt²/2·I], [dt²/2·I, dt·I]].
 
 This discretisation is exact, so F(a)F(b) = F(a+b) and predicting in 200 Hz steps or in one
-jump gives the same result. Measurement z = p + w, w ~ N(0, R) (H = [I 0]), with R the
+jump gives the same result.
+
+With a **velocity time constant** τ the velocity is an Ornstein–Uhlenbeck process instead,
+v̇ = −v/τ + w (Singer's manoeuvring-target model; Bar-Shalom et al. §8.2): a hand-held object
+does not keep a velocity for long, and a filter coasting through an occlusion then settles where
+the object was going instead of extrapolating a velocity, perhaps a biased one, for ever. With
+α = e^{−dt/τ}, exactly:
+
+    F = [[I, τ(1−α)·I], [0, α·I]],   Q_vv = qτ/2·(1−α²),   Q_pv = qτ²/2·(1−α)²,
+    Q_pp = qτ²·(dt − 2τ(1−α) + τ/2·(1−α²)),
+
+which tends to the constant-velocity model as τ → ∞; its stationary speed is √(qτ/2) per axis.
+
+Measurement z = p + w, w ~ N(0, R) (H = [I 0]), with R the
 triangulation covariance. Update in Joseph form, P⁺ = (I − KH)P(I − KH)ᵀ + KRKᵀ, which stays
 symmetric positive definite. The innovation ν = z − Hx̂ and its covariance S = HPHᵀ + R give the
 squared Mahalanobis distance d² = νᵀS⁻¹ν used for gating (χ² with 3 degrees of freedom).
@@ -21,6 +34,7 @@ squared Mahalanobis distance d² = νᵀS⁻¹ν used for gating (χ² with 3 de
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -60,29 +74,52 @@ class Innovation:
 
 @dataclass(frozen=True)
 class ConstantVelocityModel:
-    """The filter's model; ``accel_density`` q in m²/s³ (white acceleration noise)."""
+    """The filter's model; ``accel_density`` q in m²/s³ (white acceleration noise) and, if
+    given, the velocity's time constant τ (s) of the Ornstein–Uhlenbeck variant."""
 
     accel_density: float
+    velocity_time_constant: float | None = None
 
     def __post_init__(self) -> None:
         if not self.accel_density > 0.0:
             raise PerceptionError(
                 f"Kalman filter: accel_density must be > 0 m²/s³, got {self.accel_density!r}"
             )
+        tau = self.velocity_time_constant
+        if tau is not None and not tau > 0.0:
+            raise PerceptionError(
+                f"Kalman filter: velocity_time_constant must be > 0 s or None, got {tau!r}"
+            )
 
     def transition(self, dt: float) -> np.ndarray:
         """F(dt) (6, 6)."""
         F = np.eye(6)
-        F[:3, 3:] = dt * _I3
+        tau = self.velocity_time_constant
+        if tau is None:
+            F[:3, 3:] = dt * _I3
+        else:
+            u = -math.expm1(-dt / tau)  # 1 − α, without cancellation when dt ≪ τ
+            F[:3, 3:] = tau * u * _I3
+            F[3:, 3:] = (1.0 - u) * _I3
         return F
 
     def process_noise(self, dt: float) -> np.ndarray:
-        """Q(dt) (6, 6) of the continuous white-noise acceleration model."""
-        q = self.accel_density
+        """Q(dt) (6, 6) of the continuous white-noise acceleration model (or its OU variant)."""
+        q, tau = self.accel_density, self.velocity_time_constant
+        if tau is None:
+            pp, pv, vv = q * dt**3 / 3.0, q * dt**2 / 2.0, q * dt
+        else:
+            x = dt / tau
+            u = -math.expm1(-x)  # 1 − α
+            vv = q * tau / 2.0 * u * (2.0 - u)  # 1 − α² = u(2 − u)
+            pv = q * tau**2 / 2.0 * u * u
+            # dt − 2τ(1−α) + τ/2(1−α²) = τ(x − u − u²/2); its series when it would cancel
+            bracket = x - u - 0.5 * u * u if x > 1e-3 else x**3 / 3 - x**4 / 4 + 7 * x**5 / 60
+            pp = q * tau**3 * bracket
         Q = np.empty((6, 6))
-        Q[:3, :3] = (q * dt**3 / 3.0) * _I3
-        Q[:3, 3:] = Q[3:, :3] = (q * dt**2 / 2.0) * _I3
-        Q[3:, 3:] = (q * dt) * _I3
+        Q[:3, :3] = pp * _I3
+        Q[:3, 3:] = Q[3:, :3] = pv * _I3
+        Q[3:, 3:] = vv * _I3
         return Q
 
     def initial(

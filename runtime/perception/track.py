@@ -53,6 +53,9 @@ class TrackerConfig:
     lost_after: float = 0.5  # s without an accepted measurement
     history: float = 1.0  # s of measurements kept for late arrivals (≥ the latency)
     velocity_sigma: float = 0.3  # m/s, initial velocity standard deviation
+    # τ of the velocity (kalman.py): a coasting track settles instead of extrapolating; None:
+    # constant velocity. 0.3 s: a stationary speed √(qτ/2) ≈ 4 cm/s per axis at q = 0.01.
+    velocity_time_constant: float | None = 0.3
     prior_sigma: float = 0.2  # m, standard deviation of a prior position
 
     def __post_init__(self) -> None:
@@ -121,7 +124,9 @@ class ObjectTrack:
     t0: float = 0.0
 
     def __post_init__(self) -> None:
-        self.model = ConstantVelocityModel(self.config.accel_density)
+        self.model = ConstantVelocityModel(
+            self.config.accel_density, self.config.velocity_time_constant
+        )
         start = None
         if self.prior is not None:
             P = np.diag([self.config.prior_sigma**2] * 3 + [self.config.velocity_sigma**2] * 3)

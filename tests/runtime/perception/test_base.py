@@ -21,6 +21,8 @@ BALL = [ObjectSpec("ball", "red", 0.04)]
 VIEWS = stereo_pair()
 LEFT = VIEWS["left"]
 V = np.array([0.05, 0.1, 0.0])  # m/s
+# the truth moves at a constant velocity: these tests check the pipeline with the matching model
+CV = TrackerConfig(velocity_time_constant=None)
 
 
 def _truth(t):
@@ -43,7 +45,8 @@ def _run(perception, duration=3.0, rate=30.0):
 
 def test_dropped_frames_show_as_nan_pixels_and_are_reproducible():
     noise = PerceptionNoise(drop_rate=0.3, seed=5)
-    a, b = OraclePerception(BALL, noise=noise), OraclePerception(BALL, noise=noise)
+    a = OraclePerception(BALL, noise=noise, tracker=CV)
+    b = OraclePerception(BALL, noise=noise, tracker=CV)
     run_a, run_b = _run(a), _run(b)
     s = a.summary()
     assert s["frames"] == 90 and 15 <= s["dropped"] <= 40
@@ -52,7 +55,7 @@ def test_dropped_frames_show_as_nan_pixels_and_are_reproducible():
     assert all(
         np.array_equal(x.position, y.position) for (_, x), (_, y) in zip(run_a, run_b, strict=True)
     )
-    other = _run(OraclePerception(BALL, noise=PerceptionNoise(drop_rate=0.3, seed=6)))
+    other = _run(OraclePerception(BALL, noise=PerceptionNoise(drop_rate=0.3, seed=6), tracker=CV))
     lost_a = {e.frame_t for _, e in run_a if not e.seen}
     assert {e.frame_t for _, e in other if not e.seen} != lost_a
     assert max(np.linalg.norm(e.position - _truth(t)) for t, e in run_a if t > 0.3) < 1e-3
@@ -62,7 +65,7 @@ def test_latency_delays_the_frame_but_not_the_estimate():
     """With 0.1 s of latency nothing is known for 0.1 s; then each frame arrives 0.1 s late,
     is applied at its capture time and predicted forward: no v·latency lag."""
     latency = 0.1
-    run = _run(OraclePerception(BALL, noise=PerceptionNoise(latency=latency)))
+    run = _run(OraclePerception(BALL, noise=PerceptionNoise(latency=latency), tracker=CV))
     for t, e in run:
         if t < latency - 1e-9:
             assert e.status == "unseen" and math.isnan(e.frame_t)

@@ -76,3 +76,25 @@ def test_rejects_bad_parameters():
         ConstantVelocityModel(0.0)
     with pytest.raises(PerceptionError, match="backwards"):
         MODEL.predict(_state(1.0), -0.01)
+
+
+def test_ornstein_uhlenbeck_velocity_is_exact_and_settles_when_coasting():
+    """With τ, predicting in 200 Hz steps equals one jump; a coasting estimate moves τ·v₀ at
+    most and stops; as τ grows the model tends to constant velocity."""
+    ou = ConstantVelocityModel(0.01, velocity_time_constant=0.3)
+    s0 = GaussianState(0.0, np.array([1.0, 0.0, 1.0, 0.1, 0.0, 0.0]), np.eye(6) * 1e-4)
+    stepped = s0
+    for _ in range(200):
+        stepped = ou.predict(stepped, 0.005)
+    jump = ou.predict(s0, 1.0)
+    np.testing.assert_allclose(stepped.x, jump.x, atol=1e-12)
+    np.testing.assert_allclose(stepped.P, jump.P, atol=1e-12)
+    far = ou.predict(s0, 10.0)
+    assert far.x[0] == pytest.approx(1.0 + 0.3 * 0.1, abs=1e-6)  # p₀ + τ·v₀, then it stays
+    assert abs(far.x[3]) < 1e-12
+    slow = ConstantVelocityModel(0.01, velocity_time_constant=1e6)
+    cv = ConstantVelocityModel(0.01)
+    np.testing.assert_allclose(slow.transition(0.1), cv.transition(0.1), atol=1e-6)
+    np.testing.assert_allclose(slow.process_noise(0.1), cv.process_noise(0.1), rtol=1e-4)
+    with pytest.raises(PerceptionError, match="velocity_time_constant"):
+        ConstantVelocityModel(0.01, velocity_time_constant=0.0)

@@ -38,8 +38,8 @@ def test_late_measurements_give_the_filter_that_had_them_in_time():
 def test_latency_handling_removes_the_lag():
     """A late measurement applied at its arrival lags by v·latency; at its capture, it does not."""
     ms = _measurements(90)
-    proper = ObjectTrack(TrackerConfig(accel_density=0.05))
-    naive = ObjectTrack(TrackerConfig(accel_density=0.05))
+    cv = TrackerConfig(accel_density=0.05, velocity_time_constant=None)  # a constant-velocity truth
+    proper, naive = ObjectTrack(cv), ObjectTrack(cv)
     latency, errors_proper, errors_naive = 0.1, [], []
     for m in ms:
         now = m.t + latency
