@@ -14,6 +14,10 @@ Directions with σ ≤ tol = rcond·max(1, σ₁) are truncated, so a level with
 a singular level stays finite. With ``damping`` δ > 0, the kept directions use the damped inverse
 σ/(σ² + δ²) (damped least squares); the null space is still the exact complement of the kept
 directions, so lower levels never disturb higher ones.
+
+A :class:`FactorCache` kept from one call to the next skips the SVDs of leading levels that did
+not change (constant Jacobians such as the walk's and the postures', on an unchanged null
+space): the factors are those the SVD gave for the same matrix, so q̇ is the same, bit for bit.
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ from scipy.linalg import lapack
 
 from runtime.solvers.levels import Level, SolverError, check_levels
 
-__all__ = ["NullspaceSolution", "nullspace_decompose", "nullspace_solve"]
+__all__ = ["FactorCache", "NullspaceSolution", "nullspace_decompose", "nullspace_solve"]
 
 RCOND = 1e-10
 
@@ -61,40 +65,92 @@ def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return U, s, Vt
 
 
+class FactorCache:
+    """The SVD factors of the leading levels of the previous solve, reused while they are equal.
+
+    A level whose Jacobian is constant (a posture, the walk's selection matrix) projected on a
+    null space that is itself unchanged gives the same Aᵢ = JᵢZᵢ₋₁, hence the same factors, tick
+    after tick. Entry i holds (Jᵢ, U, s, W = Zᵢ₋₁V) and is valid only while J₀ … Jᵢ all equal the
+    ones stored (compared bit for bit every call, so it never goes stale): the first
+    level that differs is factored afresh and ends the reuse for that call. The arrays handed
+    out are read-only. One cache serves one caller (a controller), not several stacks at once.
+    """
+
+    def __init__(self) -> None:
+        self._entries: list[tuple[tuple[tuple[int, ...], bytes], _Factors]] = []
+
+    def lookup(self, i: int, J: np.ndarray) -> _Factors | None:
+        """The stored factors of level i if J is bit for bit its stored Jacobian, else None."""
+        if i >= len(self._entries):
+            return None
+        key, factors = self._entries[i]
+        return factors if key == _key(J) else None
+
+    def store(self, i: int, J: np.ndarray, factors: _Factors) -> None:
+        """Level i's factors (every entry below it is dropped: they depend on this one)."""
+        del self._entries[i:]
+        for a in factors:
+            a.setflags(write=False)
+        self._entries.append((_key(J), factors))
+
+
+_Factors = tuple[np.ndarray, np.ndarray, np.ndarray]  # U, s, W
+
+
+def _key(J: np.ndarray) -> tuple[tuple[int, ...], bytes]:
+    """J's shape and bytes: equal keys, bitwise-equal float64 matrices (0.3 µs for 12×30)."""
+    return J.shape, J.tobytes()
+
+
+def _factor(A: np.ndarray, Z: np.ndarray | None) -> _Factors:
+    """U, s of the SVD A = U S Vᵀ (A (m, k)) and W = Z V (n, k) (V itself when Z is I)."""
+    U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
+    if info:
+        U, s, Vt = _svd(A)
+    return U, s, (Vt.T if Z is None else Z @ Vt.T)
+
+
 def _solve(
-    levels: Sequence[Level], damping: float, rcond: float, n: int, keep: bool
+    levels: Sequence[Level],
+    damping: float,
+    rcond: float,
+    n: int,
+    keep: bool,
+    cache: FactorCache | None = None,
 ) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
     # Written for few numpy calls per level: at this size each call costs more than its flops.
-    gesdd = lapack.dgesdd
     qdot = np.zeros(n)
     parts: list[np.ndarray] = []
     ranks: list[int] = []
     Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
     k = n
     d2 = damping * damping
-    for J, v in levels:
+    reuse = cache is not None  # every level above this one came from the cache
+    for i, (J, v) in enumerate(levels):
         if k == 0:  # no DoF left: this level (and every lower one) gets nothing
             ranks.append(0)
             if keep:
                 parts.append(np.zeros(n))
             continue
-        A = J if Z is None else J @ Z  # (m, k)
-        U, s, Vt, info = gesdd(A, compute_uv=1, full_matrices=1)
-        if info:
-            U, s, Vt = _svd(A)
-        sv = s.tolist()
+        factors = cache.lookup(i, J) if reuse and cache is not None else None
+        if factors is None:
+            factors = _factor(J if Z is None else J @ Z, Z)  # A (m, k)
+            if reuse and cache is not None:
+                cache.store(i, J, factors)
+                reuse = False
+        U, s, W = factors  # W (n, k): kept directions, then the new null space
+        sv = s.tolist()  # a Python loop beats numpy's call overhead on a dozen values
         if not math.isfinite(sum(sv)):
             raise SolverError("non-finite singular values")  # _checked_solve names the level
         tol = rcond * max(1.0, sv[0]) if sv else 0.0
         r = 0
-        while r < len(sv) and sv[r] > tol:
+        while r < len(sv) and sv[r] > tol:  # s is sorted, largest first
             r += 1
-        W = Vt.T if Z is None else Z @ Vt.T  # (n, k): kept directions, then the new null space
         if r:
             residual = v if Z is None else v - J @ qdot  # (m,); q̇ = 0 before the first level
             c = residual @ U[:, :r]  # (r,)
             if d2:
-                c *= [x / (x * x + d2) for x in sv[:r]]
+                c *= [x / (x * x + d2) for x in sv[:r]]  # the damped inverse σ/(σ² + δ²)
             else:
                 c /= s[:r]
             dq = W[:, :r] @ c  # (n,)
@@ -110,12 +166,17 @@ def _solve(
 
 
 def _checked_solve(
-    levels: Sequence[Level], damping: float, rcond: float, n: int, keep: bool
+    levels: Sequence[Level],
+    damping: float,
+    rcond: float,
+    n: int,
+    keep: bool,
+    cache: FactorCache | None = None,
 ) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
     """_solve, checking finiteness once at the end (cheap) and naming the culprit level only if
     something is not finite (a NaN may also make LAPACK fail on the way)."""
     try:
-        out = _solve(levels, damping, rcond, n, keep)
+        out = _solve(levels, damping, rcond, n, keep, cache)
         if np.isfinite(out[0].sum()):
             return out
     except SolverError:
@@ -141,16 +202,23 @@ def nullspace_solve(
 
 
 def nullspace_decompose(
-    levels: Sequence[Level], damping: float = 0.0, *, rcond: float = RCOND, n: int | None = None
+    levels: Sequence[Level],
+    damping: float = 0.0,
+    *,
+    rcond: float = RCOND,
+    n: int | None = None,
+    cache: FactorCache | None = None,
 ) -> NullspaceSolution:
     """Eq. (1) with each level's contribution and the last null space (see NullspaceSolution).
 
     ``n`` is needed only when ``levels`` is empty (then q̇ = 0 and the null space is everything).
+    ``cache`` (a :class:`FactorCache` kept by the caller from tick to tick) reuses the SVDs of
+    leading levels that did not change; the result is the same, bit for bit.
     """
     if damping < 0:
         raise SolverError(f"damping must be ≥ 0, got {damping}")
     checked, n = check_levels(levels, n, finite=False)
-    qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, keep=True)
+    qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, True, cache)
     basis = np.eye(n) if Z is None else Z
     stacked = np.array(parts) if parts else np.zeros((0, n))
     return NullspaceSolution(qdot, stacked, tuple(ranks), basis)

@@ -21,7 +21,7 @@ current stack (a :class:`~runtime.stack.stack.Stack` value), state and world.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -32,7 +32,8 @@ from runtime.limits.velocity_bounds import velocity_bounds
 from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState, group_q
 from runtime.solvers.hqp import hqp_solve
-from runtime.solvers.nullspace import nullspace_decompose
+from runtime.solvers.levels import Level
+from runtime.solvers.nullspace import FactorCache, NullspaceSolution, nullspace_decompose
 from runtime.stack.continuity import Switch, continuity_term
 from runtime.stack.stack import Stack, StackError
 from runtime.tasks.base import Task
@@ -60,19 +61,72 @@ class ControllerConfig:
     velocity_limits: bool = False
 
 
+class _Decomposition:
+    """Eq. (1) of one tick's levels in detail (:class:`NullspaceSolution`) and the joint-limit
+    term −κPₙg, computed when first asked for: the QP path needs them only for ``pop best of``
+    and the log of the null-space formula, not for its q̇."""
+
+    def __init__(
+        self,
+        levels: list[Level],
+        damping: float,
+        n: int,
+        g: np.ndarray | None,
+        solution: NullspaceSolution | None = None,
+    ) -> None:
+        self._levels = levels
+        self._damping = damping
+        self._n = n
+        self._g = g
+        self._solution = solution
+        self._limit_term: np.ndarray | None = None
+
+    @property
+    def solution(self) -> NullspaceSolution:
+        if self._solution is None:
+            self._solution = nullspace_decompose(self._levels, self._damping, n=self._n)
+        return self._solution
+
+    @property
+    def limit_term(self) -> np.ndarray:
+        """−κ Pₙ g (n,), zero when joint-limit avoidance is off."""
+        if self._limit_term is None:
+            g = self._g
+            self._limit_term = -self.solution.project(g) if g is not None else np.zeros(self._n)
+        return self._limit_term
+
+
 @dataclass(frozen=True)
 class TickResult:
-    """The joint velocity of one tick and how it was made (all joint vectors (nc,), rad/s)."""
+    """The joint velocity of one tick and how it was made (all joint vectors (nc,), rad/s).
+
+    ``contributions`` (Δq̇ᵢ of each task in eq. (1), for ``pop best of``), ``ranks`` (DoF each
+    task got) and ``joint_limits`` (−κPₙg, the null-space formula; with the QP, before bounds)
+    come from eq. (1)'s decomposition, which the QP path computes only when they are read.
+    """
 
     qdot: np.ndarray
     stack: tuple[str, ...]
     errors: Mapping[str, np.ndarray]  # e_i of the stack's tasks
-    contributions: Mapping[str, np.ndarray]  # Δq̇_i of each task in eq. (1) (for pop best of)
-    ranks: Mapping[str, int]  # DoF each task got
     continuity: np.ndarray  # e^{−μ(t−τ)} δ
-    joint_limits: np.ndarray  # −κ Pₙ g (the null-space formula; with the QP, before bounds)
+    decomposition: _Decomposition = field(repr=False, compare=False)
     switch: Switch | None = None  # recorded at this tick, if the stack or its gains changed
     velocity_scale: float = 1.0  # α of the saturation below the top level (1: not saturated)
+
+    @property
+    def contributions(self) -> Mapping[str, np.ndarray]:
+        """Δq̇ᵢ (nc,) of each task of the stack in eq. (1)."""
+        return dict(zip(self.stack, self.decomposition.solution.parts, strict=True))
+
+    @property
+    def ranks(self) -> Mapping[str, int]:
+        """DoF each task of the stack got in eq. (1)."""
+        return dict(zip(self.stack, self.decomposition.solution.ranks, strict=True))
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """−κ Pₙ g (nc,): the joint-limit term of eq. (4) (with the QP, before the bounds)."""
+        return self.decomposition.limit_term
 
 
 class StackController:
@@ -94,6 +148,9 @@ class StackController:
         self.limits = base.with_margin(self.config.joint_limit_margin)
         self._q_index = group_q(robot, "controlled")
         self._nc = self._q_index.size
+        self._zeros = np.zeros(self._nc)
+        self._zeros.setflags(write=False)
+        self._factors = FactorCache()  # SVDs of the unchanged leading levels, checked each tick
         self.last_qdot = np.zeros(self._nc)  # q̇(τ⁻) of the next switch; the robot starts at rest
         self.last_switch: Switch | None = None
         self._last_key: tuple[tuple[str, ...], tuple[float, ...]] | None = None
@@ -107,69 +164,84 @@ class StackController:
     def step(self, stack: Stack, state: KinematicState, world: TaskWorld) -> TickResult:
         """q̇ (nc,) for this tick (time ``world.time``), and the details of its making."""
         names = tuple(stack)
-        missing = [n for n in names if n not in self.tasks]
-        if missing:
+        if not self.tasks.keys() >= set(names):
+            missing = [n for n in names if n not in self.tasks]
             raise StackError(
                 f"stack names unknown tasks {', '.join(missing)}; tasks: {', '.join(self.tasks)}"
             )
         t = float(world.time)
-        errors: dict[str, np.ndarray] = {}
-        jacobians: list[np.ndarray] = []
-        refs: list[np.ndarray] = []
-        for name in names:
-            task = self.tasks[name]
-            e, J = task.evaluate(state, world)
-            errors[name] = e
-            jacobians.append(J)
-            refs.append(task.reference(state, world, self.gains[name], e))
-        levels = list(zip(jacobians, refs, strict=True))
+        errors, levels = self._levels(names, state, world)
         g = self._gradient(state)
-        sol = nullspace_decompose(levels, self.config.damping, n=self._nc)
-        limit_term = -sol.project(g) if g is not None else np.zeros(self._nc)
         hqp = self.config.solver == "hqp"
-
         if hqp:
+            decomposition = _Decomposition(levels, self.config.damping, self._nc, g)
             lower, upper = velocity_bounds(state.q[self._q_index], self.limits, self.config.dt)
             null_level = [] if g is None else [(np.eye(self._nc), -g)]
             qdot_n = hqp_solve(
                 [*levels, *null_level], lower, upper, self.config.qp_solver, n=self._nc
             )
         else:
-            qdot_n = sol.qdot + limit_term
+            sol = nullspace_decompose(levels, self.config.damping, n=self._nc, cache=self._factors)
+            decomposition = _Decomposition(levels, self.config.damping, self._nc, g, sol)
+            qdot_n = sol.qdot + decomposition.limit_term
 
-        switch = None
-        key = (names, tuple(self.gains[n] for n in names))
-        if key != self._last_key:
-            switch = Switch(
-                t,
-                self._last_key[0] if self._last_key else (),
-                names,
-                self.last_qdot - qdot_n,
-                errors,
-                {n: J @ self.last_qdot for n, J in zip(names, jacobians, strict=True)},
-            )
-            self.last_switch = switch
-            self._last_key = key
+        switch = self._switch(t, names, errors, levels, qdot_n)
         d = continuity_term(self.last_switch, t, self.config.smooth_rate)
         qdot = qdot_n if d is None else qdot_n + d
         alpha = 1.0
         if hqp and d is not None:
             qdot = np.clip(qdot, lower, upper)
         elif not hqp and self.config.velocity_limits:
-            top = sol.parts[0] if len(sol.parts) else np.zeros(self._nc)
+            parts = decomposition.solution.parts
+            top = parts[0] if len(parts) else self._zeros
             qdot, alpha = saturate_below_top(qdot, top, self.limits.velocity)
         self.last_qdot = np.array(qdot)
         return TickResult(
             qdot=self.last_qdot,
             stack=names,
             errors=errors,
-            contributions=dict(zip(names, sol.parts, strict=True)),
-            ranks=dict(zip(names, sol.ranks, strict=True)),
-            continuity=np.zeros(self._nc) if d is None else d,
-            joint_limits=limit_term,
+            continuity=self._zeros if d is None else d,
+            decomposition=decomposition,
             switch=switch,
             velocity_scale=alpha,
         )
+
+    def _levels(
+        self, names: tuple[str, ...], state: KinematicState, world: TaskWorld
+    ) -> tuple[dict[str, np.ndarray], list[Level]]:
+        """Each task's error e_i and its level (J_i, ė*_i), in stack order."""
+        errors: dict[str, np.ndarray] = {}
+        levels: list[Level] = []
+        for name in names:
+            task = self.tasks[name]
+            e, J = task.evaluate(state, world)
+            errors[name] = e
+            levels.append((J, task.reference(state, world, self.gains[name], e)))
+        return errors, levels
+
+    def _switch(
+        self,
+        t: float,
+        names: tuple[str, ...],
+        errors: dict[str, np.ndarray],
+        levels: list[Level],
+        qdot_n: np.ndarray,
+    ) -> Switch | None:
+        """Record a switch at τ = t if the stack or its gains changed since the last tick."""
+        key = (names, tuple(self.gains[n] for n in names))
+        if key == self._last_key:
+            return None
+        switch = Switch(
+            t,
+            self._last_key[0] if self._last_key else (),
+            names,
+            self.last_qdot - qdot_n,
+            errors,
+            {n: J @ self.last_qdot for n, (J, _) in zip(names, levels, strict=True)},
+        )
+        self.last_switch = switch
+        self._last_key = key
+        return switch
 
     def _gradient(self, state: KinematicState) -> np.ndarray | None:
         """κ g(q) (nc,) of eq. (4), or None when joint-limit avoidance is off."""
