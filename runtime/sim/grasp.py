@@ -111,8 +111,17 @@ class GripperDrive:
     def advance(self, duration: float) -> float:
         """Move the reference towards the goal for ``duration`` s; returns it (rad)."""
         step = self.speed * duration
-        self.reference += float(np.clip(self.goal - self.reference, -step, step))
+        self.reference += _clamp(self.goal - self.reference, -step, step)
         return self.reference
+
+
+def _clamp(x: float, lo: float, hi: float) -> float:
+    """``float(np.clip(x, lo, hi))`` for a Python float, without numpy's call overhead (10 µs):
+    min(max(x, lo), hi) with numpy's tie and NaN rules (x is kept when equal, NaN propagates)."""
+    if x != x:  # NaN
+        return x
+    x = lo if x < lo else x
+    return hi if x > hi else x
 
 
 def jaw_sides(

@@ -63,6 +63,8 @@ class KinematicMode:
         self.q = world.robot.q_reference.copy()
         self.v = np.zeros(world.robot.nv)
         self.a = np.zeros(world.robot.nv)
+        self._mimic = FingerCoupling(world.model)
+        self._placed = False  # pin_data.oMf holds the frames of self.q
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
         self.q = q0.copy()
@@ -76,7 +78,15 @@ class KinematicMode:
 
     def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
         pin.framesForwardKinematics(self.world.robot.model, self.pin_data, q)
+        self._placed = False
         return self.pin_data.oMf[self.sole_frames[side]].copy()
+
+    def _frames(self) -> pin.StdVec_SE3:
+        """World poses of the frames at ``self.q`` (``pin_data.oMf``), computed when needed."""
+        if not self._placed:
+            pin.framesForwardKinematics(self.world.robot.model, self.pin_data, self.q)
+            self._placed = True
+        return self.pin_data.oMf
 
     def anchor(self, support_foot: str) -> None:
         """Make ``support_foot`` the fixed foot, where it is now."""
@@ -99,6 +109,7 @@ class KinematicMode:
         v = pin.difference(self.world.robot.model, self.q, q) / duration
         self.a = (v - self.v) / duration
         self.q, self.v = q, v
+        self._placed = False
         self._write(t0 + duration)
         self._attach_on_contact()
         return duration
@@ -108,18 +119,12 @@ class KinematicMode:
         w = self.world
         w.set_q(self.q)
         m, d = w.model, w.data
-        for e in range(m.neq):
-            if m.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT:
-                j1, j2 = m.eq_obj1id[e], m.eq_obj2id[e]
-                d.qpos[m.jnt_qposadr[j1]] = (
-                    m.eq_data[e, 0] + m.eq_data[e, 1] * d.qpos[m.jnt_qposadr[j2]]
-                )
+        self._mimic.apply(d.qpos)
         held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
-        pin.framesForwardKinematics(w.robot.model, self.pin_data, self.q)  # world poses
         for name in w.objects:
             if name in held:
                 g, offset = held[name]
-                w.place_object(name, (self.pin_data.oMf[self.grip_frames[g]] * offset).translation)
+                w.place_object(name, (self._frames()[self.grip_frames[g]] * offset).translation)
             elif name in self.resting:
                 w.place_object(name, self.resting[name])
             else:
@@ -139,7 +144,7 @@ class KinematicMode:
                     if other in sides and w.data.contact.dist[i] <= 0.0:
                         touched.add(sides[other])
                 if touched == {1, -1}:
-                    grip = self.pin_data.oMf[self.grip_frames[gripper]]
+                    grip = self._frames()[self.grip_frames[gripper]]
                     offset = grip.inverse() * pin.SE3(np.eye(3), w.object_position(obj))
                     q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
                     self.attached[gripper] = (obj, offset, q_stop)
@@ -166,7 +171,39 @@ class KinematicMode:
         wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)[:6]  # base frame
         base = pin.XYZQUATToSE3(self.q[:7])
         f = base.rotation @ wrench[:3]
-        n = base.rotation @ wrench[3:] + np.cross(base.translation, f)
+        n = base.rotation @ wrench[3:] + _cross(base.translation, f)
         if f[2] <= 1e-6:
             return np.full(3, np.nan)
         return np.array([-n[1] / f[2], n[0] / f[2], 0.0])
+
+
+class FingerCoupling:
+    """The scene's joint equalities (finger mimics) applied to ``qpos`` directly:
+    q₁ = c₀ + c₁·q₂ for each (the rest position of MuJoCo's polynomial joint coupling).
+
+    One vectorised assignment when no coupled joint drives another (Talos's fingers all follow
+    their gripper joint); otherwise one equality after the other, in model order.
+    """
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        joint = [e for e in range(model.neq) if model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT]
+        self.driven = model.jnt_qposadr[model.eq_obj1id[joint]].astype(int)  # (k,) q₁ addresses
+        self.driver = model.jnt_qposadr[model.eq_obj2id[joint]].astype(int)  # (k,) q₂ addresses
+        self.offset = model.eq_data[joint, 0].copy()  # (k,) c₀
+        self.scale = model.eq_data[joint, 1].copy()  # (k,) c₁
+        self.chained = bool(set(self.driven.tolist()) & set(self.driver.tolist()))
+
+    def apply(self, qpos: np.ndarray) -> None:
+        """Set the coupled joints of ``qpos`` in place."""
+        if not self.chained:
+            qpos[self.driven] = self.offset + self.scale * qpos[self.driver]
+            return
+        for a, b, c0, c1 in zip(self.driven, self.driver, self.offset, self.scale, strict=True):
+            qpos[a] = c0 + c1 * qpos[b]
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b (3,) with ``np.cross``'s arithmetic (a₁b₂ − a₂b₁, ...), without its 50 µs overhead."""
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])

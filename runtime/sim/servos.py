@@ -115,6 +115,9 @@ class ServoBank:
         self.target = np.zeros(n)  # q⁺ (nu,) rad
         self.rate = np.zeros(n)  # ṙ (nu,) rad/s
         self.integral = np.zeros(n)  # I (nu,) rad·s
+        self._integral_min = -self.integral_max  # (nu,)
+        self._ramp = np.zeros(n)  # q⁺ − q⁻ of the current ramp (nu,) rad
+        self._feed_forward = np.zeros(n)  # (kv/kp)·ṙ of the current ramp (nu,) rad
 
     def reset(self, q: np.ndarray) -> None:
         """Hold position ``q`` (nu,) with no motion and an empty integral."""
@@ -122,18 +125,21 @@ class ServoBank:
         self.target[:] = q
         self.rate[:] = 0.0
         self.integral[:] = 0.0
+        self._ramp[:] = 0.0
+        self._feed_forward[:] = 0.0
 
     def set_target(self, target: np.ndarray, duration: float, rate: np.ndarray | None) -> None:
         """Start a ramp from the current target to ``target`` (nu,) over ``duration`` (s)."""
         self.previous[:] = self.target
         self.target[:] = target
         self.rate[:] = (target - self.previous) / duration if rate is None else rate
+        # the parts of the command that stay the same over the ramp, computed once
+        np.subtract(self.target, self.previous, out=self._ramp)
+        np.multiply(self.kv_over_kp, self.rate, out=self._feed_forward)
 
     def apply(self, data: mujoco.MjData, fraction: float, dt: float) -> None:
         """Write ``data.ctrl`` for the physics step at ``fraction`` ∈ (0, 1] of the ramp."""
-        r = self.previous + fraction * (self.target - self.previous)
+        r = self.previous + fraction * self._ramp
         integral = self.integral + (r - data.qpos[self.qpos]) * dt
-        self.integral = np.minimum(np.maximum(integral, -self.integral_max), self.integral_max)
-        data.ctrl[self.actuators] = (
-            r + self.kv_over_kp * self.rate + self.ki_over_kp * self.integral
-        )
+        self.integral = np.minimum(np.maximum(integral, self._integral_min), self.integral_max)
+        data.ctrl[self.actuators] = r + self._feed_forward + self.ki_over_kp * self.integral

@@ -123,6 +123,7 @@ class Simulation:
         self.controlled = profile.joint_groups["controlled"]
         self.controlled_q = np.array([self.robot.joint(j).idx_q for j in self.controlled])
         self.actuated_q = np.array([self.robot.joint(j).idx_q for j in self.scene.actuated])
+        self.controlled_v = np.array([self.robot.joint(j).idx_v for j in self.controlled])
         velocity_limits = self.robot.velocity_limits
         self.grippers = {
             name: GripperDrive(g, float(velocity_limits[self.robot.joint(g.joint).idx_v]))
@@ -188,8 +189,7 @@ class Simulation:
         controlled = self._controlled(targets, "targets", self.controlled_q)
         rates = None
         if velocities is not None:
-            idx_v = np.array([self.robot.joint(j).idx_v for j in self.controlled])
-            rates = self._controlled(velocities, "velocities", idx_v, self.robot.nv)
+            rates = self._controlled(velocities, "velocities", self.controlled_v, self.robot.nv)
         for name, command in (grippers or {}).items():
             self.open(name) if command == "open" else self.close(name)
         previous = np.array([d.reference for d in self.grippers.values()])
