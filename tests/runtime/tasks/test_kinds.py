@@ -46,12 +46,27 @@ def test_center_error_is_the_pinhole_projection(robot, state):
     np.testing.assert_allclose(task.error(state, StaticWorld({"ball": on_axis})), 0.0, atol=1e-12)
 
 
-def test_center_refuses_an_object_behind_the_camera(robot, state):
+def test_center_turns_towards_an_object_out_of_view(robot, state):
+    """Behind or beside the camera the depth is clamped: the error stays finite, points towards
+    the object, and its Jacobian is still the derivative of the error."""
+    from runtime.robots.support import integrate_support_fixed
+
     cam = state.placement("left")
-    behind = cam.translation - cam.rotation[:, 2]
     task = make_task("center", robot, object="ball", camera="left")
-    with pytest.raises(TaskError, match="in front of the camera"):
-        task.error(state, StaticWorld({"ball": behind}))
+    right_behind = cam.translation - 0.5 * cam.rotation[:, 2] + 0.4 * cam.rotation[:, 0]
+    world = StaticWorld({"ball": right_behind})
+    e, J = task.evaluate(state, world)
+    assert np.all(np.isfinite(e)) and e[0] > 1.0  # to the right (image x), large
+    assert abs(e[0]) <= 1.0 / 0.1 + 1e-9  # bounded by 1/ζ
+    q, h = state.q, 1e-6
+    fd = np.zeros_like(J)
+    for i in range(J.shape[1]):
+        dq = np.zeros(J.shape[1])
+        dq[i] = 1.0
+        plus = KinematicState(robot, integrate_support_fixed(robot, q, dq, h, "right"), "right")
+        minus = KinematicState(robot, integrate_support_fixed(robot, q, dq, -h, "right"), "right")
+        fd[:, i] = (task.error(plus, world) - task.error(minus, world)) / (2 * h)
+    np.testing.assert_allclose(J, fd, atol=2e-5 * max(1.0, np.abs(fd).max()))
 
 
 def test_gripper_axis_and_e3d_in_the_grip_frame(robot, state):
