@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cache
 
 import numpy as np
 
@@ -86,6 +87,36 @@ def sphere_image_radius(p_cam: np.ndarray, radius: float) -> float:
     return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))
 
 
+_ROTATION_TOLERANCE = 1e-6 + 1e-5 * np.eye(3)  # np.allclose(RᵀR, I, atol=1e-6)'s bounds
+
+
+def _is_rotation(R: np.ndarray) -> bool:
+    """Whether R (3, 3) is orthonormal to 1e-6 (``np.allclose(RᵀR, I, atol=1e-6)``) with
+    det R > 0, in a few numpy calls (a CameraView is made for every camera frame)."""
+    if not bool((np.abs(R.T @ R - _IDENTITY) <= _ROTATION_TOLERANCE).all()):
+        return False
+    return float(R[:, 0] @ np.array(_cross3(R[:, 1], R[:, 2]))) >= 0.0  # det R = x·(y × z)
+
+
+def _cross3(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+_IDENTITY = np.eye(3)
+
+
+@cache
+def _intrinsics_and_inverse(spec: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
+    """K (3, 3) and K⁻¹ of a camera (read-only: every view of that camera shares them)."""
+    K = intrinsics(spec)
+    K_inv = np.linalg.inv(K)
+    K.setflags(write=False)
+    K_inv.setflags(write=False)
+    return K, K_inv
+
+
 @dataclass(frozen=True)
 class CameraView:
     """One camera at one capture instant: its spec, its optical-frame pose in the world, its image.
@@ -112,7 +143,7 @@ class CameraView:
                 f"camera {self.name!r}: rotation must be (3, 3) and position (3,), "
                 f"got {R.shape} and {p.shape}"
             )
-        if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0.0:
+        if not _is_rotation(R):
             raise PerceptionError(f"camera {self.name!r}: rotation is not a rotation matrix: {R}")
         if self.image is not None:
             expected = (self.spec.height, self.spec.width, 3)
@@ -123,10 +154,13 @@ class CameraView:
                 )
         object.__setattr__(self, "rotation", R)
         object.__setattr__(self, "position", p)
-        K = intrinsics(self.spec)
+        K, K_inv = _intrinsics_and_inverse(self.spec)
+        extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
+        extrinsics[:, :3] = R.T
+        extrinsics[:, 3] = -R.T @ p
         object.__setattr__(self, "K", K)
-        object.__setattr__(self, "K_inv", np.linalg.inv(K))
-        object.__setattr__(self, "P", K @ np.hstack([R.T, (-R.T @ p)[:, None]]))
+        object.__setattr__(self, "K_inv", K_inv)
+        object.__setattr__(self, "P", K @ extrinsics)
 
     @property
     def focal_px(self) -> float:

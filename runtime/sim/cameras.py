@@ -26,6 +26,7 @@ __all__ = [
     "ExternalView",
     "add_external_camera",
     "add_robot_camera",
+    "optical_frame",
     "optical_pose",
 ]
 
@@ -88,5 +89,13 @@ def add_external_camera(
 
 def optical_pose(data: mujoco.MjData, camera_id: int) -> pin.SE3:
     """World pose of a camera's optical frame (Z forward, X right, Y down) from MuJoCo data."""
+    R, p = optical_frame(data, camera_id)
+    return pin.SE3(R, p)
+
+
+def optical_frame(data: mujoco.MjData, camera_id: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`optical_pose` as new arrays: rotation (3, 3) (optical axes in the world) and
+    position (3,) m. The rotation is column-major, as ``pin.SE3.rotation`` gives it: a product
+    with it then rounds the same way as with the pose's."""
     R = data.cam_xmat[camera_id].reshape(3, 3) @ OPTICAL_TO_MUJOCO
-    return pin.SE3(R.copy(), data.cam_xpos[camera_id].copy())
+    return np.asfortranarray(R), data.cam_xpos[camera_id].copy()

@@ -26,7 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.robots.model import RobotModel, load_robot
-from runtime.sim.cameras import optical_pose
+from runtime.sim.cameras import optical_frame, optical_pose
 from runtime.sim.dynamic import DynamicMode
 from runtime.sim.errors import SimulationError, unknown_name
 from runtime.sim.grasp import GraspCriteria, GripperDrive
@@ -329,6 +329,13 @@ class Simulation:
         if camera not in self.robot.profile.cameras and camera != "external":
             raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
         return optical_pose(self.world.data, self.world.cameras[camera])
+
+    def camera_frame(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`camera_pose` as new arrays (rotation (3, 3), position (3,) m), the same
+        numbers without building a ``pin.SE3`` (5 µs; the engine asks for it every tick)."""
+        if camera not in self.robot.profile.cameras and camera != "external":
+            raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
+        return optical_frame(self.world.data, self.world.cameras[camera])
 
     def render(self, camera: str, style: RenderStyle | None = None) -> np.ndarray:
         """Image (height, width, 3) uint8 of a robot camera of the profile, now.
