@@ -65,6 +65,11 @@ class Engine:
         self._next_video = 0.0
         self._last_left: np.ndarray | None = None
         self._pixels: dict[str, np.ndarray] = {}
+        # the log row's NaN fillers (shared, read-only: the log copies every value)
+        self._no_error = {name: _nan(task.dim) for name, task in self.c.tasks.items()}
+        self._grip_frames = [
+            (g, self.robot.profile.grippers[g].frame) for g in self.c.logged_grippers
+        ]
         self.grippers_held: dict[tuple[str, str], bool] = {}
         self.on_event: Callable[[dict], None] = lambda record: None
         self.on_tick: Callable[[dict], None] = lambda row: None
@@ -82,7 +87,7 @@ class Engine:
         t = self.t
         legs = {name: p.leg_reference(t) for name, p in self.c.providers.items()}
         gait = legs[self.c.gait_plan]
-        q_kin = self.sim.q.copy()
+        q_kin = self.sim.q  # a new array
         q_kin[self.c.controlled_q] = self.q_ref
         state = KinematicState(self.robot, q_kin, gait.support_foot, self._data)
 
@@ -121,19 +126,17 @@ class Engine:
             self._next_camera += 1.0 / self.plan.camera_hz
             views = []
             for cam in self.plan.cameras:
-                pose = self.sim.camera_pose(cam)
+                rotation, position = self.sim.camera_frame(cam)
                 image = self.sim.render(cam) if perception.needs_images else None
                 if cam == "left" and image is not None:
                     self._last_left = image
                 views.append(
-                    CameraView(
-                        cam, self.robot.profile.cameras[cam], pose.rotation, pose.translation, image
-                    )
+                    CameraView(cam, self.robot.profile.cameras[cam], rotation, position, image)
                 )
             truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
             perception.observe(t, views, truth)
             self._pixels = {
-                ch.pixel(cam, name): est.pixels.get(cam, np.full(2, np.nan))
+                ch.pixel(cam, name): est.pixels.get(cam, _NAN2)
                 for name, est in perception.estimates().items()
                 for cam in self.plan.cameras
             }
@@ -224,48 +227,62 @@ class Engine:
             "com": sim.com(),
             "zmp": sim.zmp(),
             "zmp_ref": self.c.zmp_reference(t),
-            "base": np.r_[base.translation, quat],
+            "base": np.concatenate([base.translation, quat]),
             "support": _SUPPORT_CODES[gait.support],
             "active": np.array([name in self.stack for name in self.c.tasks]),
             "velocity_scale": result.velocity_scale,
             "solve_ms": timing.solve_ms,
             "tick_ms": timing.tick_ms,
         }
-        for name, task in self.c.tasks.items():
-            e = result.errors.get(name)
-            row[ch.error(name)] = e if e is not None else np.full(task.dim, np.nan)
+        errors = result.errors
+        for name, no_error in self._no_error.items():
+            e = errors.get(name)
+            row[ch.error(name)] = e if e is not None else no_error
+        frames = {cam: sim.camera_frame(cam) for cam in self.plan.cameras}
         for obj in self.plan.objects:
             est = self.world.estimates[obj.name]
             row[ch.object_world(obj.name)] = sim.object_position(obj.name)
             row[ch.object_estimate(obj.name)] = est.position
-            for gripper in self.c.logged_grippers:
-                frame = self.robot.profile.grippers[gripper].frame
+            for gripper, frame in self._grip_frames:
                 M = state.placement(frame)
                 row[ch.object_in_frame(obj.name, gripper)] = est.position_in(
                     M.rotation, M.translation
                 )
-            for cam in self.plan.cameras:
-                row[ch.pixel(cam, obj.name)] = self._pixels.get(
-                    ch.pixel(cam, obj.name), np.full(2, np.nan)
+            for cam, (rotation, position) in frames.items():
+                key = ch.pixel(cam, obj.name)
+                row[key] = self._pixels.get(key, _NAN2)
+                row[f"pixel_estimate/{cam}/{obj.name}"] = self._projected(
+                    cam, rotation, position, est
                 )
-                row[f"pixel_estimate/{cam}/{obj.name}"] = self._projected(cam, est)
         return row
 
-    def _projected(self, cam: str, est: ObjectEstimate) -> np.ndarray:
-        """The estimate's centre in the image of the real camera now (the pinhole model of
-        :mod:`runtime.perception.pinhole`); NaN when behind it or far outside the image."""
+    def _projected(
+        self, cam: str, rotation: np.ndarray, position: np.ndarray, est: ObjectEstimate
+    ) -> np.ndarray:
+        """The estimate's centre in the image of the real camera (optical frame ``rotation``
+        (3, 3), ``position`` (3,) now; the pinhole model of :mod:`runtime.perception.pinhole`);
+        NaN when behind it or far outside the image."""
         spec = self.robot.profile.cameras[cam]
-        M = self.sim.camera_pose(cam)
-        X, Y, Z = M.rotation.T @ (est.position - M.translation)
+        X, Y, Z = (rotation.T @ (est.position - position)).tolist()
         if Z <= 1e-3:
-            return np.full(2, np.nan)
+            return _NAN2
         f = spec.focal_px
         u, v = 0.5 * spec.width + f * X / Z, 0.5 * spec.height + f * Y / Z
         w, h = spec.width, spec.height
-        return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else np.full(2, np.nan)
+        return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else _NAN2
 
 
 _SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
+
+
+def _nan(n: int) -> np.ndarray:
+    """A read-only NaN vector (n,): the log's value for what is not there."""
+    out = np.full(n, np.nan)
+    out.setflags(write=False)
+    return out
+
+
+_NAN2 = _nan(2)
 
 
 def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:

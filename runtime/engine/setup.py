@@ -59,7 +59,10 @@ class Components:
         """The planned ZMP (3,) on the floor at time t, or NaN when the legs only stand."""
         provider = self.providers[self.gait_plan]
         if isinstance(provider, WalkingPattern):
-            return np.r_[provider.at(t).zmp_ref, 0.0]
+            # at(t).zmp_ref without building the rest of the sample (feet, base): 40 µs a tick
+            k, _ = provider._index(t)
+            x, y = provider.zmp_ref[k].tolist()
+            return np.array([x, y, 0.0])
         return np.full(3, np.nan)
 
 
