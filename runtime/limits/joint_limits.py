@@ -104,19 +104,36 @@ class JointLimits:
         the second prediction of the execution controller). ``predicted`` gives q + q̇·T."""
         if horizon < 0:
             raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
-        idx = np.arange(len(self.names)) if columns is None else np.asarray(columns)
+        idx, lo, hi = self._watched(columns)
         q_now = np.asarray(q)[idx]
         q_pred = q_now + horizon * np.asarray(qdot)[idx]
-        lo, hi = self.thresholds[0][idx], self.thresholds[1][idx]
         below = (q_pred < lo) | (q_now < lo)
         above = (q_pred > hi) | (q_now > hi)
-        hit = np.flatnonzero(below | above)
+        hit = np.flatnonzero(below | above).tolist()
+        if not hit:  # the usual case: a few numpy calls, no tuples to build
+            return LimitPrediction((), (), (), float(horizon))
         return LimitPrediction(
             tuple(self.names[int(idx[i])] for i in hit),
             tuple(float(q_pred[i]) for i in hit),
             tuple(float(lo[i] if below[i] else hi[i]) for i in hit),
             float(horizon),
         )
+
+    def _watched(self, columns: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Indices (k,) and thresholds (lo, hi) (k,) of the watched joints, kept per set of
+        columns (the limits are frozen: they cannot go stale)."""
+        idx = np.arange(len(self.names)) if columns is None else np.asarray(columns)
+        key = (idx.dtype.str, idx.tobytes())
+        cached = self._watch.get(key)
+        if cached is None:
+            idx = idx.copy()
+            lo, hi = self.thresholds[0][idx], self.thresholds[1][idx]
+            cached = self._watch[key] = (idx, lo, hi)
+        return cached
+
+    @cached_property
+    def _watch(self) -> dict[tuple[str, bytes], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        return {}
 
     def _excess(self, q: np.ndarray) -> np.ndarray:
         q = np.asarray(q, dtype=float)
