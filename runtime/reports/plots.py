@@ -7,7 +7,9 @@
 - ``zmp_com.png`` — ZMP reference, measured ZMP and CoM, over time and from above.
 
 Each figure is a function of the log; one that lacks its channels is skipped with a reason.
-matplotlib is imported lazily with the Agg backend (no display needed).
+matplotlib is imported lazily with the Agg backend (no display needed). Figures whose labels
+are fixed words use fixed margins (:data:`MARGINS`); the constrained layout engine, which lays
+out every text twice, is kept for the stack's task names only (it halves the time of a figure).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import numpy as np
 
 from runtime.reports import channels as ch
 
-__all__ = ["FIGURES", "write_plots"]
+__all__ = ["FIGURES", "MARGINS", "write_plots"]
 
 Log = Mapping[str, np.ndarray]
 Events = list[dict[str, Any]]
@@ -168,6 +170,15 @@ FIGURES: dict[str, tuple[Callable[[Log, Events, Any], None], tuple[float, float]
 }
 """File name -> (drawing function, figure size in inches)."""
 
+_TWO_ROWS = {"left": 0.1, "right": 0.985, "bottom": 0.095, "top": 0.95, "hspace": 0.2}
+MARGINS: dict[str, dict[str, float]] = {
+    "image.png": _TWO_ROWS,
+    "gripper.png": _TWO_ROWS,
+    "joint_velocities.png": {"left": 0.085, "right": 0.99, "bottom": 0.12, "top": 0.935},
+    "zmp_com.png": {"left": 0.06, "right": 0.99, "bottom": 0.135, "top": 0.935, "wspace": 0.3},
+}
+"""File name -> fixed subplot margins (figure fractions); the others use constrained layout."""
+
 
 def write_plots(log: Log, events: Events, out_dir: Path) -> tuple[list[Path], dict[str, str]]:
     """Draw every figure into ``out_dir``; return the files written and why others were skipped."""
@@ -179,7 +190,10 @@ def write_plots(log: Log, events: Events, out_dir: Path) -> tuple[list[Path], di
     out_dir.mkdir(parents=True, exist_ok=True)
     written, skipped = [], {}
     for filename, (draw, size) in FIGURES.items():
-        fig = plt.figure(figsize=size, layout="constrained")
+        margins = MARGINS.get(filename)
+        fig = plt.figure(figsize=size, layout=None if margins else "constrained")
+        if margins:
+            fig.subplots_adjust(**margins)
         try:
             draw(log, events, fig)
         except _Skip as why:
