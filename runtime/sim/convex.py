@@ -19,18 +19,31 @@ min over hull facets of −(aₖ·p + bₖ), the distance to the hull's boundary
 with normals along the mesh axes and their diagonals. The piece whose best cut gains most is cut
 first, until no cut gains ``min_gain`` or there are ``max_pieces`` pieces. Each piece is returned as
 the vertices of its hull, in the mesh's own frame.
+
+Decomposing Talos's finger meshes takes over a second (thousands of Qhull calls), so
+:func:`mesh_pieces` keeps its results on disk between processes (:func:`cache_dir`), under a key
+that hashes everything the result depends on: the mesh file's bytes, the scale, this module's
+source and the numpy and scipy versions. A stored result is the exact arrays the decomposition
+returned; an unreadable or missing one is recomputed.
 """
 
 from __future__ import annotations
 
+import hashlib
 import heapq
+import os
+import tempfile
+import zipfile
 from functools import cache
 from pathlib import Path
 
 import numpy as np
+import scipy
 from scipy.spatial import ConvexHull, QhullError
 
-__all__ = ["clip", "decompose", "mesh_pieces", "read_stl"]
+__all__ = ["CACHE_ENV", "cache_dir", "clip", "decompose", "mesh_pieces", "read_stl"]
+
+CACHE_ENV = "SOTLANG_CACHE_DIR"  # where results are kept; empty: keep none
 
 _NORMALS = (
     np.array(
@@ -153,5 +166,62 @@ def decompose(
 def mesh_pieces(
     path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
 ) -> tuple[np.ndarray, ...]:
-    """:func:`decompose` of an STL file, computed once per file and scale in a process."""
-    return decompose(read_stl(path, np.array(scale)))
+    """:func:`decompose` of an STL file, computed once per file and scale in a process and
+    kept on disk for the next ones (see the module docstring)."""
+    folder = cache_dir()
+    if folder is None:
+        return decompose(read_stl(path, np.array(scale)))
+    stored = folder / "convex" / f"{_cache_key(path, scale)}.npz"
+    pieces = _load(stored)
+    if pieces is None:
+        pieces = decompose(read_stl(path, np.array(scale)))
+        _store(stored, pieces)
+    return pieces
+
+
+def cache_dir() -> Path | None:
+    """The folder of kept results: ``$SOTLANG_CACHE_DIR`` if set (empty: none), else
+    ``$XDG_CACHE_HOME/sotlang`` or ``~/.cache/sotlang``."""
+    env = os.environ.get(CACHE_ENV)
+    if env is not None:
+        return Path(env) if env.strip() else None
+    xdg = os.environ.get("XDG_CACHE_HOME", "").strip()
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "sotlang"
+
+
+def _cache_key(path: str, scale: tuple[float, float, float]) -> str:
+    h = hashlib.sha256()
+    for part in (
+        Path(path).read_bytes(),
+        repr(tuple(float(s) for s in scale)).encode(),
+        Path(__file__).read_bytes(),
+        np.__version__.encode(),
+        scipy.__version__.encode(),
+    ):
+        h.update(len(part).to_bytes(8, "little"))
+        h.update(part)
+    return h.hexdigest()
+
+
+def _load(stored: Path) -> tuple[np.ndarray, ...] | None:
+    """The pieces kept in ``stored``, or None if it is missing or unreadable."""
+    try:
+        with np.load(stored) as data:
+            return tuple(np.array(data[f"arr_{i}"]) for i in range(len(data.files)))
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        return None
+
+
+def _store(stored: Path, pieces: tuple[np.ndarray, ...]) -> None:
+    """Keep ``pieces`` in ``stored`` (atomically; a folder that cannot be written is skipped)."""
+    try:
+        stored.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=stored.parent, suffix=".tmp")
+    except OSError:
+        return
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, *pieces)  # arr_0, arr_1, ...
+        os.replace(tmp, stored)
+    except OSError:
+        Path(tmp).unlink(missing_ok=True)

@@ -5,6 +5,7 @@ import pytest
 from scipy.spatial import ConvexHull
 
 from runtime.robots.assets import package_share
+from runtime.sim import convex
 from runtime.sim.convex import clip, decompose, mesh_pieces, read_stl
 
 GRIPPER_MESHES = "example-robot-data/robots/talos_data/meshes/gripper"
@@ -90,3 +91,50 @@ def test_talos_finger_links_lose_the_hull_that_filled_the_hand(name):
     pieces = mesh_pieces(str(path))
     assert len(pieces) > 1
     assert sum(ConvexHull(p).volume for p in pieces) < 1.3 * volume
+
+
+def _l_bar_stl(path, arm=0.1):
+    """A binary STL of an L-shaped bar (two boxes), a concave mesh that gets cut."""
+    tris = np.concatenate([_box((0, 0, 0), (arm, 0.02, 0.01)), _box((0, 0, 0), (0.02, arm, 0.01))])
+    record = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    data = np.zeros(len(tris), record)
+    data["v"] = tris
+    path.write_bytes(b"\0" * 80 + np.uint32(len(tris)).tobytes() + data.tobytes())
+
+
+def test_pieces_kept_on_disk_are_the_computed_ones_bit_for_bit(tmp_path, monkeypatch):
+    monkeypatch.setenv(convex.CACHE_ENV, str(tmp_path / "cache"))
+    mesh = tmp_path / "l.stl"
+    _l_bar_stl(mesh)
+    computed = decompose(read_stl(mesh))
+    assert len(computed) > 1
+    mesh_pieces.cache_clear()
+    first = mesh_pieces(str(mesh))  # computes and stores
+    stored = list((tmp_path / "cache" / "convex").glob("*.npz"))
+    assert len(stored) == 1
+    mesh_pieces.cache_clear()
+    again = mesh_pieces(str(mesh))  # read back
+    for pieces in (first, again):
+        assert [p.tobytes() for p in pieces] == [p.tobytes() for p in computed]
+    # another mesh (or scale) is another entry; a corrupt entry is recomputed
+    _l_bar_stl(mesh, arm=0.12)
+    mesh_pieces.cache_clear()
+    assert len(mesh_pieces(str(mesh))[0]) and len(list(stored[0].parent.glob("*.npz"))) == 2
+    for entry in stored[0].parent.glob("*.npz"):
+        entry.write_bytes(b"not a zip")
+    mesh_pieces.cache_clear()
+    _l_bar_stl(mesh)
+    assert [p.tobytes() for p in mesh_pieces(str(mesh))] == [p.tobytes() for p in computed]
+    mesh_pieces.cache_clear()
+
+
+def test_an_empty_cache_variable_keeps_nothing(tmp_path, monkeypatch):
+    monkeypatch.setenv(convex.CACHE_ENV, "")
+    monkeypatch.setenv("HOME", str(tmp_path))
+    assert convex.cache_dir() is None
+    mesh = tmp_path / "l.stl"
+    _l_bar_stl(mesh)
+    mesh_pieces.cache_clear()
+    assert len(mesh_pieces(str(mesh))) > 1
+    assert not list(tmp_path.rglob("*.npz"))
+    mesh_pieces.cache_clear()
