@@ -153,12 +153,15 @@ def run(
     view: bool = False,
     solver: str = "nullspace",
     progress: bool | None = None,
+    faults: Mapping[str, str] | None = None,
 ) -> Mapping[str, object]:
     """Run a mission (checked, or a path to load) and return its summary (DESIGN.md §5.3).
 
     ``out`` is the run directory (default: a new one under ``runs/``); ``progress`` shows a live
-    line on stderr (default: when stderr is a terminal)."""
+    line on stderr (default: when stderr is a terminal); ``faults`` are ``--fault NAME=VALUE``
+    pairs (:mod:`sotlang.faults`; a bad one raises :class:`sotlang.faults.FaultError`)."""
     from sotlang.execution import RunOptions, execute
+    from sotlang.faults import parse_faults
 
     options = RunOptions(
         Path(out) if out is not None else None,
@@ -169,6 +172,7 @@ def run(
         view,
         solver,
         progress,
+        parse_faults(faults or {}, mode),
     )
     if not isinstance(mission, CheckedMission):
         mission = load(mission, overrides)

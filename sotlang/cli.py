@@ -57,6 +57,20 @@ def _overrides(items: Sequence[str]) -> dict[str, str]:
     return out
 
 
+def _faults(items: Sequence[str]) -> dict[str, str]:
+    """``--fault NAME=VALUE`` options as a mapping (a repeated name: the last one wins)."""
+    from sotlang.overrides import split_assignment
+
+    out = {}
+    for item in items:
+        try:
+            name, value = split_assignment(item)
+        except ValueError:
+            raise SystemExit(_misuse(f"expected --fault NAME=VALUE, got {item!r}")) from None
+        out[name] = value
+    return out
+
+
 def _misuse(message: str) -> int:
     print(f"sotlang: error: {message}", file=sys.stderr)
     return 2
@@ -185,6 +199,7 @@ def _fmt(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     from sotlang.api import lint_text, run
     from sotlang.errors import MissionError
+    from sotlang.faults import FaultError
 
     overrides = _overrides(args.set)
     data = _read(args.mission)
@@ -208,11 +223,14 @@ def _run(args: argparse.Namespace) -> int:
             video=not args.no_video,
             view=args.view,
             solver=args.solver,
+            faults=_faults(args.fault),
         )
     except MissionError as exc:
         print(render_text(exc.diagnostics, colour), file=sys.stderr)
         print(f"error: the runtime refuses {args.mission}; nothing was run", file=sys.stderr)
         return 2
+    except FaultError as exc:
+        return _misuse(str(exc))
     except Exception as exc:  # a fault of the runtime: exit 3, the run directory says more
         print(f"sotlang run: internal fault: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 3
@@ -287,6 +305,14 @@ def _parser() -> argparse.ArgumentParser:
         choices=SOLVERS,
         default="nullspace",
         help="recursive null-space projection (eq. 1) or a hierarchy of QPs with joint bounds",
+    )
+    run.add_argument(
+        "--fault",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="inject a fault: drop_frames=0.2, pixel_noise=2, latency=50ms, "
+        "occlusion='5s..5.5s', actuator_noise=0.02, push='(0,0.3,0) m/s @ 6 s'",
     )
     run.add_argument("--no-video", action="store_true", help="do not write video.mp4")
     run.add_argument("--view", action="store_true", help="open MuJoCo's viewer (needs a display)")

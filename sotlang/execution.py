@@ -36,6 +36,7 @@ class RunOptions:
     view: bool = False  # open MuJoCo's passive viewer
     solver: str = "nullspace"  # one of SOLVERS
     progress: bool | None = None  # show progress; None: on a terminal
+    faults: Any = None  # runtime.engine.faults.Faults (sotlang.faults.parse_faults); None: none
 
     def __post_init__(self) -> None:
         for label, value, choices in (
@@ -73,6 +74,7 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
         solver=options.solver,
         seed=options.seed,
         video=options.video,
+        **({"faults": options.faults} if options.faults is not None else {}),
     )
     if options.view:
         _explain_view()

@@ -61,6 +61,14 @@ class Engine:
             self.robot, self.sim, self.c.tasks, self.c.providers, self.c.controller.limits
         )
         self._data = self.robot.create_data()
+        seed = plan.seed if options.seed is None else options.seed
+        self._rng = np.random.default_rng([seed, 0xAC7])  # torque noise, apart from the rest
+        f = options.faults
+        if (f.pushes or f.actuator_noise) and options.mode != "dynamic":
+            raise EngineFault(
+                "push and actuator_noise faults need the dynamic mode: "
+                "a kinematic world has no forces"
+            )
         self._next_camera = 0.0
         self._next_video = 0.0
         self._last_left: np.ndarray | None = None
@@ -106,6 +114,7 @@ class Engine:
         self.qdot = result.qdot
         self.last_result = result
         self._video(t)
+        self._disturb(t)
         self.sim.step(
             self.q_ref,
             grippers=effects.grippers,
@@ -134,13 +143,48 @@ class Engine:
                     CameraView(cam, self.robot.profile.cameras[cam], rotation, position, image)
                 )
             truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
-            perception.observe(t, views, truth)
+            hidden: tuple[str, ...] = ()
+            if self.options.faults.occluded(t):
+                hidden = tuple(truth)
+                views = [self._occlude(view, truth) for view in views]
+            perception.observe(t, views, truth, hidden)
             self._pixels = {
                 ch.pixel(cam, name): est.pixels.get(cam, _NAN2)
                 for name, est in perception.estimates().items()
                 for cam in self.plan.cameras
             }
         perception.predict(t)
+
+    def _occlude(self, view: CameraView, truth: dict[str, np.ndarray]) -> CameraView:
+        """``view`` with a grey disc painted over each object's image (an occlusion fault)."""
+        if view.image is None:
+            return view
+        import cv2
+
+        image = view.image.copy()
+        for obj in self.plan.objects:
+            centre = view.project(truth[obj.name], obj.radius)
+            if not np.all(np.isfinite(centre)):
+                continue
+            depth = float(np.linalg.norm(view.to_camera(truth[obj.name])))
+            r = 1.6 * view.focal_px * obj.radius / max(depth, obj.radius) + 3.0  # px, with margin
+            cv2.circle(image, (int(centre[0]), int(centre[1])), int(r), (128, 128, 128), -1)
+        if view.name == "left":
+            self._last_left = image
+        return CameraView(view.name, view.spec, view.rotation, view.position, image)
+
+    def _disturb(self, t: float) -> None:
+        """Apply this tick's physical faults: pushes on the base, torque noise on the joints."""
+        faults = self.options.faults
+        if faults.pushes:
+            force = np.zeros(3)
+            for push in faults.pushes:
+                if push.t - 1e-9 <= t < push.t + push.duration - 1e-9:
+                    force += self.sim.total_mass * np.asarray(push.velocity) / push.duration
+            self.sim.set_base_force(force)
+        if faults.actuator_noise > 0.0:
+            sigma = faults.actuator_noise * self.c.effort_limits
+            self.sim.set_joint_torques(self._rng.normal(0.0, 1.0, sigma.size) * sigma)
 
     def _rules(self, t: float) -> RuleEffects:
         firings = self.c.rules.step(self.world)

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
+from runtime.engine.faults import Faults
 from runtime.errors import RuntimeFault
 
 __all__ = ["MODES", "SOLVERS", "RunOptions"]
@@ -19,8 +20,8 @@ class RunOptions:
 
     ``max_time`` (s) ends a mission that has no way to end by itself (outcome ``failure``).
     ``video_fps`` is the rate of the external view in ``video.mp4``; ``video`` False skips it.
-    ``seed`` overrides the mission's seed when given. ``perception_noise`` holds the perception's
-    fault options (pixel noise, dropped frames, latency; see :mod:`runtime.perception.noise`).
+    ``seed`` overrides the mission's seed when given. ``faults`` are injected faults: camera frame
+    drops, pixel noise, latency, occlusions, actuator noise, pushes (:mod:`runtime.engine.faults`).
     """
 
     out: Path
@@ -35,9 +36,7 @@ class RunOptions:
     plots: bool = True
     max_time: float = 120.0
     physics_dt: float = 0.001
-    pixel_noise: float = 0.0  # px, standard deviation added to each centroid
-    drop_rate: float = 0.0  # fraction of camera frames lost
-    latency: float = 0.0  # s, delay of each camera frame
+    faults: Faults = field(default_factory=Faults)  # what goes wrong (runtime.engine.faults)
 
     def __post_init__(self) -> None:
         for label, value, choices in (

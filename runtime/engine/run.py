@@ -194,6 +194,7 @@ def _summary(
         "events": len(events),
         "source": plan.source_path,
         "out": str(options.out),
+        "faults": options.faults.describe() if options.faults.any else None,
     }
     if engine is not None:
         summary.update(mission_metrics(plan, engine.robot.profile, log, events))

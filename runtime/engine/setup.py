@@ -53,6 +53,7 @@ class Components:
     controlled: tuple[str, ...]
     controlled_q: np.ndarray  # (nc,) indices into q
     joint_range: tuple[np.ndarray, np.ndarray]  # (nc,) position limits of the controlled joints
+    effort_limits: np.ndarray  # (nc,) N·m, of the controlled joints (URDF)
     logged_grippers: tuple[str, ...]
 
     def zmp_reference(self, t: float) -> np.ndarray:
@@ -109,6 +110,7 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
         controlled=controlled,
         controlled_q=controlled_q,
         joint_range=(lo[controlled_q], hi[controlled_q]),
+        effort_limits=np.asarray(robot.model.effortLimit)[robot.group_v("controlled")],
         logged_grippers=_grippers_of(plan, robot),
     )
 
@@ -138,7 +140,8 @@ def _simulation(robot: RobotModel, plan: MissionPlan, options: RunOptions, seed:
 
 def _perception(plan: MissionPlan, options: RunOptions, seed: int) -> Perception:
     objects = [PerceivedObject(o.name, o.color, o.radius, prior=o.position) for o in plan.objects]
-    noise = PerceptionNoise(options.pixel_noise, options.drop_rate, options.latency, seed)
+    f = options.faults
+    noise = PerceptionNoise(f.pixel_noise, f.drop_rate, f.latency, seed)
     return make_perception(options.perception, objects, noise=noise, cameras=plan.cameras)
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -99,10 +99,16 @@ class Perception(ABC):
 
     # --- the engine's calls ----------------------------------------------------------------
     def observe(
-        self, t: float, views: Views, truth: Mapping[str, np.ndarray] | None = None
+        self,
+        t: float,
+        views: Views,
+        truth: Mapping[str, np.ndarray] | None = None,
+        hidden: Collection[str] = (),
     ) -> None:
         """A camera tick: the stereo pair captured at time ``t`` (s). ``truth`` maps object
-        names to true world positions (3,) (the oracle's input; ``camera`` ignores it)."""
+        names to true world positions (3,) (the oracle's input; ``camera`` ignores it).
+        ``hidden`` names objects occluded in this frame (an injected fault): they are not
+        detected in any view, whatever the images show."""
         if t < self._last_capture or t < self._now:
             raise PerceptionError(
                 f"{self.kind} perception: frame captured at t = {t!r} s arrives after "
@@ -115,7 +121,11 @@ class Perception(ABC):
             self._dropped += 1
             frame = _Frame(t, True)
         else:
-            detections = self._noisy(self.detect(ordered, truth))
+            found = self.detect(ordered, truth)
+            for name in hidden:
+                if name in found:
+                    found[name] = tuple(Detection.missing("occluded") for _ in ordered)
+            detections = self._noisy(found)
             points = {n: self._triangulate(n, ordered, d) for n, d in detections.items()}
             frame = _Frame(t, False, detections, points)
         self._queue.push(t + self.noise.latency, frame)

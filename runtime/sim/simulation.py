@@ -121,6 +121,9 @@ class Simulation:
             for o in objects
         }
         self.controlled = profile.joint_groups["controlled"]
+        self._controlled_dofs = np.array(
+            [self.world.model.joint(j).dofadr[0] for j in self.controlled], dtype=int
+        )
         self.controlled_q = np.array([self.robot.joint(j).idx_q for j in self.controlled])
         self.actuated_q = np.array([self.robot.joint(j).idx_q for j in self.scene.actuated])
         self.controlled_v = np.array([self.robot.joint(j).idx_v for j in self.controlled])
@@ -305,6 +308,34 @@ class Simulation:
         """ZMP (3,) on the floor: from the foot contact forces (dynamic; NaN in the air), or the
         one the commanded motion needs (kinematic: inverse dynamics, no contacts)."""
         return self.mode.zmp()
+
+    def set_base_force(self, force: np.ndarray) -> None:
+        """An external force (3,) N, world frame, on the base body's centre of mass, held until
+        changed (a push; zero to end it). Dynamic mode only: a kinematic world has no forces."""
+        if isinstance(self.mode, KinematicMode):
+            raise SimulationError("set_base_force: the kinematic mode has no forces")
+        force = np.asarray(force, dtype=float)
+        if force.shape != (3,) or not np.all(np.isfinite(force)):
+            raise SimulationError(f"set_base_force: expected 3 finite numbers (N), got {force!r}")
+        self.world.data.xfrc_applied[self.world.base_body, :3] = force
+
+    def set_joint_torques(self, torques: np.ndarray) -> None:
+        """External torques (30,) N·m on the controlled joints (eq. (13) order), held until
+        changed: a disturbance added to what the servos apply. Dynamic mode only."""
+        if isinstance(self.mode, KinematicMode):
+            raise SimulationError("set_joint_torques: the kinematic mode has no forces")
+        torques = np.asarray(torques, dtype=float)
+        if torques.shape != (len(self.controlled),) or not np.all(np.isfinite(torques)):
+            raise SimulationError(
+                f"set_joint_torques: expected {len(self.controlled)} finite numbers (N·m), "
+                f"got shape {torques.shape}"
+            )
+        self.world.data.qfrc_applied[self._controlled_dofs] = torques
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the robot (kg), from its model."""
+        return float(self.world.model.body_subtreemass[self.world.base_body])
 
     def fell(self) -> bool:
         """Whether the base is lower or more tilted than :class:`FallLimits` allow."""

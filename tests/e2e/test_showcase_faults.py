@@ -1,0 +1,37 @@
+"""The showcase survives camera faults (issue 7): 20 % of the frames dropped, 2 px of pixel
+noise, or the ball occluded for 0.5 s while walking — dynamic physics, camera perception."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import sotlang
+
+SHOWCASE = Path(__file__).resolve().parents[2] / "missions" / "grasp_while_walking.sot"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "fault",
+    ["drop_frames=0.2", "pixel_noise=2", "occlusion=3 s..3.5 s"],
+    ids=["drop-20pc", "noise-2px", "occlusion-0.5s"],
+)
+def test_the_showcase_still_succeeds(fault, tmp_path):
+    name, value = fault.split("=")
+    summary = sotlang.run(SHOWCASE, out=tmp_path, video=False, progress=False, faults={name: value})
+    assert summary["outcome"] == "success", summary["reason"]
+    assert summary["fell"] is False and summary["held"] == ["ball"]
+    assert summary["faults"] is not None
+    stats = summary["perception_stats"]
+    if name == "drop_frames":
+        assert 0.12 < stats["dropped"] / stats["frames"] < 0.28
+    if name == "occlusion":
+        log = np.load(tmp_path / "log.npz")
+        t = log["t"]
+        window = (t >= 3.0) & (t < 3.5)
+        assert not np.isfinite(log["pixel/left/ball"][window, 0]).any()
+        err = np.linalg.norm(log["object/ball/estimate"] - log["object/ball/world"], axis=1)
+        assert err[window].max() < 0.05  # the filter bridges the gap
