@@ -134,3 +134,16 @@ def test_velocity_bounds_combine_speed_and_position(limits):
 def test_bad_inputs(limits, call, message):
     with pytest.raises(JointLimitError, match=message):
         call(limits)
+
+
+def test_prediction_does_not_keep_a_callers_column_array(robot, limits):
+    """The watched columns are remembered by value: reusing (and changing) an array is safe."""
+    q = robot.q_reference[robot.group_q("controlled")].copy()
+    qdot = np.zeros(30)
+    col = 14  # head_1_joint
+    q[col] = limits.thresholds[1][col] + 0.01
+    columns = np.array([col])
+    assert limits.predict(q, qdot, 0.1, columns).joints == ("head_1_joint",)
+    columns[0] = 0  # a leg joint, inside its thresholds
+    assert not limits.predict(q, qdot, 0.1, columns)
+    assert limits.predict(q, qdot, 0.1, np.array([col])).joints == ("head_1_joint",)

@@ -104,3 +104,26 @@ def test_view_validates_its_inputs():
         CameraView("left", SPEC, 2 * np.eye(3), (0, 0, 0))
     with pytest.raises(PerceptionError, match=r"image must be \(240, 320, 3\) uint8"):
         CameraView("left", SPEC, np.eye(3), (0, 0, 0), np.zeros((240, 320, 3), np.float32))
+
+
+def test_a_reflection_or_a_skewed_matrix_is_not_a_rotation():
+    with pytest.raises(PerceptionError, match="not a rotation"):
+        CameraView("left", SPEC, np.diag([1.0, 1.0, -1.0]), (0, 0, 0))  # det −1
+    skewed = np.eye(3)
+    skewed[0, 1] = 2e-6  # RᵀR off the identity by more than 1e-6
+    with pytest.raises(PerceptionError, match="not a rotation"):
+        CameraView("left", SPEC, skewed, (0, 0, 0))
+    nearly = np.eye(3)
+    nearly[0, 1] = 4e-7  # within the tolerance
+    CameraView("left", SPEC, nearly, (0, 0, 0))
+    with pytest.raises(PerceptionError, match="not a rotation"):
+        CameraView("left", SPEC, np.full((3, 3), np.nan), (0, 0, 0))
+
+
+def test_views_of_a_camera_share_read_only_intrinsics_and_keep_p_exact():
+    R = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+    c = np.array([0.1, -0.2, 1.3])
+    a, b = CameraView("left", SPEC, R, c), CameraView("left", SPEC, np.eye(3), c)
+    assert a.K is b.K and not a.K.flags.writeable and not a.K_inv.flags.writeable
+    expected = intrinsics(SPEC) @ np.hstack([R.T, (-R.T @ c)[:, None]])
+    assert a.P.tobytes() == expected.tobytes()

@@ -1,12 +1,14 @@
 """Grasp detection, and a grasp that holds a 0.1 kg, 4 cm ball while the arm swings at ~1 m/s."""
 
+import math
+
 import mujoco
 import numpy as np
 import pytest
 from sim_helpers import grasp_point, half_sitting
 
 from runtime.sim import GraspCriteria, Simulation, StillSpec, sphere
-from runtime.sim.grasp import GraspMonitor
+from runtime.sim.grasp import GraspMonitor, _clamp
 
 SWING = {  # joint: (amplitude rad, frequency Hz): shoulder and elbow, out of phase
     "arm_right_1_joint": (0.25, 0.7),
@@ -138,3 +140,15 @@ def test_the_same_in_kinematic_mode(robot):
     result = _swing(sim, 4.0)
     assert result["speed"] > 0.9 and not result["dropped"]
     assert result["worst"] < 1e-9
+
+
+def test_the_reference_clamp_follows_np_clip_to_the_sign_of_zero():
+    values = [-0.0, 0.0, 1.0, -1.0, 0.5, 2.0, math.inf, -math.inf, math.nan]
+    for x in values:
+        for lo in values[:-1]:
+            for hi in values[:-1]:
+                want, got = float(np.clip(x, lo, hi)), _clamp(x, lo, hi)
+                if math.isnan(want):
+                    assert math.isnan(got)
+                else:
+                    assert (got, math.copysign(1.0, got)) == (want, math.copysign(1.0, want))

@@ -1,11 +1,13 @@
 """Kinematic mode: references applied as they are, the support foot fixed, grasps attach."""
 
+import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
 from sim_helpers import grasp_point, half_sitting
 
 from runtime.sim import Simulation, sphere
+from runtime.sim.kinematic import FingerCoupling, _cross
 
 
 @pytest.fixture
@@ -91,3 +93,38 @@ def test_no_contact_forces_but_the_zmp_the_motion_needs(sim):
     sim.step(q)
     assert np.linalg.norm(sim.zmp()[:2] - sim.com()[:2]) > 0.01
     assert not sim.fell()
+
+
+def _sequential_mimics(model, qpos):
+    """The joint equalities applied one by one, in model order (what FingerCoupling replaces)."""
+    for e in range(model.neq):
+        if model.eq_type[e] == mujoco.mjtEq.mjEQ_JOINT:
+            a = model.jnt_qposadr[model.eq_obj1id[e]]
+            b = model.jnt_qposadr[model.eq_obj2id[e]]
+            qpos[a] = model.eq_data[e, 0] + model.eq_data[e, 1] * qpos[b]
+
+
+def test_finger_coupling_equals_the_equalities_one_by_one(sim):
+    model = sim.world.model
+    coupling = FingerCoupling(model)
+    assert coupling.driven.size >= 4 and not coupling.chained  # fingers follow their gripper
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        qpos = rng.uniform(-1.0, 1.0, model.nq)
+        expected = qpos.copy()
+        _sequential_mimics(model, expected)
+        coupling.apply(qpos)
+        assert qpos.tobytes() == expected.tobytes()
+    coupling.chained = True  # the ordered fallback gives the same here
+    qpos = rng.uniform(-1.0, 1.0, model.nq)
+    expected = qpos.copy()
+    _sequential_mimics(model, expected)
+    coupling.apply(qpos)
+    assert qpos.tobytes() == expected.tobytes()
+
+
+def test_cross_product_rounds_like_numpy():
+    rng = np.random.default_rng(1)
+    for _ in range(2000):
+        a, b = rng.normal(size=3) * 10.0 ** rng.uniform(-4, 4), rng.normal(size=3)
+        assert _cross(a, b).tobytes() == np.cross(a, b).tobytes()

@@ -6,6 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from runtime.solvers import SolverError, nullspace_decompose, nullspace_solve
+from runtime.solvers.nullspace import FactorCache
 
 
 def eq1_reference(levels, damping=0.0):
@@ -151,3 +152,43 @@ def test_empty_stack_with_a_size():
     sol = nullspace_decompose([], n=4)
     np.testing.assert_array_equal(sol.qdot, np.zeros(4))
     assert sol.null_basis.shape == (4, 4)
+
+
+def _bits(sol):
+    return (sol.qdot.tobytes(), sol.parts.tobytes(), sol.ranks, sol.null_basis.tobytes())
+
+
+def test_factor_cache_gives_the_same_solution_bit_for_bit():
+    """Constant leading levels (a walk, a posture) reuse their SVDs; changing ones do not, and a
+    change of a leading level is noticed at once."""
+    rng = np.random.default_rng(3)
+    n = 30
+    walk = np.zeros((12, n))
+    walk[np.arange(12), np.arange(12)] = 1.0
+    chest = np.zeros((2, n))
+    chest[[0, 1], [12, 13]] = 1.0
+    cache = FactorCache()
+    for tick in range(12):
+        moving = rng.normal(size=(3, n))
+        lead = walk if tick < 8 else rng.normal(size=(12, n))  # the top level changes at 8
+        levels = [
+            (lead, rng.normal(size=12)),
+            (chest, rng.normal(size=2)),
+            (moving, rng.normal(size=3)),
+        ]
+        fresh = nullspace_decompose(levels, 1e-3)
+        cached = nullspace_decompose(levels, 1e-3, cache=cache)
+        assert _bits(cached) == _bits(fresh)
+    # a level changed in place is a new matrix, even with the same array object
+    J = rng.normal(size=(4, n))
+    levels = [(J, np.ones(4)), (rng.normal(size=(2, n)), np.ones(2))]
+    nullspace_decompose(levels, cache=cache)
+    J[0, 0] += 1.0
+    assert _bits(nullspace_decompose(levels, cache=cache)) == _bits(nullspace_decompose(levels))
+
+
+def test_factors_in_the_cache_cannot_be_written():
+    cache = FactorCache()
+    sol = nullspace_decompose([(np.eye(3)[:2], np.ones(2))], cache=cache)
+    with pytest.raises(ValueError, match="read-only"):
+        sol.null_basis[0, 0] = 1.0

@@ -61,3 +61,30 @@ def test_unknown_tasks_in_the_stack(robot, scene):
         ctrl.step(Stack(("e_walk", "e_nope")), state, world)
     with pytest.raises(StackError, match="no task 'e_x'"):
         ctrl.set_gain("e_x", 1.0)
+
+
+def test_the_qp_path_decomposes_eq1_only_when_asked_and_as_the_nullspace_path(robot, scene):
+    state, world = scene
+    tasks = paper_tasks(robot)
+    hqp = ControllerConfig(solver="hqp", joint_limit_gain=1.0)
+    out = StackController(robot, tasks, PAPER_GAINS, hqp).step(Stack(PAPER_STACK), state, world)
+    assert out.decomposition._solution is None  # not computed for q̇
+    plain = ControllerConfig(joint_limit_gain=1.0)
+    ref = StackController(robot, tasks, PAPER_GAINS, plain).step(Stack(PAPER_STACK), state, world)
+    for name in PAPER_STACK:
+        assert out.contributions[name].tobytes() == ref.contributions[name].tobytes()
+    assert out.ranks == ref.ranks
+    assert out.joint_limits.tobytes() == ref.joint_limits.tobytes()
+
+
+def test_repeated_ticks_with_constant_levels_match_a_fresh_controller(robot, scene):
+    """The controller's SVD cache changes nothing: each tick equals a new controller's."""
+    state, world = scene
+    tasks = paper_tasks(robot)
+    kept = StackController(robot, tasks, PAPER_GAINS)
+    for _ in range(3):
+        again = kept.step(Stack(PAPER_STACK), state, world)
+    fresh = StackController(robot, tasks, PAPER_GAINS)
+    fresh.step(Stack(PAPER_STACK), state, world)
+    first = fresh.step(Stack(PAPER_STACK), state, world)
+    assert again.qdot.tobytes() == first.qdot.tobytes()
