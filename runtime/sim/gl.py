@@ -5,10 +5,15 @@ in a short child process (creating an 8×8 context), because PyOpenGL binds its 
 import and cannot switch afterwards: the first that works is written to ``MUJOCO_GL`` and
 ``PYOPENGL_PLATFORM`` before this process creates any context. Neither working raises
 :class:`runtime.errors.MissingDependencyError` naming the Debian packages to install.
+
+The child process takes about half a second (a Python start and ``import mujoco``):
+:func:`prefetch_backend` starts it early, so that it runs while the scene and the walking pattern
+are built, and :func:`select_backend` only collects its answer.
 """
 
 from __future__ import annotations
 
+import atexit
 import importlib
 import os
 import subprocess
@@ -18,7 +23,7 @@ from typing import Any
 
 from runtime.errors import MissingDependencyError
 
-__all__ = ["BACKENDS", "gl_context_class", "select_backend"]
+__all__ = ["BACKENDS", "gl_context_class", "prefetch_backend", "select_backend"]
 
 BACKENDS: dict[str, str] = {  # backend -> Debian package that provides it
     "egl": "libegl-mesa0 (and libegl1, libgl1-mesa-dri)",
@@ -31,6 +36,49 @@ _PROBE = (
     "import importlib; m = importlib.import_module('mujoco.' + sys.argv[1]); "
     "c = m.GLContext(8, 8); c.make_current(); c.free()"
 )
+
+
+_PENDING: dict[str, subprocess.Popen[str]] = {}  # probes started by prefetch_backend
+
+
+def prefetch_backend() -> None:
+    """Start probing the first backend in the background (a no-op when ``MUJOCO_GL`` is set, a
+    backend was already selected, or a probe is running); :func:`select_backend` waits for it."""
+    if os.environ.get("MUJOCO_GL", "").strip() or select_backend.cache_info().currsize:
+        return
+    name = next(iter(BACKENDS))
+    if name not in _PENDING:
+        _PENDING[name] = _start_probe(name)
+
+
+def _start_probe(name: str) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-c", _PROBE, name],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def _probe(name: str) -> tuple[int, str]:
+    """(return code, stderr) of the probe of ``name``: the prefetched one, or a new one."""
+    proc = _PENDING.pop(name, None) or _start_probe(name)
+    try:
+        _, err = proc.communicate(timeout=60)
+    except subprocess.TimeoutExpired:  # as subprocess.run(timeout=60) does
+        proc.kill()
+        proc.communicate()
+        raise
+    return proc.returncode, err
+
+
+@atexit.register
+def _end_probes() -> None:
+    """Probes nobody waited for (the process rendered nothing) are ended with it."""
+    for proc in _PENDING.values():
+        proc.kill()
+        proc.communicate()
+    _PENDING.clear()
 
 
 @cache
@@ -46,14 +94,12 @@ def select_backend() -> str:
         return requested
     failures = []
     for name in BACKENDS:
-        probe = subprocess.run(
-            [sys.executable, "-c", _PROBE, name], capture_output=True, text=True, timeout=60
-        )
-        if probe.returncode == 0:
+        returncode, stderr = _probe(name)
+        if returncode == 0:
             os.environ["MUJOCO_GL"] = name
             os.environ.setdefault("PYOPENGL_PLATFORM", name)
             return name
-        lines = probe.stderr.strip().splitlines()
+        lines = stderr.strip().splitlines()
         failures.append(f"{name}: {lines[-1] if lines else 'failed'}")
     raise MissingDependencyError(
         "no off-screen OpenGL backend works ("

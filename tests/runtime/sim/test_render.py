@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 
 from runtime.errors import MissingDependencyError
-from runtime.sim import Simulation, sphere
+from runtime.sim import Simulation, gl, sphere
 from runtime.sim.gl import select_backend
 
 RADIUS = 0.04
@@ -103,5 +103,25 @@ def test_backend_is_chosen_automatically_when_unset(monkeypatch):
     try:
         assert select_backend() in ("egl", "osmesa")
     finally:
+        monkeypatch.undo()
+        select_backend.cache_clear()
+
+
+def test_a_prefetched_probe_chooses_the_same_backend(monkeypatch):
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    select_backend.cache_clear()
+    try:
+        chosen = select_backend()
+        monkeypatch.delenv("MUJOCO_GL", raising=False)
+        select_backend.cache_clear()
+        gl.prefetch_backend()
+        assert gl._PENDING  # running in the background
+        gl.prefetch_backend()  # a second call starts no second probe
+        assert len(gl._PENDING) == 1
+        assert select_backend() == chosen and not gl._PENDING
+        gl.prefetch_backend()  # a backend is chosen: nothing to probe
+        assert not gl._PENDING
+    finally:
+        gl._end_probes()
         monkeypatch.undo()
         select_backend.cache_clear()
