@@ -19,6 +19,7 @@ from runtime.perception import Perception, PerceptionNoise, make_perception
 from runtime.robots.model import RobotModel, load_robot
 from runtime.rules.engine import RuleEngine
 from runtime.sim import DriftSpec, Simulation, StillSpec, sphere
+from runtime.sim.gl import prefetch_backend
 from runtime.stack.controller import ControllerConfig, StackController
 from runtime.stack.stack import Stack
 from runtime.tasks.base import Task, make_task
@@ -68,6 +69,8 @@ class Components:
 
 
 def build_components(plan: MissionPlan, options: RunOptions) -> Components:
+    if options.frames or options.video or options.perception == "camera":
+        prefetch_backend()  # the GL probe runs while the scene and the walking pattern are built
     robot = load_robot(plan.robot)
     seed = plan.seed if options.seed is None else options.seed
     sim = _simulation(robot, plan, options, seed)
