@@ -11,16 +11,18 @@ of the tick wrapped in a timer, and prints:
   walking pattern, tasks, the first key frames) and the reports after the loop (log, plots),
   each timed apart;
 * **per stage of the tick** (DESIGN.md §4.1 order): the stage's own time (nested stages
-  subtracted: the rows add up to the loop) in ms per tick and in ms of wall time per simulated
-  second, its share of the loop, and its cost in units of the baseline tick of
+  subtracted: the rows add up to the loop), wall and CPU, in ms per tick and per simulated
+  second, its share of the loop's CPU time, and its CPU cost in units of the baseline tick of
   ``benchmarks/bench_solvers.py`` (the paper's stack: Jacobians + plain numpy eq. (1)) measured in
   the same process (``× np tick``); ``× np eq1`` is the same against the baseline solve alone;
-* the real-time factor (simulated time over the loop's wall time, as ``summary.json`` says), and
-  what it would be without the key frames and the video rendered inside the loop.
+* the real-time factor (simulated time over the loop's wall time, as ``summary.json`` says), the
+  one the CPU time allows (what a run gets on free cores), and both without the key frames and
+  the video rendered inside the loop.
 
-The baselines are measured before and after the missions, interleaved in rounds; their medians
-are the unit, so the ratios hold on a loaded machine where the absolute times do not. Timers cost
-about 1 µs per wrapped call, so a run is ~1-2 % slower than bare.
+CPU time (the process's, the software renderer's threads included) is the measure because the
+machine is shared: wall time includes the waits for a core. The baselines are measured before and
+after the missions, in rounds; their median CPU times are the unit. Timers cost about 1 µs per
+wrapped call, so a run is ~1-2 % slower than bare.
 """
 
 from __future__ import annotations
@@ -48,43 +50,63 @@ SHOWCASE = Path(__file__).resolve().parents[1] / "missions" / "grasp_while_walki
 
 @dataclass
 class StageTimer:
-    """Inclusive and exclusive (own) time of named, possibly nested stages."""
+    """Inclusive and exclusive (own) wall and CPU time of named, possibly nested stages.
+
+    CPU time is the process's (every thread: the software renderer's too); on a machine shared
+    with other work it varies much less than wall time, which includes the waits for a core.
+    """
 
     loop_stage: str = "tick: other"  # stages nested in this one are the loop's
-    own: dict[str, float] = field(default_factory=dict)  # loop stages
-    outside: dict[str, float] = field(default_factory=dict)  # setup and reports
+    own: dict[str, float] = field(default_factory=dict)  # loop stages, wall s
+    own_cpu: dict[str, float] = field(default_factory=dict)  # loop stages, CPU s
+    outside: dict[str, float] = field(default_factory=dict)  # setup and reports, wall s
     calls: dict[str, int] = field(default_factory=dict)
-    _stack: list[list[float]] = field(default_factory=list)  # [start, time of children]
+    _stack: list[list[float]] = field(default_factory=list)  # wall, CPU: start, of children
     _depth_in_loop: int = 0
+
+    def enter(self, name: str) -> list[float]:
+        """Start stage ``name``; give the returned frame to :meth:`exit`."""
+        frame = [time.perf_counter(), 0.0, time.process_time(), 0.0]
+        self._stack.append(frame)
+        self._depth_in_loop += name == self.loop_stage
+        return frame
+
+    def exit(self, name: str, frame: list[float]) -> None:
+        """End stage ``name`` (its own time: the elapsed time less its nested stages')."""
+        elapsed = time.perf_counter() - frame[0]
+        cpu = time.process_time() - frame[2]
+        self._stack.pop()
+        in_loop = self._depth_in_loop > 0
+        self._depth_in_loop -= name == self.loop_stage
+        if self._stack:
+            self._stack[-1][1] += elapsed
+            self._stack[-1][3] += cpu
+        bucket = self.own if in_loop else self.outside
+        bucket[name] = bucket.get(name, 0.0) + elapsed - frame[1]
+        if in_loop:
+            self.own_cpu[name] = self.own_cpu.get(name, 0.0) + cpu - frame[3]
+            self.calls[name] = self.calls.get(name, 0) + 1
 
     @contextmanager
     def stage(self, name: str) -> Iterator[None]:
-        frame = [time.perf_counter(), 0.0]
-        self._stack.append(frame)
-        entering = name == self.loop_stage
-        self._depth_in_loop += entering
-        in_loop = self._depth_in_loop > 0
+        frame = self.enter(name)
         try:
             yield
         finally:
-            elapsed = time.perf_counter() - frame[0]
-            self._stack.pop()
-            self._depth_in_loop -= entering
-            if self._stack:
-                self._stack[-1][1] += elapsed
-            bucket = self.own if in_loop else self.outside
-            bucket[name] = bucket.get(name, 0.0) + elapsed - frame[1]
-            if in_loop:
-                self.calls[name] = self.calls.get(name, 0) + 1
+            self.exit(name, frame)
 
     def wrap(self, owner: Any, attr: str, name: str) -> Callable[[], None]:
         """Time every call of ``owner.attr`` as stage ``name``; returns the undo."""
         original = getattr(owner, attr)
+        enter, exit_ = self.enter, self.exit
 
         @functools.wraps(original)
         def timed(*args: Any, **kwargs: Any) -> Any:
-            with self.stage(name):
+            frame = enter(name)
+            try:
                 return original(*args, **kwargs)
+            finally:
+                exit_(name, frame)
 
         setattr(owner, attr, timed)
         return lambda: setattr(owner, attr, original)
@@ -154,6 +176,7 @@ class RunResult:
     label: str
     summary: dict[str, Any]
     own: dict[str, float]
+    own_cpu: dict[str, float]
     outside: dict[str, float]
     calls: dict[str, int]
     compile_s: float
@@ -180,11 +203,13 @@ def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
     finally:
         for u in reversed(undo):
             u()
-    return RunResult(label, summary, timer.own, timer.outside, timer.calls, compile_s)
+    return RunResult(
+        label, summary, timer.own, timer.own_cpu, timer.outside, timer.calls, compile_s
+    )
 
 
 def baselines(rounds: int) -> dict[str, list[float]]:
-    """Seconds per call of bench_solvers' baselines: numpy eq. (1), and Jacobians + it."""
+    """CPU seconds per call of bench_solvers' baselines: numpy eq. (1), and Jacobians + it."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from bench_solvers import PaperStack, eq1_numpy
 
@@ -201,49 +226,56 @@ def baselines(rounds: int) -> dict[str, list[float]]:
     batch = 20
     for r in range(rounds):
         i = r % len(qs)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for _ in range(batch):
             eq1_numpy(levels[i])
-        out["solve"].append((time.perf_counter() - t0) / batch)
-        t0 = time.perf_counter()
+        out["solve"].append((time.process_time() - t0) / batch)
+        t0 = time.process_time()
         for _ in range(batch):
             eq1_numpy(stack.levels(qs[i]))
-        out["tick"].append((time.perf_counter() - t0) / batch)
+        out["tick"].append((time.process_time() - t0) / batch)
     return out
 
 
 def report(result: RunResult, base_tick: float, base_solve: float) -> None:
     s = result.summary
     ticks, sim_s, loop_s = s["ticks"], s["sim_time_s"], s["loop_s"]
+    loop_cpu = sum(result.own_cpu.values())
     print(
         f"\n== {result.label}: {s['outcome']} at t = {sim_s:.3f} s, {ticks} ticks; "
-        f"real-time factor {s['real_time_factor']:.2f}× (loop {loop_s:.2f} s, setup "
-        f"{s['setup_s']:.2f} s, run_mission {s['wall_time_s']:.2f} s + compile "
-        f"{result.compile_s:.2f} s)"
+        f"real-time factor {s['real_time_factor']:.2f}× (loop {loop_s:.2f} s wall, "
+        f"{loop_cpu:.2f} s CPU: {sim_s / loop_cpu:.2f}× on free cores); setup "
+        f"{s['setup_s']:.2f} s, run_mission {s['wall_time_s']:.2f} s, compile "
+        f"{result.compile_s:.2f} s"
     )
     for name, sec in sorted(result.outside.items(), key=lambda kv: -kv[1]):
         print(f"   outside the loop: {name:44s} {sec:8.3f} s")
     print(
-        f"   {'stage (own time)':44s} {'calls':>6s} {'ms/tick':>8s} {'ms/sim s':>9s} "
-        f"{'% loop':>7s} {'× np tick':>10s} {'× np eq1':>9s}"
+        f"   {'stage (own time)':40s} {'calls':>6s} {'ms/tick':>8s} {'CPU ms':>7s} "
+        f"{'ms/sim s':>9s} {'CPU ms/sim s':>12s} {'% CPU':>6s} {'× np tick':>10s} {'× np eq1':>9s}"
     )
-    total = 0.0
-    for name, sec in sorted(result.own.items(), key=lambda kv: -kv[1]):
-        per_tick = sec / ticks
-        total += sec
+    wall_total = 0.0
+    for name, cpu in sorted(result.own_cpu.items(), key=lambda kv: -kv[1]):
+        wall = result.own[name]
+        wall_total += wall
+        per_tick = cpu / ticks
         print(
-            f"   {name:44s} {result.calls[name]:6d} {1e3 * per_tick:8.3f} "
-            f"{1e3 * sec / sim_s:9.1f} {100 * sec / loop_s:6.1f}% "
-            f"{per_tick / base_tick:10.3f} {per_tick / base_solve:9.3f}"
+            f"   {name:40s} {result.calls[name]:6d} {1e3 * wall / ticks:8.3f} "
+            f"{1e3 * per_tick:7.3f} {1e3 * wall / sim_s:9.1f} {1e3 * cpu / sim_s:12.1f} "
+            f"{100 * cpu / loop_cpu:5.1f}% {per_tick / base_tick:10.3f} "
+            f"{per_tick / base_solve:9.3f}"
         )
     print(
-        f"   {'sum of stages':44s} {'':6s} {1e3 * total / ticks:8.3f} {1e3 * total / sim_s:9.1f} "
-        f"{100 * total / loop_s:6.1f}% {total / ticks / base_tick:10.3f}"
+        f"   {'sum of stages':40s} {'':6s} {1e3 * wall_total / ticks:8.3f} "
+        f"{1e3 * loop_cpu / ticks:7.3f} {1e3 * wall_total / sim_s:9.1f} "
+        f"{1e3 * loop_cpu / sim_s:12.1f} {'':6s} {loop_cpu / ticks / base_tick:10.3f}"
     )
     images = sum(result.own.get(k, 0.0) for k in _IMAGE_STAGES)
+    images_cpu = sum(result.own_cpu.get(k, 0.0) for k in _IMAGE_STAGES)
     print(
-        f"   key frames and video in the loop: {images:.2f} s; without them the real-time "
-        f"factor would be {sim_s / (loop_s - images):.2f}×"
+        f"   key frames and video in the loop: {images:.2f} s wall, {images_cpu:.2f} s CPU; "
+        f"without them the real-time factor would be {sim_s / (loop_s - images):.2f}× "
+        f"({sim_s / (loop_cpu - images_cpu):.2f}× on free cores)"
     )
 
 
@@ -276,8 +308,8 @@ def main() -> None:
     base_solve = statistics.median(samples["solve"] + after["solve"])
     base_tick = statistics.median(samples["tick"] + after["tick"])
     print(
-        f"{args.mission.name}: imports {IMPORT_S:.2f} s; baselines of bench_solvers (medians): "
-        f"numpy eq.(1) {1e6 * base_solve:.0f} µs, tick = Jacobians + numpy eq.(1) "
+        f"{args.mission.name}: imports {IMPORT_S:.2f} s; baselines of bench_solvers (median "
+        f"CPU time): numpy eq.(1) {1e6 * base_solve:.0f} µs, tick = Jacobians + numpy eq.(1) "
         f"{1e6 * base_tick:.0f} µs"
     )
     for result in results:
