@@ -25,8 +25,8 @@ def saturate_below_top(
     qdot: np.ndarray, top: np.ndarray, vmax: np.ndarray
 ) -> tuple[np.ndarray, float]:
     """(q̇ (n,), α): ``qdot`` with its part below ``top`` scaled by α to respect ``vmax`` (n,)."""
-    qdot, top, vmax = (np.asarray(x, dtype=float) for x in (qdot, top, vmax))
-    if np.all(np.abs(qdot) <= vmax):
+    qdot, top, vmax = np.asarray(qdot, float), np.asarray(top, float), np.asarray(vmax, float)
+    if (np.abs(qdot) <= vmax).all():  # the usual case, in two numpy calls
         return qdot, 1.0
     d = qdot - top
     alpha = 1.0

@@ -22,8 +22,8 @@ position and the vertical task). The CoM Jacobian is in world axes.
 from __future__ import annotations
 
 import weakref
-from functools import cached_property
-from typing import Literal
+from collections.abc import Callable
+from typing import Any, Generic, Literal, TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -47,6 +47,27 @@ SupportFoot = Literal["left", "right"]
 JacobianFrame = Literal["local", "world"]
 
 _PIN_FRAMES = {"local": pin.LOCAL, "world": pin.LOCAL_WORLD_ALIGNED}
+
+_T = TypeVar("_T")
+
+
+class _once(Generic[_T]):  # noqa: N801 (used like functools.cached_property)
+    """``functools.cached_property`` without its lock: Python 3.11 takes an RLock on every first
+    read, a few µs each, and a state is built (and read) every control tick."""
+
+    def __init__(self, fn: Callable[[Any], _T]) -> None:
+        self.fn = fn
+        self.name = fn.__name__
+        self.__doc__ = fn.__doc__
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj: Any, cls: type | None = None) -> _T:
+        if obj is None:
+            return self  # type: ignore[return-value]
+        value = obj.__dict__[self.name] = self.fn(obj)
+        return value
 
 
 class KinematicState:
@@ -90,7 +111,7 @@ class KinematicState:
         self._frame_ids = _FRAMES.setdefault(robot, {})
 
     # -- indices ---------------------------------------------------------------------------------
-    @cached_property
+    @_once
     def controlled_v(self) -> np.ndarray:
         """Velocity indices (30,) of the controlled joints, in eq. (13) order."""
         return controlled_v(self.robot)
@@ -124,7 +145,7 @@ class KinematicState:
         return np.array(self.placement(frame).rotation)
 
     # -- Jacobians -------------------------------------------------------------------------------
-    @cached_property
+    @_once
     def base_map(self) -> np.ndarray:
         """K (6, nc): base twist caused by the controlled joints with the support sole fixed.
 
@@ -137,7 +158,7 @@ class KinematicState:
         sole_to_base = (base_in_world.inverse() * self.placement(sole)).action  # (6, 6)
         return -sole_to_base @ Js[:, self.controlled_v]
 
-    @cached_property
+    @_once
     def _velocity_map(self) -> np.ndarray:
         """T (nv, nc): full velocity v = T q̇_c (base from K, controlled joints, others 0)."""
         T = _selection(self.robot).copy()
@@ -158,7 +179,7 @@ class KinematicState:
         """Eliminate the base from any Jacobian (m, nv) -> (m, nc): ``J_c + J_b K``."""
         return J_full @ self._velocity_map
 
-    @cached_property
+    @_once
     def _com(self) -> tuple[np.ndarray, np.ndarray]:
         Jc = pin.jacobianCenterOfMass(self.robot.model, self.data, False)  # (3, nv)
         J = self.support_fixed(np.asarray(Jc))

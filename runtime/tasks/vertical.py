@@ -30,6 +30,7 @@ is parallel to a, w = 0: no error.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,11 +50,20 @@ _FADE = 0.5  # sin 30°: below this ‖z_rh × a‖ the task fades out
 def vertical_reference(y_rh: np.ndarray, z_rh: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """y_ref (3,): unit normal of the plane (axis, z_rh), with the sign nearest to y_rh."""
     n = pin.skew(z_rh) @ axis  # z_rh × a (np.cross is slow on 3-vectors)
-    norm = float(np.linalg.norm(n))
+    return _reference(y_rh, n, _norm(n))
+
+
+def _reference(y_rh: np.ndarray, n: np.ndarray, norm: float) -> np.ndarray:
+    """:func:`vertical_reference` from n = z_rh × a (3,) and its norm (n is divided in place)."""
     if norm < _PARALLEL:
         return np.array(y_rh, dtype=float)
     n /= norm
     return n if float(n @ y_rh) >= 0.0 else -n
+
+
+def _norm(v: np.ndarray) -> float:
+    """‖v‖ with ``np.linalg.norm``'s arithmetic (√(v·v)), without its call overhead."""
+    return math.sqrt(float(v.dot(v)))
 
 
 @register
@@ -91,10 +101,13 @@ class Vertical(Task):
         )
 
     def _weight(self, R: np.ndarray) -> float:
+        return self._fade(_norm(pin.skew(R[:, 2]) @ self._axis))
+
+    def _fade(self, norm: float) -> float:
+        """w from ‖z_rh × a‖ (the fixed weight if the task has one)."""
         if self.weight is not None:
             return float(self.weight)
-        s = float(np.linalg.norm(pin.skew(R[:, 2]) @ self._axis)) / _FADE
-        return min(1.0, s) ** 2
+        return min(1.0, norm / _FADE) ** 2
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
         R = state.placement(self._frame).rotation
@@ -106,14 +119,17 @@ class Vertical(Task):
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         R = state.placement(self._frame).rotation
-        w = self._weight(R)
-        return w * (R[:, 1] - self._y_ref(R)), w * self._jacobian(R, state)
+        n = pin.skew(R[:, 2]) @ self._axis  # z_rh × a, for both w and y_ref
+        norm = _norm(n)
+        w = self._fade(norm)
+        y_ref = self._ref if self._ref is not None else _reference(R[:, 1], n, norm)
+        return w * (R[:, 1] - y_ref), w * self._jacobian(R, state)
 
     def _jacobian(self, R: np.ndarray, state: KinematicState) -> np.ndarray:
         # −[y]× R ω_l = −R (e_y × ω_l) = −R (ω_z, 0, −ω_x): from the local Jacobian, which the
         # gripper's other tasks already asked for
         w = state.jacobian(self._frame, "local")  # (6, nc)
-        return np.outer(R[:, 2], w[3]) - np.outer(R[:, 0], w[5])
+        return R[:, 2, None] * w[3] - R[:, 0, None] * w[5]  # np.outer's products, fewer calls
 
     def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
         R = state.placement(self._frame).rotation
