@@ -74,6 +74,7 @@ class Stabilizer:
         self.leg_v = {side: robot.group_v(f"{side}_leg") for side in profile.feet}
         self.soles = {side: robot.frame_id(f.frame) for side, f in profile.feet.items()}
         self.controlled_q = np.array([robot.joint(j).idx_q for j in controlled])
+        self._damping = gains.damping * np.eye(6)  # of A = J Jᵀ + λI, made once
         self.reset(robot.q_reference)
 
     def reset(self, q0: np.ndarray) -> None:
@@ -146,6 +147,6 @@ class Stabilizer:
         for side, idx in self.legs.items():
             J = pin.getFrameJacobian(model, data, self.soles[side], pin.LOCAL_WORLD_ALIGNED)
             J_leg = J[:, self.leg_v[side]]  # (6, 6)
-            A = J_leg @ J_leg.T + self.gains.damping * np.eye(6)
+            A = J_leg @ J_leg.T + self._damping
             out[idx] = controlled[idx] + J_leg.T @ np.linalg.solve(A, wanted)
         return out
