@@ -18,10 +18,12 @@ the :mod:`.stabilizer` on the leg references) and ``kinematic`` (:mod:`.kinemati
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
+import mujoco
 import numpy as np
 import pinocchio as pin
 
@@ -40,10 +42,18 @@ from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGai
 from runtime.sim.truth import FallLimits, FootContact, has_fallen
 from runtime.sim.world import World
 
-__all__ = ["MODES", "GroundTruth", "Simulation"]
+__all__ = ["MODES", "GroundTruth", "Simulation", "Snapshot"]
 
 Foot = Literal["left", "right"]
 SupportPhase = Literal["left", "right", "double"]
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """The simulation's state at one instant (a copy of its ``mujoco.MjData``), for rendering
+    later what the cameras saw then (:meth:`Simulation.snapshot`)."""
+
+    data: mujoco.MjData
 
 
 @dataclass(frozen=True)
@@ -368,8 +378,11 @@ class Simulation:
             raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
         return optical_frame(self.world.data, self.world.cameras[camera])
 
-    def render(self, camera: str, style: RenderStyle | None = None) -> np.ndarray:
-        """Image (height, width, 3) uint8 of a robot camera of the profile, now.
+    def render(
+        self, camera: str, style: RenderStyle | None = None, at: Snapshot | None = None
+    ) -> np.ndarray:
+        """Image (height, width, 3) uint8 of a robot camera of the profile, now (or as it was
+        at a :meth:`snapshot`).
 
         ``style`` defaults to :data:`runtime.sim.render.ROBOT_STYLE` (no skybox, reflections or
         shadows; the robot drawn with its collision meshes).
@@ -378,18 +391,29 @@ class Simulation:
             spec = self.robot.profile.cameras[camera]
         except KeyError:
             raise unknown_name("camera", camera, self.robot.profile.cameras) from None
-        return self._render(camera, spec.width, spec.height, style or ROBOT_STYLE)
+        return self._render(camera, spec.width, spec.height, style or ROBOT_STYLE, at)
 
-    def render_external(self, style: RenderStyle | None = None) -> np.ndarray:
-        """Image of the external camera that follows the robot (for the video)."""
+    def render_external(
+        self, style: RenderStyle | None = None, at: Snapshot | None = None
+    ) -> np.ndarray:
+        """Image of the external camera that follows the robot (for the video), now (or at a
+        :meth:`snapshot`)."""
         w, h = self.scene.config.external.resolution
-        return self._render("external", w, h, style or EXTERNAL_STYLE)
+        return self._render("external", w, h, style or EXTERNAL_STYLE, at)
 
-    def _render(self, camera: str, width: int, height: int, style: RenderStyle) -> np.ndarray:
+    def snapshot(self) -> Snapshot:
+        """The scene as it is now, to render later: :meth:`render` ``at`` it gives the images of
+        now, pixel for pixel (a copy of MuJoCo's data, under 1 ms; a render costs 10-200 ms)."""
+        return Snapshot(copy.copy(self.world.data))
+
+    def _render(
+        self, camera: str, width: int, height: int, style: RenderStyle, at: Snapshot | None
+    ) -> np.ndarray:
         if self._renderer is None:
             self._renderer = OffscreenRenderer(self.world.model)
         cam = self.world.cameras[camera]
-        return self._renderer.render(self.world.data, cam, width, height, style)
+        data = self.world.data if at is None else at.data
+        return self._renderer.render(data, cam, width, height, style)
 
     def close_renderer(self) -> None:
         """Free the OpenGL context, if one was made."""

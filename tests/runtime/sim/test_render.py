@@ -125,3 +125,22 @@ def test_a_prefetched_probe_chooses_the_same_backend(monkeypatch):
         gl._end_probes()
         monkeypatch.undo()
         select_backend.cache_clear()
+
+
+def test_a_snapshot_renders_later_what_the_cameras_saw_then(robot):
+    s = Simulation(
+        robot, objects=[sphere("ball", RADIUS, "red", (1.0, -0.2, 1.0))], mode="dynamic", seed=3
+    )
+    s.reset()
+    q = s.q[s.controlled_q].copy()
+    for _ in range(20):
+        s.step(q)
+    then = {"left": s.render("left"), "external": s.render_external()}
+    snap = s.snapshot()
+    q[s.controlled.index("head_1_joint")] += 0.3  # the head turns, the robot moves on
+    for _ in range(20):
+        s.step(q)
+    assert not np.array_equal(s.render("left"), then["left"])
+    assert np.array_equal(s.render("left", at=snap), then["left"])
+    assert np.array_equal(s.render_external(at=snap), then["external"])
+    s.close_renderer()
