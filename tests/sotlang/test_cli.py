@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sotlang.cli import main
@@ -147,7 +148,6 @@ FAST = ["--mode", "kinematic", "--perception", "oracle", "--no-video"]
     [
         ("stand_and_succeed", 0, "success"),
         ("stand_and_fail", 1, "failure"),
-        ("ball_behind", 3, "error"),
     ],
 )
 def test_run_exit_code_follows_the_outcome(
@@ -160,6 +160,32 @@ def test_run_exit_code_follows_the_outcome(
     assert summary["outcome"] == outcome
     assert f"{mission}: {outcome.upper()}" in out and f"Run directory: {out_dir}" in out
     assert (out_dir / "events.jsonl").is_file() and (out_dir / "log.npz").is_file()
+
+
+def test_an_internal_fault_exits_3_with_the_run_directory_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from runtime.engine.engine import Engine
+
+    real_tick = Engine.tick
+
+    def tick(self: Engine) -> None:
+        if self.k == 40:
+            raise ZeroDivisionError("a bug in the engine")
+        real_tick(self)
+
+    monkeypatch.setattr(Engine, "tick", tick)
+    out_dir = tmp_path / "run"
+    code, out, _ = run(
+        ["run", str(RUN / "stand_and_succeed.sot"), *FAST, "--out", str(out_dir)], capsys
+    )
+    assert code == 3
+    summary = json.loads((out_dir / "summary.json").read_text())
+    assert summary["outcome"] == "error" and summary["ticks"] == 40
+    assert summary["reason"] == "internal error: ZeroDivisionError: a bug in the engine"
+    assert "ZeroDivisionError" in (out_dir / "error.txt").read_text()
+    assert np.load(out_dir / "log.npz")["t"].size == 40
+    assert "stand_and_succeed: ERROR" in out
 
 
 def test_run_applies_set_and_seed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
