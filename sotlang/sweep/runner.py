@@ -23,7 +23,7 @@ from sotlang.sweep.draws import Draw, draw_runs
 from sotlang.sweep.report import run_entry, skeleton, write_report
 from sotlang.sweep.stats import aggregate
 from sotlang.sweep.vary import SweepUsageError, Varied, resolve_vary, si_text
-from sotlang.sweep.work import WorkItem
+from sotlang.sweep.work import WorkItem, faults_supported
 
 __all__ = ["BACKENDS", "SweepOptions", "default_jobs", "sweep"]
 
@@ -74,6 +74,13 @@ def _validate(o: SweepOptions) -> None:
         RunOptions(mode=o.mode, perception=o.perception, solver=o.solver)
     except ValueError as exc:
         raise SweepUsageError(str(exc)) from None
+    if o.faults and faults_supported():
+        from sotlang.faults import FaultError, parse_faults
+
+        try:
+            parse_faults(dict(o.faults), o.mode)  # the runs would each refuse a bad one
+        except FaultError as exc:
+            raise SweepUsageError(str(exc)) from None
 
 
 def _overrides(o: SweepOptions, varied: list[Varied], d: Draw) -> dict[str, str]:

@@ -131,13 +131,13 @@ def test_fixed_sets_and_faults_are_forwarded(
 ) -> None:
     fake = FakeBackend()
     monkeypatch.setattr(runner, "_backend", fake)
-    args = ["--runs", "2", "--set", "wait=0.25s", "--fault", "drop=0.2", "--video"]
+    args = ["--runs", "2", "--set", "wait=0.25s", "--fault", "drop_frames=0.2", "--video"]
     code, r = _sweep(tmp_path, *args, "--vary", "ball.at=±1cm", "--timeout", "30")
     assert code == 0
     assert all(i.overrides == {"wait": "0.25s"} and i.video for i in fake.items)
-    assert all(i.faults == {"drop": "0.2"} for i in fake.items)
+    assert all(i.faults == {"drop_frames": "0.2"} for i in fake.items)
     assert all(set(i.positions) == {"ball"} for i in fake.items)
-    assert r["options"]["fault"] == {"drop": "0.2"} and r["options"]["timeout_s"] == 30.0
+    assert r["options"]["fault"] == {"drop_frames": "0.2"} and r["options"]["timeout_s"] == 30.0
     assert r["options"]["faults_forwarded"] == faults_supported()
     if not faults_supported():
         assert "not applied" in capsys.readouterr().err
@@ -171,6 +171,8 @@ def test_a_broken_sweep_exits_3(tmp_path: Path, monkeypatch: pytest.MonkeyPatch)
         (["--runs", "2", "--set", "wiat=1s"], ["not a valid mission"]),
         (["--runs", "2", "--address", "127.0.0.1:6379"], ["--backend ray"]),
         (["--runs", "2", "--fault", "nonsense"], ["--fault: expected NAME=VALUE"]),
+        (["--runs", "2", "--fault", "dorp_frames=0.2"], ["unknown fault", "'drop_frames'"]),
+        (["--runs", "2", "--fault", "push=(0, 0.3, 0) m/s @ 1 s"], ["needs --mode dynamic"]),
     ],
 )
 def test_misuse_exits_2_before_running(

@@ -1,5 +1,6 @@
-"""sotlang sweep end to end, on worker processes: the drawn values reach the runs, and a worker
-that dies costs its run only. Short missions in kinematic/oracle mode: seconds per sweep."""
+"""sotlang sweep end to end, on worker processes: the drawn values and the faults reach the
+runs, and a worker that dies costs its run only. Short missions in kinematic/oracle mode:
+seconds per sweep."""
 
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ pytestmark = pytest.mark.slow
 def test_varied_values_and_seeds_reach_every_run(tmp_path: Path) -> None:
     out = tmp_path / "sweep"
     args = ["--runs", "4", "--jobs", "2", "--seed", "11", "--out", str(out)]
+    args += ["--fault", "drop_frames=0.3"]
     code = main(
         ["sweep", FIXTURE, *FAST, *args, "--vary", "wait=0.3s..0.6s", "--vary", "ball.at=±10cm"]
     )
@@ -34,6 +36,7 @@ def test_varied_values_and_seeds_reach_every_run(tmp_path: Path) -> None:
         summary = json.loads((run / "summary.json").read_text())
         assert summary["outcome"] == "success" and summary["seed"] == e["seed"]
         assert summary["mode"] == "kinematic" and summary["perception"] == "oracle"
+        assert summary["perception_stats"]["noise"]["drop_rate"] == 0.3  # --fault reached it
         assert e["metrics"]["sim_time_s"] == summary["sim_time_s"]
         wait = e["varied"]["wait"]
         waits.add(wait)
