@@ -7,7 +7,8 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 
 def test_the_runtime_example_runs():
     text = README.read_text(encoding="utf-8")
-    start = text.index("```python\nfrom runtime.robots.model import load_robot") + len("```python\n")
+    fence = "```python\n"
+    start = text.index(fence + "from runtime.robots.model import load_robot") + len(fence)
     code = text[start : text.index("```", start)]
     scope: dict = {}
     exec(compile(code, "README.md", "exec"), scope)
