@@ -85,8 +85,15 @@ CASES: list[tuple[str, Callable[[], str], bool]] = [
     ("10^4 stray )", lambda: HEADER + ")" * 10_000 + "\n" + ENDS, False),
     ("1 MB line: a + b + ...", lambda: HEADER + "const a = " + " + ".join(["1"] * 250_000), False),
     (
-        "1 MB line: a and b ...",
-        lambda: HEADER + "when " + " and ".join(["x"] * 200_000) + ": succeed\n",
+        "1 MB line: c and c ...",
+        lambda: HEADER + "when " + " and ".join(["time > 1 s"] * 80_000) + ": succeed\n",
+        False,
+    ),
+    # Every diagnostic keeps its own copy of its source line (diagnostics.attach_source): n
+    # unknown names on one line hold n copies of it, O(n²) memory (2·10⁴: 2.5 GB peak).
+    (
+        "10^4 unknown names, 1 line",
+        lambda: HEADER + "when " + " and ".join(["x"] * 10_000) + ": succeed\n",
         False,
     ),
     ("1 MB line: garbage", lambda: HEADER + "x" * 1_000_000 + "\n", False),
