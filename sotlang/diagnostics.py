@@ -77,12 +77,19 @@ class Diagnostic:
 
 
 def attach_source(diagnostics: Iterable[Diagnostic], text: str, path: str) -> list[Diagnostic]:
-    """Give each diagnostic of ``path`` the text of its first line, for the caret display."""
+    """Give each diagnostic of ``path`` the text of its first line, for the caret display.
+
+    Diagnostics on the same line share one string: n errors on one long line cost the line
+    once, not n times."""
     index = LineIndex(text, path)
+    lines: dict[int, str] = {}
     out = []
     for d in diagnostics:
         if d.source_line is None and d.span.path == path:
-            d = replace(d, source_line=index.line_text(d.span.line))
+            line = lines.get(d.span.line)
+            if line is None:
+                line = lines[d.span.line] = index.line_text(d.span.line)
+            d = replace(d, source_line=line)
         out.append(d)
     return out
 

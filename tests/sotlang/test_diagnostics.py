@@ -48,3 +48,14 @@ def test_a_zero_width_span_still_gets_a_caret() -> None:
     (d,) = sotlang.lint_text("", "empty.sot")
     assert d.code == "E003"
     assert render_text([d]).split("\n")[3].endswith("^")
+
+
+def test_diagnostics_on_one_line_share_its_text() -> None:
+    """Thousands of errors on one long line must not copy the line for each (memory n²)."""
+    import sotlang
+
+    line = "when " + " and ".join(f"active(t{i})" for i in range(2000)) + ': fail "x"'
+    text = "mission m\nrobot talos\n" + line + "\n"
+    diags = [d for d in sotlang.lint_text(text) if d.span.line == 3]
+    assert len(diags) >= 2000
+    assert len({id(d.source_line) for d in diags}) == 1
