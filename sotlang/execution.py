@@ -9,7 +9,6 @@ fast.
 
 from __future__ import annotations
 
-import os
 import sys
 import time
 from collections.abc import Callable, Mapping
@@ -74,10 +73,9 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
         solver=options.solver,
         seed=options.seed,
         video=options.video,
+        view=options.view and _can_view(),
         **({"faults": options.faults} if options.faults is not None else {}),
     )
-    if options.view:
-        _explain_view()
     show = sys.stderr.isatty() if options.progress is None else options.progress
     if not show:
         return run_mission(plan, engine_options)
@@ -85,19 +83,18 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
         return run_mission(plan, engine_options, bar.update)
 
 
-def _explain_view() -> None:
-    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        print(
-            "sotlang run: --view needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
-            "running headless — the run directory has the video and key frames",
-            file=sys.stderr,
-        )
-    else:
-        print(
-            "sotlang run: --view is not available in this version; running headless — "
-            "watch video.mp4 in the run directory",
-            file=sys.stderr,
-        )
+def _can_view() -> bool:
+    """Whether ``--view`` can open a window; if not, say so and run headless."""
+    from runtime.engine.viewer import display_available
+
+    if display_available():
+        return True
+    print(
+        "sotlang run: --view needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+        "running headless — the run directory has the video and key frames",
+        file=sys.stderr,
+    )
+    return False
 
 
 class _ProgressDisplay:

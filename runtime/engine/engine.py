@@ -19,6 +19,7 @@ from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan
 from runtime.engine.rules_apply import Outcome, RuleEffects, apply_firings
 from runtime.engine.setup import Components, build_components
+from runtime.engine.viewer import LiveViewer
 from runtime.engine.world import EngineWorld
 from runtime.errors import RuntimeFault
 from runtime.perception.estimate import ObjectEstimate
@@ -61,6 +62,7 @@ class Engine:
             self.robot, self.sim, self.c.tasks, self.c.providers, self.c.controller.limits
         )
         self._data = self.robot.create_data()
+        self.viewer = LiveViewer(self.sim) if options.view else None
         seed = plan.seed if options.seed is None else options.seed
         self._rng = np.random.default_rng([seed, 0xAC7])  # torque noise, apart from the rest
         f = options.faults
@@ -122,6 +124,8 @@ class Engine:
             support=gait.support,
             support_foot=gait.support_foot,
         )
+        if self.viewer is not None:
+            self.viewer.update(self.t + self.dt)
         tick_ms = 1e3 * (time.perf_counter() - start)
         self.on_tick(self._row(t, state, result, gait, TickTiming(solve_ms, tick_ms)))
         self.k += 1
@@ -236,6 +240,12 @@ class Engine:
         self._next_video += 1.0 / self.options.video_fps
         inset = self._last_left if self._last_left is not None else self.sim.render("left")
         self.on_video(self.sim.render_external(), inset)
+
+    def close(self) -> None:
+        """Close the viewer window, if any (the run directory is the recorder's)."""
+        if self.viewer is not None:
+            self.viewer.close()
+            self.viewer = None
 
     def key_images(self) -> dict[str, np.ndarray]:
         """The external view and the left camera's image now (paper Figs. 6–7)."""

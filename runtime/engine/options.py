@@ -31,6 +31,7 @@ class RunOptions:
     qp_solver: str = "osqp"
     seed: int | None = None
     video: bool = True
+    view: bool = False  # MuJoCo's passive viewer on the run (needs a display)
     video_fps: float = 15.0
     frames: bool = True
     plots: bool = True

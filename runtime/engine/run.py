@@ -103,6 +103,9 @@ def run_mission(
     finally:
         with contextlib.suppress(Exception):
             recorder.finish()
+        if engine is not None:
+            with contextlib.suppress(Exception):
+                engine.close()
     if engine is not None:
         on_event(_record(engine, outcome.status, [outcome.reason]))
     summary = _summary(plan, options, engine, outcome, events, recorder, timing)
