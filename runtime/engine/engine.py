@@ -10,13 +10,13 @@ configuration is logged as ``q``; the commanded one as ``q_ref``.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from runtime.engine.options import RunOptions
-from runtime.engine.plan import MissionPlan
+from runtime.engine.plan import MissionPlan, ObjectPlan
 from runtime.engine.rules_apply import Outcome, RuleEffects, apply_firings
 from runtime.engine.setup import Components, build_components
 from runtime.engine.viewer import LiveViewer
@@ -26,6 +26,7 @@ from runtime.perception.estimate import ObjectEstimate
 from runtime.perception.pinhole import CameraView
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
+from runtime.sim.camera_worker import CameraWorker
 from runtime.stack.controller import TickResult
 from runtime.walking.reference import LegReference
 
@@ -73,8 +74,15 @@ class Engine:
             )
         self._next_camera = 0.0
         self._next_video = 0.0
-        self._last_left: np.ndarray | None = None
+        self._last_left: np.ndarray | None = None  # the left image of the last frame delivered
+        self._left_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
+        self._delivered = -np.inf  # capture time of the last frame delivered
         self._pixels: dict[str, np.ndarray] = {}
+        self._cameras = (
+            CameraWorker(self.sim)
+            if options.vision_thread and self.c.perception.needs_images
+            else None
+        )
         # the log row's NaN fillers (shared, read-only: the log copies every value)
         self._no_error = {name: _nan(task.dim) for name, task in self.c.tasks.items()}
         self._grip_frames = [
@@ -133,49 +141,54 @@ class Engine:
 
     # -- stages --------------------------------------------------------------------------------
     def _sense(self, t: float, state: KinematicState) -> None:
+        """Capture a stereo frame on a camera tick (rendered and processed in the camera
+        worker when there is one), then let the perception deliver what is due and predict."""
         perception = self.c.perception
-        self._pixels = {}
         if t + 1e-9 >= self._next_camera:
             self._next_camera += 1.0 / self.plan.camera_hz
-            views = []
-            for cam in self.plan.cameras:
-                rotation, position = self.sim.camera_frame(cam)
-                image = self.sim.render(cam) if perception.needs_images else None
-                if cam == "left" and image is not None:
-                    self._last_left = image
-                views.append(
-                    CameraView(cam, self.robot.profile.cameras[cam], rotation, position, image)
-                )
-            truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
-            hidden: tuple[str, ...] = ()
-            if self.options.faults.occluded(t):
-                hidden = tuple(truth)
-                views = [self._occlude(view, truth) for view in views]
-            perception.observe(t, views, truth, hidden)
+            self._capture(t)
+        perception.predict(t)
+        self._pixels = {}
+        delivered = perception.last_delivered()
+        if delivered is not None and delivered > self._delivered:
+            self._delivered = delivered
+            self._last_left = self._left_images.pop(delivered, self._last_left)
+            for old in [k for k in list(self._left_images) if k < delivered]:
+                del self._left_images[old]
             self._pixels = {
                 ch.pixel(cam, name): est.pixels.get(cam, _NAN2)
                 for name, est in perception.estimates().items()
                 for cam in self.plan.cameras
             }
-        perception.predict(t)
 
-    def _occlude(self, view: CameraView, truth: dict[str, np.ndarray]) -> CameraView:
-        """``view`` with a grey disc painted over each object's image (an occlusion fault)."""
-        if view.image is None:
-            return view
-        import cv2
+    def _capture(self, t: float) -> None:
+        """The camera tick at ``t``: the cameras' poses and the objects' true positions now,
+        the images from a snapshot of now (rendered later, in the worker, if there is one)."""
+        perception = self.c.perception
+        poses = {cam: self.sim.camera_frame(cam) for cam in self.plan.cameras}
+        truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
+        hidden = tuple(truth) if self.options.faults.occluded(t) else ()
+        specs = self.robot.profile.cameras
+        if not perception.needs_images:
+            views = [CameraView(c, specs[c], *poses[c], None) for c in self.plan.cameras]
+            perception.observe(t, views, truth, hidden)
+            return
+        images = self._cameras.grab(self.plan.cameras) if self._cameras else None
 
-        image = view.image.copy()
-        for obj in self.plan.objects:
-            centre = view.project(truth[obj.name], obj.radius)
-            if not np.all(np.isfinite(centre)):
-                continue
-            depth = float(np.linalg.norm(view.to_camera(truth[obj.name])))
-            r = 1.6 * view.focal_px * obj.radius / max(depth, obj.radius) + 3.0  # px, with margin
-            cv2.circle(image, (int(centre[0]), int(centre[1])), int(r), (128, 128, 128), -1)
-        if view.name == "left":
-            self._last_left = image
-        return CameraView(view.name, view.spec, view.rotation, view.position, image)
+        def make_views() -> list[CameraView]:
+            rendered = images() if images is not None else self._render_now()
+            views = [CameraView(c, specs[c], *poses[c], rendered[c]) for c in self.plan.cameras]
+            if hidden:
+                views = [_occlude(view, self.plan.objects, truth) for view in views]
+            for view in views:
+                if view.name == "left" and view.image is not None:
+                    self._left_images[t] = view.image  # the video's inset, once delivered
+            return views
+
+        perception.observe(t, make_views, truth, hidden, executor=self._cameras)
+
+    def _render_now(self) -> dict[str, np.ndarray]:
+        return {cam: self.sim.render(cam) for cam in self.plan.cameras}
 
     def _disturb(self, t: float) -> None:
         """Apply this tick's physical faults: pushes on the base, torque noise on the joints."""
@@ -242,10 +255,14 @@ class Engine:
         self.on_video(self.sim.render_external(), inset)
 
     def close(self) -> None:
-        """Close the viewer window, if any (the run directory is the recorder's)."""
+        """Close the viewer window and the camera worker, if any (the run directory is the
+        recorder's)."""
         if self.viewer is not None:
             self.viewer.close()
             self.viewer = None
+        if self._cameras is not None:
+            self._cameras.shutdown(cancel_futures=True)
+            self._cameras = None
 
     def key_images(self) -> dict[str, np.ndarray]:
         """The external view and the left camera's image now (paper Figs. 6–7)."""
@@ -343,3 +360,22 @@ def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
     import pinocchio as pin
 
     return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w
+
+
+def _occlude(
+    view: CameraView, objects: Sequence[ObjectPlan], truth: Mapping[str, np.ndarray]
+) -> CameraView:
+    """``view`` with a grey disc painted over each object's image (an occlusion fault)."""
+    if view.image is None:
+        return view
+    import cv2
+
+    image = view.image.copy()
+    for obj in objects:
+        centre = view.project(truth[obj.name], obj.radius)
+        if not np.all(np.isfinite(centre)):
+            continue
+        depth = float(np.linalg.norm(view.to_camera(truth[obj.name])))
+        r = 1.6 * view.focal_px * obj.radius / max(depth, obj.radius) + 3.0  # px, with margin
+        cv2.circle(image, (int(centre[0]), int(centre[1])), int(r), (128, 128, 128), -1)
+    return CameraView(view.name, view.spec, view.rotation, view.position, image)

@@ -22,6 +22,12 @@ class RunOptions:
     ``video_fps`` is the rate of the external view in ``video.mp4``; ``video`` False skips it.
     ``seed`` overrides the mission's seed when given. ``faults`` are injected faults: camera frame
     drops, pixel noise, latency, occlusions, actuator noise, pushes (:mod:`runtime.engine.faults`).
+
+    ``vision_latency`` (s) is the time from a frame's capture to the Kalman filter, the vision
+    loop's own delay (a ``latency`` fault adds to it). It gives the vision loop time to work:
+    with ``vision_thread`` (the default) each stereo frame is rendered, segmented and
+    triangulated in a thread beside the control loop, which collects it when it is due. Where
+    the work runs never changes a result (:mod:`runtime.perception.base`), only the wall time.
     """
 
     out: Path
@@ -37,6 +43,8 @@ class RunOptions:
     plots: bool = True
     max_time: float = 120.0
     physics_dt: float = 0.001
+    vision_latency: float = 0.03  # s, capture to filter: the vision loop's own delay
+    vision_thread: bool = True  # render and process frames beside the control loop
     faults: Faults = field(default_factory=Faults)  # what goes wrong (runtime.engine.faults)
 
     def __post_init__(self) -> None:
@@ -46,5 +54,7 @@ class RunOptions:
         ):
             if value not in choices:
                 raise RuntimeFault(f"unknown {label} {value!r}; choices: {', '.join(choices)}")
+        if not self.vision_latency >= 0.0:
+            raise RuntimeFault(f"vision_latency must be ≥ 0 s, got {self.vision_latency!r}")
         if not self.max_time > 0.0:
             raise RuntimeFault(f"max_time must be > 0 s, got {self.max_time!r}")

@@ -144,7 +144,8 @@ def _simulation(robot: RobotModel, plan: MissionPlan, options: RunOptions, seed:
 def _perception(plan: MissionPlan, options: RunOptions, seed: int) -> Perception:
     objects = [PerceivedObject(o.name, o.color, o.radius, prior=o.position) for o in plan.objects]
     f = options.faults
-    noise = PerceptionNoise(f.pixel_noise, f.drop_rate, f.latency, seed)
+    latency = options.vision_latency + f.latency  # s, the vision loop's delay and the fault's
+    noise = PerceptionNoise(f.pixel_noise, f.drop_rate, latency, seed)
     return make_perception(options.perception, objects, noise=noise, cameras=plan.cameras)
 
 

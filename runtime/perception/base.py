@@ -5,9 +5,18 @@ capture time and the stereo pair (each :class:`CameraView` carrying its pose at 
 for ``camera``, the rendered image); per control tick (200 Hz) it calls :meth:`Perception.predict`
 and reads :meth:`Perception.estimate`. Between the two, for every frame:
 
-    detect (segmentation, or geometry for the oracle)  →  drop? (``drop_rate``)
+    drop? (``drop_rate``)  →  detect (segmentation, or geometry for the oracle)
     → pixel noise (``pixel_sigma``)  →  stereo triangulation with covariance
     →  delay line (``latency``)  →  track (gating, Kalman update at the capture time)
+
+The paper runs vision and control as two loops, "a Kalman filter is used to synchronize the two
+process loops" (§IV). So may this one: ``observe`` can take the views as a function that makes
+them (renders the images) and an executor to run it in, with the detection and the
+triangulation, while the control loop goes on. The frame reaches the filter ``latency`` after its
+capture either way; :meth:`Perception.predict` waits for the work then if it is not done. All
+random draws (drop, then the pixel noise of each object in each camera) happen in ``observe``, in
+capture order, and the worker changes nothing but its own frame and the frame counts, so where
+the work runs never changes a result.
 
 A subclass only implements :meth:`Perception.detect`; ``kind`` labels every estimate.
 """
@@ -16,8 +25,10 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
+from concurrent.futures import Executor, Future
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any, ClassVar
 
 import numpy as np
@@ -82,10 +93,11 @@ class Perception(ABC):
         self._tracks = {
             o.name: ObjectTrack(self.tracker_config, _array(o.prior), t0) for o in objects
         }
-        self._queue: DelayLine[_Frame] = DelayLine()
+        self._queue: DelayLine[_Frame | Future[_Frame]] = DelayLine()
         self._latest: dict[str, _Frame] = {}
         self._now = t0
         self._last_capture = -math.inf
+        self._delivered: float | None = None
         self._frames = self._dropped = 0
         self._stereo_counts = {n: dict.fromkeys(("both", "one", "none"), 0) for n in names}
         self._rejections: dict[str, dict[str, int]] = {n: {} for n in names}
@@ -101,14 +113,21 @@ class Perception(ABC):
     def observe(
         self,
         t: float,
-        views: Views,
+        views: Views | Callable[[], Views],
         truth: Mapping[str, np.ndarray] | None = None,
         hidden: Collection[str] = (),
+        *,
+        executor: Executor | None = None,
     ) -> None:
         """A camera tick: the stereo pair captured at time ``t`` (s). ``truth`` maps object
         names to true world positions (3,) (the oracle's input; ``camera`` ignores it).
         ``hidden`` names objects occluded in this frame (an injected fault): they are not
-        detected in any view, whatever the images show."""
+        detected in any view, whatever the images show.
+
+        ``views`` may be a function that returns them (it renders the images; it is not called
+        for a dropped frame). With an ``executor`` (one worker: frames are processed in capture
+        order), that function, the detection and the triangulation run there, and the frame
+        is collected when it is due (``t + latency``)."""
         if t < self._last_capture or t < self._now:
             raise PerceptionError(
                 f"{self.kind} perception: frame captured at t = {t!r} s arrives after "
@@ -116,19 +135,14 @@ class Perception(ABC):
             )
         self._last_capture = t
         self._frames += 1
-        ordered = self._ordered(views)
+        item: _Frame | Future[_Frame]
         if self._rng.random() < self.noise.drop_rate:
             self._dropped += 1
-            frame = _Frame(t, True)
+            item = _Frame(t, True)
         else:
-            found = self.detect(ordered, truth)
-            for name in hidden:
-                if name in found:
-                    found[name] = tuple(Detection.missing("occluded") for _ in ordered)
-            detections = self._noisy(found)
-            points = {n: self._triangulate(n, ordered, d) for n, d in detections.items()}
-            frame = _Frame(t, False, detections, points)
-        self._queue.push(t + self.noise.latency, frame)
+            job = partial(self._process, t, views, truth, tuple(hidden), self._draw_noise())
+            item = executor.submit(job) if executor is not None else job()
+        self._queue.push(t + self.noise.latency, item)
         self.predict(t)
 
     def predict(self, t: float) -> None:
@@ -139,12 +153,22 @@ class Perception(ABC):
                 f"t = {self._now!r} s"
             )
         self._now = t
-        for frame in self._queue.pop_ready(t):
+        for item in self._queue.pop_ready(t):
+            frame = item.result() if isinstance(item, Future) else item
+            self._delivered = frame.t
             for name, track in self._tracks.items():
                 point = frame.points.get(name)
                 if point is not None and point.ok:
                     track.deliver(self._measurement(name, frame.t, point), t)
                 self._latest[name] = frame
+
+    def pending(self) -> int:
+        """Frames captured and not yet delivered to the filter."""
+        return len(self._queue)
+
+    def last_delivered(self) -> float | None:
+        """Capture time (s) of the last frame delivered to the filter (dropped or not), if any."""
+        return self._delivered
 
     def estimate(self, name: str) -> ObjectEstimate:
         """The estimate of object ``name`` at the current time."""
@@ -220,20 +244,39 @@ class Perception(ABC):
             )
         return tuple(by_name[c] for c in self.cameras)
 
-    def _noisy(
-        self, detections: dict[str, tuple[Detection, ...]]
-    ) -> dict[str, tuple[Detection, ...]]:
+    def _draw_noise(self) -> np.ndarray | None:
+        """The pixel noise (objects, cameras, 2) of one frame, or None without noise; drawn for
+        every object in every camera, seen or not, so that the random stream stays stable."""
         s = self.noise.pixel_sigma
         if s <= 0.0:
-            return detections
-        out = {}
-        for name in self.objects:
-            noisy = []
-            for d in detections[name]:
-                noise = self._rng.normal(0.0, s, 2)  # drawn even when unused: stable streams
-                noisy.append(d.with_pixel(d.pixel + noise) if d.ok else d)
-            out[name] = tuple(noisy)
-        return out
+            return None
+        return np.array([[self._rng.normal(0.0, s, 2) for _ in self.cameras] for _ in self.objects])
+
+    def _process(
+        self,
+        t: float,
+        views: Views | Callable[[], Views],
+        truth: Mapping[str, np.ndarray] | None,
+        hidden: tuple[str, ...],
+        noise: np.ndarray | None,
+    ) -> _Frame:
+        """One frame from capture to stereo points: render (when ``views`` is a function),
+        detect, hide, add ``noise``, triangulate."""
+        ordered = self._ordered(views() if callable(views) else views)
+        found = self.detect(ordered, truth)
+        for name in hidden:
+            if name in found:
+                found[name] = tuple(Detection.missing("occluded") for _ in ordered)
+        if noise is not None:
+            found = {
+                name: tuple(
+                    d.with_pixel(d.pixel + noise[i, c]) if d.ok else d
+                    for c, d in enumerate(found[name])
+                )
+                for i, name in enumerate(self.objects)
+            }
+        points = {n: self._triangulate(n, ordered, d) for n, d in found.items()}
+        return _Frame(t, False, found, points)
 
     def _measurement(self, name: str, t: float, point: StereoPoint) -> Measurement:
         views, radius, sigma = point.views, self.objects[name].radius, self.sigma_px

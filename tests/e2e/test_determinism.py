@@ -17,9 +17,9 @@ SHOWCASE = Path(__file__).resolve().parents[2] / "missions" / "grasp_while_walki
 TIMING = {"wall_time_s", "setup_s", "loop_s", "real_time_factor", "tick_ms", "solve_ms", "out"}
 
 
-def run(out: Path, mode: str, perception: str) -> Path:
+def run(out: Path, mode: str, perception: str, **options: object) -> Path:
     plan = compile_mission(sotlang.load(SHOWCASE))
-    options = RunOptions(
+    run_options = RunOptions(
         out=out,
         mode=mode,
         perception=perception,
@@ -27,16 +27,28 @@ def run(out: Path, mode: str, perception: str) -> Path:
         frames=False,
         plots=False,
         max_time=2.6,  # the first steps of the walk, the ball drifting
+        **options,  # type: ignore[arg-type]
     )
-    run_mission(plan, options)
+    run_mission(plan, run_options)
     return out
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("mode", "perception"), [("kinematic", "oracle"), ("dynamic", "camera")])
 def test_two_runs_are_identical(tmp_path, mode, perception):
-    a = run(tmp_path / "a", mode, perception)
-    b = run(tmp_path / "b", mode, perception)
+    assert_identical(run(tmp_path / "a", mode, perception), run(tmp_path / "b", mode, perception))
+
+
+@pytest.mark.slow
+def test_the_camera_thread_changes_no_result(tmp_path):
+    """Frames rendered and processed beside the control loop, or inline at capture: the same
+    run (the thread only saves wall time)."""
+    a = run(tmp_path / "a", "kinematic", "camera", vision_thread=True)
+    b = run(tmp_path / "b", "kinematic", "camera", vision_thread=False)
+    assert_identical(a, b)
+
+
+def assert_identical(a: Path, b: Path) -> None:
     assert (a / "events.jsonl").read_bytes() == (b / "events.jsonl").read_bytes()
     sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
     assert {k: v for k, v in sa.items() if k not in TIMING} == {

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import sotlang
+from runtime.engine import RunOptions
 
 SHOWCASE = Path(__file__).resolve().parents[2] / "missions" / "grasp_while_walking.sot"
 
@@ -31,7 +32,8 @@ def test_the_showcase_still_succeeds(fault, tmp_path):
     if name == "occlusion":
         log = np.load(tmp_path / "log.npz")
         t = log["t"]
-        window = (t >= 3.0) & (t < 3.5)
+        late = RunOptions.vision_latency  # pixels are logged when they reach the filter
+        window = (t >= 3.0 + late) & (t < 3.5 + late)
         assert not np.isfinite(log["pixel/left/ball"][window, 0]).any()
         err = np.linalg.norm(log["object/ball/estimate"] - log["object/ball/world"], axis=1)
         assert err[window].max() < 0.05  # the filter bridges the gap

@@ -39,10 +39,10 @@ def test_an_occlusion_hides_the_objects_and_the_filter_coasts(tmp_path, percepti
     summary, log = run(tmp_path, quick(0.9), mode="kinematic", perception=perception, faults=faults)
     assert summary["outcome"] == "success"
     assert summary["faults"]["occlusions_s"] == [[0.3, 0.6]]
-    t, px = log["t"], log["pixel/left/ball"]
-    seen = np.isfinite(px[:, 0])
-    assert not seen[(t >= 0.3) & (t < 0.6)].any()
-    assert seen[t < 0.3].any() and seen[t >= 0.6].any()
+    t, px = log["t"], log["pixel/left/ball"]  # logged when the frame reaches the filter
+    seen, late = np.isfinite(px[:, 0]), RunOptions.vision_latency
+    assert not seen[(t >= 0.3 + late) & (t < 0.6 + late)].any()
+    assert seen[t < 0.3 + late].any() and seen[t >= 0.6 + late].any()
     est, true = log["object/ball/estimate"], log["object/ball/world"]
     assert np.linalg.norm(est - true, axis=1).max() < 0.01  # a still ball: the filter holds it
 

@@ -127,3 +127,55 @@ def test_misuse_is_reported_with_the_facts():
         OraclePerception(BALL + BALL)
     with pytest.raises(PerceptionError, match=r"drop_rate=1\.0"):
         PerceptionNoise(drop_rate=1.0)
+
+
+def _run_deferred(perception, executor, duration=1.5, rate=30.0):
+    """As :func:`_run`, the views given as a function run by ``executor`` (None: inline);
+    returns (estimates, capture times of the frames whose views were made)."""
+    out, made, frames = [], [], 0
+    for k in range(round(duration * 200)):
+        t = k * 0.005
+        if math.floor(t * rate + 1e-9) >= frames:
+
+            def views(t=t):
+                made.append(t)
+                return VIEWS
+
+            perception.observe(t, views, {"ball": _truth(t)}, executor=executor)
+            frames += 1
+        perception.predict(t)
+        out.append(perception.estimate("ball"))
+    return out, made
+
+
+def test_frames_processed_in_an_executor_give_the_same_estimates_as_inline():
+    from concurrent.futures import ThreadPoolExecutor
+
+    noise = PerceptionNoise(pixel_sigma=0.5, drop_rate=0.2, latency=0.03, seed=3)
+    inline, made_inline = _run_deferred(OraclePerception(BALL, noise=noise, tracker=CV), None)
+    with ThreadPoolExecutor(1) as pool:
+        p = OraclePerception(BALL, noise=noise, tracker=CV)
+        threaded, made_threaded = _run_deferred(p, pool)
+    assert made_inline == made_threaded
+    assert p.summary()["dropped"] > 0 and len(made_inline) == 45 - p.summary()["dropped"]
+    for a, b in zip(inline, threaded, strict=True):
+        assert (a.status, a.frame_t) == (b.status, b.frame_t)
+        assert np.array_equal(a.position, b.position, equal_nan=True)
+        assert np.array_equal(a.pixels["left"], b.pixels["left"], equal_nan=True)
+    assert p.last_delivered() is not None and p.pending() <= 1
+
+
+def test_a_deferred_frame_is_collected_when_due_and_its_errors_surface_there():
+    from concurrent.futures import ThreadPoolExecutor
+
+    p = OraclePerception(BALL, noise=PerceptionNoise(latency=0.03), tracker=CV)
+
+    def broken():
+        raise PerceptionError("render failed")
+
+    with ThreadPoolExecutor(1) as pool:
+        p.observe(0.0, broken, {"ball": _truth(0.0)}, executor=pool)  # no error yet
+        assert p.pending() == 1 and p.last_delivered() is None
+        p.predict(0.025)
+        with pytest.raises(PerceptionError, match="render failed"):
+            p.predict(0.03)

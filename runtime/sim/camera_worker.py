@@ -1,0 +1,90 @@
+"""The robot's cameras rendered in a thread of their own, beside the control loop.
+
+The paper's robot runs vision at 30 Hz and control at 200 Hz as two loops (§IV). Here the
+control loop takes a :meth:`CameraWorker.grab` at each camera tick — a snapshot of the scene
+(a copy of MuJoCo's data, well under 1 ms) — and the images are rendered from it later, in the
+worker's thread, with the worker's own OpenGL context (a context is current in one thread only).
+MuJoCo's physics and render calls release the GIL, so on two cores the software renderer draws
+the stereo pair (~10 ms) while the control loop steps the physics.
+
+The worker has one thread: jobs run in the order they were submitted. A snapshot renders pixel
+for pixel what the main renderer would have drawn at that instant (the same model and style).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import numpy as np
+
+from runtime.sim.render import ROBOT_STYLE, OffscreenRenderer
+
+if TYPE_CHECKING:
+    from runtime.sim.simulation import Simulation
+
+__all__ = ["CameraWorker", "Images"]
+
+T = TypeVar("T")
+Images = Callable[[], dict[str, np.ndarray]]  # call it in the worker's thread
+
+
+class CameraWorker(Executor):
+    """One thread, one OpenGL context: renders snapshots of ``sim``'s robot cameras."""
+
+    def __init__(self, sim: Simulation) -> None:
+        self._sim = sim
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="cameras")
+        self._renderer: OffscreenRenderer | None = None
+        self._thread: threading.Thread | None = None
+        self._jobs: list[Future[Any]] = []  # submitted, maybe not done
+
+    def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
+        """Run ``fn(*args, **kwargs)`` in the worker's thread (after the jobs before it)."""
+        future = self._pool.submit(fn, *args, **kwargs)
+        self._jobs = [f for f in self._jobs if not f.done()]
+        self._jobs.append(future)
+        return future
+
+    def grab(self, cameras: Sequence[str]) -> Images:
+        """Snapshot the scene now; returns the function that renders ``cameras`` from it
+        (name -> (H, W, 3) uint8, row 0 at the top), to be called in the worker's thread."""
+        specs = self._sim.robot.profile.cameras
+        ids = {cam: self._sim.world.cameras[cam] for cam in cameras}
+        snapshot = self._sim.snapshot()
+
+        def render() -> dict[str, np.ndarray]:
+            renderer = self._own_renderer()
+            return {
+                cam: renderer.render(
+                    snapshot.data, ids[cam], specs[cam].width, specs[cam].height, ROBOT_STYLE
+                )
+                for cam in cameras
+            }
+
+        return render
+
+    def _own_renderer(self) -> OffscreenRenderer:
+        here = threading.current_thread()
+        if self._thread is not None and here is not self._thread:
+            raise RuntimeError(
+                f"CameraWorker: images rendered in thread {here.name!r}; its OpenGL context is "
+                f"current in {self._thread.name!r} only (call grab()'s function through submit)"
+            )
+        if self._renderer is None:
+            self._thread = here
+            self._renderer = OffscreenRenderer(self._sim.world.model)
+        return self._renderer
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        """Finish (or cancel) the jobs, free the OpenGL context in its thread, end the thread."""
+        if cancel_futures:
+            for future in self._jobs:
+                future.cancel()  # those not started yet
+        self._jobs = []
+        if self._renderer is not None:
+            renderer, self._renderer = self._renderer, None
+            self._pool.submit(renderer.close)
+        self._pool.shutdown(wait=wait)
