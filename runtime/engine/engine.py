@@ -78,11 +78,11 @@ class Engine:
         self._left_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
         self._delivered = -np.inf  # capture time of the last frame delivered
         self._pixels: dict[str, np.ndarray] = {}
+        threads = options.vision_thread
         self._cameras = (
-            CameraWorker(self.sim)
-            if options.vision_thread and self.c.perception.needs_images
-            else None
+            CameraWorker(self.sim) if threads and self.c.perception.needs_images else None
         )
+        self._video_worker = CameraWorker(self.sim) if threads and options.video else None
         # the log row's NaN fillers (shared, read-only: the log copies every value)
         self._no_error = {name: _nan(task.dim) for name, task in self.c.tasks.items()}
         self._grip_frames = [
@@ -248,11 +248,20 @@ class Engine:
                     )
 
     def _video(self, t: float) -> None:
+        """A video frame, due at ``video_fps``: the external view with the left image the
+        filter last received as the inset (rendered now when perception renders none).
+        With a video worker, both are rendered from a snapshot and written there, in order."""
         if not self.options.video or t + 1e-9 < self._next_video:
             return
         self._next_video += 1.0 / self.options.video_fps
-        inset = self._last_left if self._last_left is not None else self.sim.render("left")
-        self.on_video(self.sim.render_external(), inset)
+        inset = self._last_left
+        if self._video_worker is None:
+            left = inset if inset is not None else self.sim.render("left")
+            self.on_video(self.sim.render_external(), left)
+            return
+        self._video_worker.throttle(_VIDEO_BACKLOG)
+        images = self._video_worker.grab(("external",) if inset is not None else VIDEO_VIEWS)
+        self._video_worker.submit(_write_video_frame, self.on_video, images, inset)
 
     def close(self) -> None:
         """Close the viewer window and the camera worker, if any (the run directory is the
@@ -263,6 +272,9 @@ class Engine:
         if self._cameras is not None:
             self._cameras.shutdown(cancel_futures=True)
             self._cameras = None
+        if self._video_worker is not None:
+            self._video_worker.shutdown()  # the frames it holds are written first
+            self._video_worker = None
 
     def key_images(self) -> dict[str, np.ndarray]:
         """The external view and the left camera's image now (paper Figs. 6–7)."""
@@ -344,6 +356,18 @@ class Engine:
 
 
 _SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
+VIDEO_VIEWS = ("external", "left")
+_VIDEO_BACKLOG = 4  # video frames waiting in the worker, at most (each holds a snapshot)
+
+
+def _write_video_frame(
+    write: Callable[[np.ndarray, np.ndarray | None], None],
+    images: Callable[[], dict[str, np.ndarray]],
+    inset: np.ndarray | None,
+) -> None:
+    """Render a grabbed video frame and write it (in the video worker's thread)."""
+    rendered = images()
+    write(rendered["external"], inset if inset is not None else rendered["left"])
 
 
 def _nan(n: int) -> np.ndarray:

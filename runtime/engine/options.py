@@ -26,8 +26,9 @@ class RunOptions:
     ``vision_latency`` (s) is the time from a frame's capture to the Kalman filter, the vision
     loop's own delay (a ``latency`` fault adds to it). It gives the vision loop time to work:
     with ``vision_thread`` (the default) each stereo frame is rendered, segmented and
-    triangulated in a thread beside the control loop, which collects it when it is due. Where
-    the work runs never changes a result (:mod:`runtime.perception.base`), only the wall time.
+    triangulated in a thread beside the control loop, which collects it when it is due, and the
+    video's frames are rendered and written in another. Where the work runs never changes a
+    result (:mod:`runtime.perception.base`), only the wall time.
     """
 
     out: Path
@@ -44,7 +45,7 @@ class RunOptions:
     max_time: float = 120.0
     physics_dt: float = 0.001
     vision_latency: float = 0.03  # s, capture to filter: the vision loop's own delay
-    vision_thread: bool = True  # render and process frames beside the control loop
+    vision_thread: bool = True  # cameras and video rendered beside the control loop
     faults: Faults = field(default_factory=Faults)  # what goes wrong (runtime.engine.faults)
 
     def __post_init__(self) -> None:

@@ -101,11 +101,11 @@ def run_mission(
         outcome = Outcome("error", f"internal error: {type(exc).__name__}: {exc}")
         (options.out / "error.txt").write_text(traceback.format_exc(), encoding="utf-8")
     finally:
-        with contextlib.suppress(Exception):
-            recorder.finish()
-        if engine is not None:
+        if engine is not None:  # first: the video worker writes the frames it holds
             with contextlib.suppress(Exception):
                 engine.close()
+        with contextlib.suppress(Exception):
+            recorder.finish()
     if engine is not None:
         on_event(_record(engine, outcome.status, [outcome.reason]))
     summary = _summary(plan, options, engine, outcome, events, recorder, timing)

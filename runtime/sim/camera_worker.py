@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
-from runtime.sim.render import ROBOT_STYLE, OffscreenRenderer
+from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer, RenderStyle
 
 if TYPE_CHECKING:
     from runtime.sim.simulation import Simulation
@@ -39,32 +39,57 @@ class CameraWorker(Executor):
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="cameras")
         self._renderer: OffscreenRenderer | None = None
         self._thread: threading.Thread | None = None
-        self._jobs: list[Future[Any]] = []  # submitted, maybe not done
+        self._jobs: list[Future[Any]] = []  # submitted and not collected yet
 
     def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
-        """Run ``fn(*args, **kwargs)`` in the worker's thread (after the jobs before it)."""
+        """Run ``fn(*args, **kwargs)`` in the worker's thread (after the jobs before it).
+
+        A job that failed raises its error here, at the next submit (or :meth:`throttle`), if
+        nobody collected it."""
+        self._collect()
         future = self._pool.submit(fn, *args, **kwargs)
-        self._jobs = [f for f in self._jobs if not f.done()]
         self._jobs.append(future)
         return future
 
+    def throttle(self, limit: int) -> None:
+        """Wait until fewer than ``limit`` jobs are unfinished (a bound on the snapshots held)."""
+        while len(self._jobs) >= limit:
+            self._jobs[0].result()
+            self._collect()
+
+    def _collect(self) -> None:
+        """Forget the finished jobs; raise the first error among them."""
+        done = [f for f in self._jobs if f.done()]
+        self._jobs = [f for f in self._jobs if not f.done()]
+        for future in done:
+            error = None if future.cancelled() else future.exception()
+            if error is not None:
+                raise error
+
     def grab(self, cameras: Sequence[str]) -> Images:
         """Snapshot the scene now; returns the function that renders ``cameras`` from it
-        (name -> (H, W, 3) uint8, row 0 at the top), to be called in the worker's thread."""
-        specs = self._sim.robot.profile.cameras
-        ids = {cam: self._sim.world.cameras[cam] for cam in cameras}
+        (name -> (H, W, 3) uint8, row 0 at the top), to be called in the worker's thread.
+        ``external`` is the video's view (its resolution and style), the others the robot's."""
+        views = {cam: self._view(cam) for cam in cameras}
         snapshot = self._sim.snapshot()
 
         def render() -> dict[str, np.ndarray]:
             renderer = self._own_renderer()
             return {
-                cam: renderer.render(
-                    snapshot.data, ids[cam], specs[cam].width, specs[cam].height, ROBOT_STYLE
-                )
-                for cam in cameras
+                cam: renderer.render(snapshot.data, cam_id, width, height, style)
+                for cam, (cam_id, width, height, style) in views.items()
             }
 
         return render
+
+    def _view(self, camera: str) -> tuple[int, int, int, RenderStyle]:
+        """(MuJoCo camera id, width, height, style) of ``camera``."""
+        sim = self._sim
+        if camera == "external":
+            width, height = sim.scene.config.external.resolution
+            return sim.world.cameras[camera], width, height, EXTERNAL_STYLE
+        spec = sim.robot.profile.cameras[camera]
+        return sim.world.cameras[camera], spec.width, spec.height, ROBOT_STYLE
 
     def _own_renderer(self) -> OffscreenRenderer:
         here = threading.current_thread()
@@ -83,6 +108,9 @@ class CameraWorker(Executor):
         if cancel_futures:
             for future in self._jobs:
                 future.cancel()  # those not started yet
+        else:
+            for future in self._jobs:
+                future.exception()  # wait for it; its error is the caller's to collect
         self._jobs = []
         if self._renderer is not None:
             renderer, self._renderer = self._renderer, None

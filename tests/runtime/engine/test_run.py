@@ -119,6 +119,41 @@ def test_run_directory_has_plots_frames_and_video(finished):
     assert (out / "video.mp4").stat().st_size > 1000
 
 
+def _video_frames(path) -> list[np.ndarray]:
+    import cv2
+
+    capture, frames = cv2.VideoCapture(str(path)), []
+    ok, frame = capture.read()
+    while ok:
+        frames.append(frame)
+        ok, frame = capture.read()
+    return frames
+
+
+@pytest.mark.parametrize("perception", ["oracle", "camera"])
+def test_the_video_worker_writes_every_frame_in_order(tmp_path, perception):
+    """Video frames rendered and written in their own thread: the same video as inline."""
+    videos = []
+    for threaded in (True, False):
+        out = tmp_path / str(threaded)
+        options = RunOptions(
+            out=out,
+            mode="kinematic",
+            perception=perception,
+            frames=False,
+            plots=False,
+            video_fps=20.0,
+            max_time=0.5,
+            vision_thread=threaded,
+        )
+        run_mission(look_plan(rules=()), options)
+        videos.append(_video_frames(out / "video.mp4"))
+    threaded_frames, inline_frames = videos
+    assert len(threaded_frames) == len(inline_frames) == 10
+    assert all(np.array_equal(a, b) for a, b in zip(threaded_frames, inline_frames, strict=True))
+    assert not np.array_equal(threaded_frames[0], threaded_frames[-1])  # the robot moved
+
+
 def test_max_time_ends_a_mission_without_an_ending(tmp_path):
     plan = look_plan(rules=())
     options = RunOptions(
