@@ -8,6 +8,9 @@
 
 The engine returns the firings; the caller applies their actions together afterwards, so that file
 order never changes what a condition sees.
+
+Conditions are compiled once (:mod:`runtime.rules.compiled`); the facts that made a condition
+true (*why*) are formatted by :func:`~runtime.rules.expr.evaluate` only when its rule fires.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from runtime.rules.actions import Action
+from runtime.rules.compiled import Condition, compile_condition
 from runtime.rules.expr import Expr, RuleState, evaluate
 
 __all__ = ["Firing", "Rule", "RuleEngine"]
@@ -54,17 +58,18 @@ class RuleEngine:
 
     rules: tuple[Rule, ...]
     _edges: list[_Edge] = field(init=False)
+    _tests: list[Condition] = field(init=False)
 
     def __post_init__(self) -> None:
         self._edges = [_Edge() for _ in self.rules]
+        self._tests = [compile_condition(rule.condition) for rule in self.rules]
 
     def step(self, state: RuleState) -> list[Firing]:
         """Evaluate every rule on ``state`` (at ``state.time``) and return those that fire now."""
         t = state.time
         firings: list[Firing] = []
-        for rule, edge in zip(self.rules, self._edges, strict=True):
-            value, why = evaluate(rule.condition, state)
-            if not value:
+        for rule, edge, test in zip(self.rules, self._edges, self._tests, strict=True):
+            if not test(state):
                 edge.was_true, edge.true_since, edge.fired = False, None, False
                 continue
             if not edge.was_true:
@@ -73,6 +78,7 @@ class RuleEngine:
             held = t - edge.true_since
             if not edge.fired and (rule.hold is None or held + _TIME_EPS >= rule.hold):
                 edge.fired = True
+                why = evaluate(rule.condition, state)[1]  # the same reads: the same facts
                 shown = why if rule.hold is None else (*why, f"held for {held:.3g} s")
                 firings.append(Firing(rule, shown))
         return firings

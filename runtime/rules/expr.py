@@ -19,6 +19,8 @@ from dataclasses import dataclass
 from typing import Protocol
 
 __all__ = [
+    "ARITHMETIC",
+    "COMPARISONS",
     "FUNCTIONS",
     "And",
     "BinOp",
@@ -153,13 +155,14 @@ class Not:
 
 Expr = Const | Call | BinOp | Compare | And | Or | Not
 
-_ARITH: dict[str, Callable[[float, float], float]] = {
+ARITHMETIC: dict[str, Callable[[float, float], float]] = {
     "+": operator.add,
     "-": operator.sub,
     "*": operator.mul,
     "/": lambda a, b: a / b if b != 0 else math.copysign(math.inf, a) if a else math.nan,
 }
-_COMPARE: dict[str, Callable[[float, float], bool]] = {
+"""Arithmetic operator -> function of two floats (x / 0 is ±inf, 0 / 0 NaN: no exception)."""
+COMPARISONS: dict[str, Callable[[float, float], bool]] = {
     "<": operator.lt,
     "<=": operator.le,
     ">": operator.gt,
@@ -167,6 +170,7 @@ _COMPARE: dict[str, Callable[[float, float], bool]] = {
     "==": operator.eq,
     "!=": operator.ne,
 }
+"""Comparison operator -> function of two floats."""
 
 
 def evaluate(expr: Expr, state: RuleState) -> tuple[Value, Why]:
@@ -184,11 +188,11 @@ def evaluate(expr: Expr, state: RuleState) -> tuple[Value, Why]:
         case BinOp(op, left, right):
             lv, _ = evaluate(left, state)
             rv, _ = evaluate(right, state)
-            return _ARITH[op](float(lv), float(rv)), ()
+            return ARITHMETIC[op](float(lv), float(rv)), ()
         case Compare(op, left, right):
             lv, _ = evaluate(left, state)
             rv, _ = evaluate(right, state)
-            result = _COMPARE[op](float(lv), float(rv))
+            result = COMPARISONS[op](float(lv), float(rv))
             shown_op = op if result else _NEGATED[op]
             return result, (f"{left.text()} = {float(lv):.4g} {shown_op} {float(rv):.4g}",)
         case And(terms):

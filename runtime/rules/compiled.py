@@ -1,0 +1,107 @@
+"""Rule conditions compiled once into closures, for the per-tick test of every rule.
+
+:func:`~runtime.rules.expr.evaluate` walks the tree and formats the *why* of every comparison on
+every call; a tick only needs the condition's value, and the *why* only on the rare tick where a
+rule fires. :func:`compile_condition` turns a tree into nested closures that compute the value
+alone, with the same arithmetic as :func:`evaluate` in the same order (the same ``float``
+conversions, operators and short-circuits), so both give the same value, bit for bit, and read
+the same signals. The engine asks :func:`evaluate` for the *why* when a rule fires: signals are
+reads of the tick's state (:class:`~runtime.rules.expr.RuleState`), so they read the same again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from runtime.rules.expr import (
+    ARITHMETIC,
+    COMPARISONS,
+    FUNCTIONS,
+    And,
+    BinOp,
+    Call,
+    Compare,
+    Const,
+    Expr,
+    Not,
+    Or,
+    RuleState,
+    Value,
+)
+
+__all__ = ["Condition", "compile_condition"]
+
+Condition = Callable[[RuleState], Value]
+"""A compiled condition: the value :func:`evaluate` gives, without the *why*."""
+
+_Number = Callable[[RuleState], float]
+
+
+def compile_condition(expr: Expr) -> Condition:
+    """A closure computing ``evaluate(expr, state)[0]`` (the tree is walked once, here)."""
+    match expr:
+        case Const(value):
+            return lambda state: value
+        case Call(name, args):
+            return _call(name, args)
+        case BinOp(op, left, right):
+            arith = ARITHMETIC[op]
+            lf, rf = _number(left), _number(right)
+            return lambda state: arith(lf(state), rf(state))
+        case Compare(op, left, right):
+            return _compare(op, left, right)
+        case And(terms):
+            return _all(tuple(compile_condition(t) for t in terms))
+        case Or(terms):
+            return _any(tuple(compile_condition(t) for t in terms))
+        case Not(term):
+            inner = compile_condition(term)
+            return lambda state: not inner(state)
+    raise TypeError(f"not a condition node: {expr!r}")
+
+
+def _call(name: str, args: tuple[str | float, ...]) -> Condition:
+    """A signal read through the :data:`FUNCTIONS` registry, its arguments bound."""
+    read = FUNCTIONS[name]
+    if not args:
+        return lambda state: read(state)
+    if len(args) == 1:
+        (a,) = args
+        return lambda state: read(state, a)
+    if len(args) == 2:
+        a, b = args
+        return lambda state: read(state, a, b)
+    return lambda state: read(state, *args)
+
+
+def _number(expr: Expr) -> _Number:
+    """``float(value)`` of an operand, as :func:`evaluate` converts it (constants converted
+    here, once; arithmetic already gives floats)."""
+    if isinstance(expr, Const):
+        number = float(expr.value)
+        return lambda state: number
+    inner = compile_condition(expr)
+    if isinstance(expr, BinOp):
+        return inner  # float op float is a float
+    return lambda state: float(inner(state))
+
+
+def _compare(op: str, left: Expr, right: Expr) -> Condition:
+    """``left op right`` on floats; a constant right side (the usual threshold) is inlined."""
+    test = COMPARISONS[op]
+    lf = _number(left)
+    if isinstance(right, Const):
+        threshold = float(right.value)
+        return lambda state: test(lf(state), threshold)
+    rf = _number(right)
+    return lambda state: test(lf(state), rf(state))
+
+
+def _all(terms: tuple[Condition, ...]) -> Condition:
+    """``and``: False at the first false term (later terms are not read), else True."""
+    return lambda state: all(term(state) for term in terms)
+
+
+def _any(terms: tuple[Condition, ...]) -> Condition:
+    """``or``: True at the first true term (later terms are not read), else False."""
+    return lambda state: any(term(state) for term in terms)
