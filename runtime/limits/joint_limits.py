@@ -105,34 +105,45 @@ class JointLimits:
         if horizon < 0:
             raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
         idx, lo, hi = self._watched(columns)
-        q_now = np.asarray(q)[idx]
-        q_pred = q_now + horizon * np.asarray(qdot)[idx]
-        below = (q_pred < lo) | (q_now < lo)
-        above = (q_pred > hi) | (q_now > hi)
-        hit = np.flatnonzero(below | above).tolist()
-        if not hit:  # the usual case: a few numpy calls, no tuples to build
+        q_now = np.asarray(q)[idx].tolist()
+        rates = np.asarray(qdot)[idx].tolist()
+        # A Python loop over the few watched joints (2 for the neck) beats a dozen numpy calls;
+        # q + T·q̇ is the same multiply and add per joint as numpy's, so the same bits.
+        hit: list[tuple[int, float, float]] = []  # (watched index, q + q̇·T, threshold)
+        for i, (now, rate, low, high) in enumerate(zip(q_now, rates, lo, hi, strict=True)):
+            pred = now + horizon * rate
+            if pred < low or now < low:
+                hit.append((i, pred, low))
+            elif pred > high or now > high:
+                hit.append((i, pred, high))
+        if not hit:  # the usual case: no tuples to build
             return LimitPrediction((), (), (), float(horizon))
         return LimitPrediction(
-            tuple(self.names[int(idx[i])] for i in hit),
-            tuple(float(q_pred[i]) for i in hit),
-            tuple(float(lo[i] if below[i] else hi[i]) for i in hit),
+            tuple(self.names[int(idx[i])] for i, _, _ in hit),
+            tuple(pred for _, pred, _ in hit),
+            tuple(threshold for _, _, threshold in hit),
             float(horizon),
         )
 
-    def _watched(self, columns: np.ndarray | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Indices (k,) and thresholds (lo, hi) (k,) of the watched joints, kept per set of
-        columns (the limits are frozen: they cannot go stale)."""
+    def _watched(
+        self, columns: np.ndarray | None
+    ) -> tuple[np.ndarray, tuple[float, ...], tuple[float, ...]]:
+        """Indices (k,) and thresholds (lo, hi) (k each, Python floats) of the watched joints,
+        kept per set of columns (the limits are frozen: they cannot go stale)."""
         idx = np.arange(len(self.names)) if columns is None else np.asarray(columns)
         key = (idx.dtype.str, idx.tobytes())
         cached = self._watch.get(key)
         if cached is None:
-            idx = idx.copy()
             lo, hi = self.thresholds[0][idx], self.thresholds[1][idx]
-            cached = self._watch[key] = (idx, lo, hi)
+            idx = idx.copy()
+            idx.setflags(write=False)
+            cached = self._watch[key] = (idx, tuple(lo.tolist()), tuple(hi.tolist()))
         return cached
 
     @cached_property
-    def _watch(self) -> dict[tuple[str, bytes], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    def _watch(
+        self,
+    ) -> dict[tuple[str, bytes], tuple[np.ndarray, tuple[float, ...], tuple[float, ...]]]:
         return {}
 
     def _excess(self, q: np.ndarray) -> np.ndarray:

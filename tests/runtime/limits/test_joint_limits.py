@@ -147,3 +147,31 @@ def test_prediction_does_not_keep_a_callers_column_array(robot, limits):
     columns[0] = 0  # a leg joint, inside its thresholds
     assert not limits.predict(q, qdot, 0.1, columns)
     assert limits.predict(q, qdot, 0.1, np.array([col])).joints == ("head_1_joint",)
+
+
+def _numpy_prediction(limits, q, qdot, horizon, idx):
+    """The prediction written with whole-array numpy operations (the reference)."""
+    lo, hi = limits.thresholds[0][idx], limits.thresholds[1][idx]
+    q_now = q[idx]
+    q_pred = q_now + horizon * qdot[idx]
+    below = (q_pred < lo) | (q_now < lo)
+    hit = np.flatnonzero(below | (q_pred > hi) | (q_now > hi))
+    return (
+        tuple(limits.names[idx[i]] for i in hit),
+        tuple(float(q_pred[i]) for i in hit),
+        tuple(float(lo[i] if below[i] else hi[i]) for i in hit),
+    )
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(0.0, 2.0), st.booleans())
+def test_prediction_is_the_numpy_prediction_bit_for_bit(limits, seed, horizon, group):
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(limits.lower - 0.2, limits.upper + 0.2)
+    qdot = rng.normal(0.0, 2.0, 30)
+    idx = np.array([14, 15]) if group else np.arange(30)
+    pred = limits.predict(q, qdot, horizon, idx if group else None)
+    joints, predicted, thresholds = _numpy_prediction(limits, q, qdot, horizon, idx)
+    assert pred.joints == joints
+    assert np.array_equal(pred.predicted, predicted)  # exact: the same multiply and add
+    assert pred.thresholds == thresholds
