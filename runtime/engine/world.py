@@ -8,6 +8,7 @@ so a task outside the stack costs nothing unless a rule reads it.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
@@ -98,7 +99,7 @@ class EngineWorld:
         return self.state.position(name)
 
     def distance(self, a: str, b: str) -> float:
-        return float(np.linalg.norm(self._point(a) - self._point(b)))
+        return _norm(self._point(a) - self._point(b))
 
     def error(self, task: str) -> np.ndarray:
         """The current error of a declared task, whether or not it is in the stack."""
@@ -110,7 +111,7 @@ class EngineWorld:
         return e
 
     def error_norm(self, task: str) -> float:
-        return float(np.linalg.norm(self.error(task)))
+        return _norm(self.error(task))
 
     def approaching_limit(self, group: str, within: float) -> bool:
         return bool(self.limit_prediction(group, within))
@@ -131,3 +132,9 @@ class EngineWorld:
 
     def active(self, task: str) -> bool:
         return task in self.stack
+
+
+def _norm(x: np.ndarray) -> float:
+    """‖x‖ of a vector (n,): √(x·x), what ``np.linalg.norm`` computes for it (the same bits),
+    without its argument checks (a few µs per call)."""
+    return math.sqrt(x.dot(x))
