@@ -15,9 +15,10 @@ a singular level stays finite. With ``damping`` δ > 0, the kept directions use 
 σ/(σ² + δ²) (damped least squares); the null space is still the exact complement of the kept
 directions, so lower levels never disturb higher ones.
 
-A :class:`FactorCache` kept from one call to the next skips the SVDs of leading levels that did
-not change (constant Jacobians such as the walk's and the postures', on an unchanged null
-space): the factors are those the SVD gave for the same matrix, so q̇ is the same, bit for bit.
+A :class:`FactorCache` kept from one call to the next skips the SVDs (and the ranks and damped
+inverses made from them) of leading levels that did not change (constant Jacobians such as the
+walk's and the postures', on an unchanged null space): the factors are those the SVD gave for
+the same matrix, so q̇ is the same, bit for bit.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import lapack
@@ -66,18 +68,26 @@ def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 class FactorCache:
-    """The SVD factors of the leading levels of the previous solve, reused while they are equal.
+    """The factors of the leading levels of the previous solve, reused while they are equal.
 
     A level whose Jacobian is constant (a posture, the walk's selection matrix) projected on a
     null space that is itself unchanged gives the same Aᵢ = JᵢZᵢ₋₁, hence the same factors, tick
-    after tick. Entry i holds (Jᵢ, U, s, W = Zᵢ₋₁V) and is valid only while J₀ … Jᵢ all equal the
-    ones stored (compared bit for bit every call, so it never goes stale): the first
-    level that differs is factored afresh and ends the reuse for that call. The arrays handed
-    out are read-only. One cache serves one caller (a controller), not several stacks at once.
+    after tick. Entry i holds Jᵢ and its :class:`_Factors` and is valid only while J₀ … Jᵢ all
+    equal the ones stored (compared bit for bit every call, so it never goes stale) and the
+    solve's ``rcond`` and damping are those the factors were made with: the first level that
+    differs is factored afresh and ends the reuse for that call. The arrays handed out are
+    read-only. One cache serves one caller (a controller), not several stacks at once.
     """
 
     def __init__(self) -> None:
         self._entries: list[tuple[tuple[tuple[int, ...], bytes], _Factors]] = []
+        self._settings: tuple[float, float] | None = None  # (rcond, δ²) of the entries
+
+    def use(self, rcond: float, d2: float) -> None:
+        """Start a solve with these settings (the entries are dropped if they were others)."""
+        if self._settings != (rcond, d2):
+            self._entries.clear()
+            self._settings = (rcond, d2)
 
     def lookup(self, i: int, J: np.ndarray) -> _Factors | None:
         """The stored factors of level i if J is bit for bit its stored Jacobian, else None."""
@@ -89,12 +99,19 @@ class FactorCache:
     def store(self, i: int, J: np.ndarray, factors: _Factors) -> None:
         """Level i's factors (every entry below it is dropped: they depend on this one)."""
         del self._entries[i:]
-        for a in factors:
-            a.setflags(write=False)
         self._entries.append((_key(J), factors))
 
 
-_Factors = tuple[np.ndarray, np.ndarray, np.ndarray]  # U, s, W
+class _Factors(NamedTuple):
+    """What a level needs of the SVD A = U S Vᵀ (A (m, k)) of its projected Jacobian, with
+    r = #{σ > tol} kept directions (read-only views of LAPACK's arrays)."""
+
+    rank: int  # r
+    U: np.ndarray  # (m, r) U_r
+    scale: np.ndarray  # (r,): σ/(σ² + δ²) when damped (multiplies), else σ (divides)
+    damped: bool
+    W: np.ndarray  # (n, r) Z V_r: the kept directions in joint space
+    null: np.ndarray  # (n, k - r) Z V_{r:}: the null space left
 
 
 def _key(J: np.ndarray) -> tuple[tuple[int, ...], bytes]:
@@ -102,12 +119,26 @@ def _key(J: np.ndarray) -> tuple[tuple[int, ...], bytes]:
     return J.shape, J.tobytes()
 
 
-def _factor(A: np.ndarray, Z: np.ndarray | None) -> _Factors:
-    """U, s of the SVD A = U S Vᵀ (A (m, k)) and W = Z V (n, k) (V itself when Z is I)."""
+def _factor(A: np.ndarray, Z: np.ndarray | None, rcond: float, d2: float) -> _Factors:
+    """The factors of A (m, k) on the null basis Z (n, k) (None: the identity, V itself).
+
+    σ ≤ tol = rcond·max(1, σ₁) are truncated; SolverError if a σ is not finite."""
     U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
     if info:
         U, s, Vt = _svd(A)
-    return U, s, (Vt.T if Z is None else Z @ Vt.T)
+    W = Vt.T if Z is None else Z @ Vt.T  # (n, k)
+    sv = s.tolist()  # a Python loop beats numpy's call overhead on a dozen values
+    if not math.isfinite(sum(sv)):
+        raise SolverError("non-finite singular values")  # _checked_solve names the level
+    tol = rcond * max(1.0, sv[0]) if sv else 0.0
+    r = 0
+    while r < len(sv) and sv[r] > tol:  # s is sorted, largest first
+        r += 1
+    # the damped inverse σ/(σ² + δ²) (a multiplier), or σ itself (a divisor)
+    scale = np.array([x / (x * x + d2) for x in sv[:r]]) if d2 else s[:r].copy()
+    for a in (U, scale, W):
+        a.setflags(write=False)
+    return _Factors(r, U[:, :r], scale, bool(d2), W[:, :r], W[:, r:])
 
 
 def _solve(
@@ -125,6 +156,8 @@ def _solve(
     Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
     k = n
     d2 = damping * damping
+    if cache is not None:
+        cache.use(rcond, d2)
     reuse = cache is not None  # every level above this one came from the cache
     for i, (J, v) in enumerate(levels):
         if k == 0:  # no DoF left: this level (and every lower one) gets nothing
@@ -134,33 +167,26 @@ def _solve(
             continue
         factors = cache.lookup(i, J) if reuse and cache is not None else None
         if factors is None:
-            factors = _factor(J if Z is None else J @ Z, Z)  # A (m, k)
+            factors = _factor(J if Z is None else J @ Z, Z, rcond, d2)  # A (m, k)
             if reuse and cache is not None:
                 cache.store(i, J, factors)
                 reuse = False
-        U, s, W = factors  # W (n, k): kept directions, then the new null space
-        sv = s.tolist()  # a Python loop beats numpy's call overhead on a dozen values
-        if not math.isfinite(sum(sv)):
-            raise SolverError("non-finite singular values")  # _checked_solve names the level
-        tol = rcond * max(1.0, sv[0]) if sv else 0.0
-        r = 0
-        while r < len(sv) and sv[r] > tol:  # s is sorted, largest first
-            r += 1
+        r, U, scale, damped, W, null = factors
         if r:
             residual = v if Z is None else v - J @ qdot  # (m,); q̇ = 0 before the first level
-            c = residual @ U[:, :r]  # (r,)
-            if d2:
-                c *= [x / (x * x + d2) for x in sv[:r]]  # the damped inverse σ/(σ² + δ²)
+            c = residual @ U  # (r,)
+            if damped:
+                c *= scale
             else:
-                c /= s[:r]
-            dq = W[:, :r] @ c  # (n,)
+                c /= scale
+            dq = W @ c  # (n,)
             qdot += dq
         else:
             dq = np.zeros(n)
         if keep:
             parts.append(dq)
         ranks.append(r)
-        Z = W[:, r:]  # (n, k - r)
+        Z = null  # (n, k - r)
         k -= r
     return qdot, parts, ranks, Z
 

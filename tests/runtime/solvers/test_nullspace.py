@@ -192,3 +192,14 @@ def test_factors_in_the_cache_cannot_be_written():
     sol = nullspace_decompose([(np.eye(3)[:2], np.ones(2))], cache=cache)
     with pytest.raises(ValueError, match="read-only"):
         sol.null_basis[0, 0] = 1.0
+
+
+def test_factor_cache_follows_a_change_of_damping_or_rcond():
+    """The cached ranks and damped inverses belong to one (rcond, damping): others refactor."""
+    rng = np.random.default_rng(5)
+    walk = np.hstack([np.eye(12), np.zeros((12, 18))])
+    levels = [(walk, rng.normal(size=12)), (rng.normal(size=(3, 30)), rng.normal(size=3))]
+    cache = FactorCache()
+    for damping, rcond in [(1e-3, 1e-10), (0.5, 1e-10), (0.0, 1e-10), (0.0, 2.0), (1e-3, 1e-10)]:
+        cached = nullspace_decompose(levels, damping, rcond=rcond, cache=cache)
+        assert _bits(cached) == _bits(nullspace_decompose(levels, damping, rcond=rcond))
