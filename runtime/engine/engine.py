@@ -75,11 +75,15 @@ class Engine:
         self._next_video = 0.0
         self._last_left: np.ndarray | None = None
         self._pixels: dict[str, np.ndarray] = {}
-        # the log row's NaN fillers (shared, read-only: the log copies every value)
-        self._no_error = {name: _nan(task.dim) for name, task in self.c.tasks.items()}
+        # the log row's channel names, made once, and NaN fillers (shared, read-only: the log
+        # copies every value)
+        self._error_channels = [
+            (name, ch.error(name), _nan(task.dim)) for name, task in self.c.tasks.items()
+        ]
         self._grip_frames = [
             (g, self.robot.profile.grippers[g].frame) for g in self.c.logged_grippers
         ]
+        self._object_channels = [_ObjectChannels.of(obj.name, self) for obj in self.plan.objects]
         self.grippers_held: dict[tuple[str, str], bool] = {}
         self.on_event: Callable[[dict], None] = lambda record: None
         self.on_tick: Callable[[dict], None] = lambda row: None
@@ -272,7 +276,8 @@ class Engine:
     ) -> dict:
         sim = self.sim
         base = sim.base_pose
-        quat = _quaternion_xyzw(base.rotation)
+        rotation = base.rotation  # (3, 3), read once: every read is a new array
+        stack = tuple(self.stack)
         row: dict = {
             "t": t,
             "q": sim.q,
@@ -281,33 +286,30 @@ class Engine:
             "com": sim.com(),
             "zmp": sim.zmp(),
             "zmp_ref": self.c.zmp_reference(t),
-            "base": np.concatenate([base.translation, quat]),
+            "base": np.concatenate([base.translation, _quaternion_xyzw(rotation)]),
             "support": _SUPPORT_CODES[gait.support],
-            "active": np.array([name in self.stack for name in self.c.tasks]),
+            "active": np.array([name in stack for name in self.c.tasks]),
             "velocity_scale": result.velocity_scale,
             "solve_ms": timing.solve_ms,
             "tick_ms": timing.tick_ms,
         }
         errors = result.errors
-        for name, no_error in self._no_error.items():
+        for name, channel, no_error in self._error_channels:
             e = errors.get(name)
-            row[ch.error(name)] = e if e is not None else no_error
-        frames = {cam: sim.camera_frame(cam) for cam in self.plan.cameras}
-        for obj in self.plan.objects:
-            est = self.world.estimates[obj.name]
-            row[ch.object_world(obj.name)] = sim.object_position(obj.name)
-            row[ch.object_estimate(obj.name)] = est.position
-            for gripper, frame in self._grip_frames:
-                M = state.placement(frame)
-                row[ch.object_in_frame(obj.name, gripper)] = est.position_in(
-                    M.rotation, M.translation
-                )
-            for cam, (rotation, position) in frames.items():
-                key = ch.pixel(cam, obj.name)
-                row[key] = self._pixels.get(key, _NAN2)
-                row[f"pixel_estimate/{cam}/{obj.name}"] = self._projected(
-                    cam, rotation, position, est
-                )
+            row[channel] = e if e is not None else no_error
+        frames = [(cam, *sim.camera_frame(cam)) for cam in self.plan.cameras]
+        grips = [state.placement(frame) for _, frame in self._grip_frames]
+        for names in self._object_channels:
+            est = self.world.estimates[names.object]
+            row[names.world] = sim.object_position(names.object)
+            row[names.estimate] = est.position
+            for channel, M in zip(names.in_grippers, grips, strict=True):
+                row[channel] = est.position_in(M.rotation, M.translation)
+            for (pixel, projected), (cam, cam_rotation, cam_position) in zip(
+                names.pixels, frames, strict=True
+            ):
+                row[pixel] = self._pixels.get(pixel, _NAN2)
+                row[projected] = self._projected(cam, cam_rotation, cam_position, est)
         return row
 
     def _projected(
@@ -327,6 +329,29 @@ class Engine:
 
 
 _SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
+
+
+@dataclass(frozen=True)
+class _ObjectChannels:
+    """The log channels of one object, named once (not every tick)."""
+
+    object: str
+    world: str
+    estimate: str
+    in_grippers: tuple[str, ...]  # in the order of Engine._grip_frames
+    pixels: tuple[tuple[str, str], ...]  # (measured, projected estimate) per camera of the plan
+
+    @classmethod
+    def of(cls, name: str, engine: Engine) -> _ObjectChannels:
+        return cls(
+            name,
+            ch.object_world(name),
+            ch.object_estimate(name),
+            tuple(ch.object_in_frame(name, g) for g, _ in engine._grip_frames),
+            tuple(
+                (ch.pixel(cam, name), f"pixel_estimate/{cam}/{name}") for cam in engine.plan.cameras
+            ),
+        )
 
 
 def _nan(n: int) -> np.ndarray:
