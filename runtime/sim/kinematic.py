@@ -170,8 +170,9 @@ class KinematicMode:
         model = self.world.robot.model
         wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)[:6]  # base frame
         base = pin.XYZQUATToSE3(self.q[:7])
-        f = base.rotation @ wrench[:3]
-        n = base.rotation @ wrench[3:] + _cross(base.translation, f)
+        R = base.rotation  # (3, 3), read once: every read is a new array
+        f = R @ wrench[:3]
+        n = R @ wrench[3:] + _cross(base.translation, f)
         if f[2] <= 1e-6:
             return np.full(3, np.nan)
         return np.array([-n[1] / f[2], n[0] / f[2], 0.0])

@@ -24,6 +24,8 @@ from runtime.sim.scene import Scene
 
 __all__ = ["ObjectSlots", "World"]
 
+_UNROTATED = np.array([1.0, 0.0, 0.0, 0.0])  # MuJoCo's identity quaternion (w, x, y, z)
+
 
 @dataclass(frozen=True)
 class ObjectSlots:
@@ -141,5 +143,7 @@ class World:
     def place_object(self, name: str, position: np.ndarray) -> None:
         """Put an object at ``position`` (3,), unrotated and at rest."""
         s = self.slots(name)
-        self.data.qpos[s.qpos : s.qpos + 7] = [*position, 1.0, 0.0, 0.0, 0.0]
+        qpos = self.data.qpos
+        qpos[s.qpos : s.qpos + 3] = position
+        qpos[s.qpos + 3 : s.qpos + 7] = _UNROTATED
         self.data.qvel[s.qvel : s.qvel + 6] = 0.0
