@@ -129,7 +129,10 @@ class KinematicMode:
                 w.place_object(name, self.resting[name])
             else:
                 w.place_object(name, self.hands[name].position(t))
-        mujoco.mj_fwdPosition(m, d)
+        # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
+        # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
+        w.sync()
+        mujoco.mj_collision(m, d)
 
     def _attach_on_contact(self) -> None:
         w = self.world
