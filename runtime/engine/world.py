@@ -14,7 +14,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from runtime.limits.joint_limits import JointLimits, LimitPrediction, approaching_limit
+from runtime.limits.joint_limits import (
+    JointLimits,
+    LimitPrediction,
+    approaching_limit,
+    is_approaching_limit,
+)
 from runtime.perception.estimate import ObjectEstimate
 from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState
@@ -93,10 +98,12 @@ class EngineWorld:
 
     # -- RuleState -------------------------------------------------------------------------------
     def _point(self, name: str) -> np.ndarray:
-        if name in self.estimates:
-            return self.estimates[name].position
+        """An object's estimated position, or a frame's origin (3,), m: only read, not kept."""
+        est = self.estimates.get(name)
+        if est is not None:
+            return est.position
         assert self.state is not None
-        return self.state.position(name)
+        return self.state.placement(name).translation  # a view of the pose: read at once
 
     def distance(self, a: str, b: str) -> float:
         return _norm(self._point(a) - self._point(b))
@@ -114,7 +121,9 @@ class EngineWorld:
         return _norm(self.error(task))
 
     def approaching_limit(self, group: str, within: float) -> bool:
-        return bool(self.limit_prediction(group, within))
+        return is_approaching_limit(
+            self.robot, self.limits, self.q_controlled, self.qdot, group, within
+        )
 
     def limit_prediction(self, group: str, within: float) -> LimitPrediction:
         return approaching_limit(

@@ -28,6 +28,7 @@ __all__ = [
     "LimitPrediction",
     "approaching_limit",
     "controlled_limits",
+    "is_approaching_limit",
 ]
 
 
@@ -102,6 +103,28 @@ class JointLimits:
         are its ends. A joint still beyond its threshold is approaching it, even when it moves
         back: the task that was removed to free it goes back only once it is clear (paper §II-D,
         the second prediction of the execution controller). ``predicted`` gives q + q̇·T."""
+        hit = self._hits(q, qdot, horizon, columns)
+        if not hit:  # the usual case: no tuples to build
+            return LimitPrediction((), (), (), float(horizon))
+        idx = self._watched(columns)[0]
+        return LimitPrediction(
+            tuple(self.names[int(idx[i])] for i, _, _ in hit),
+            tuple(pred for _, pred, _ in hit),
+            tuple(threshold for _, _, threshold in hit),
+            float(horizon),
+        )
+
+    def approaching(
+        self, q: np.ndarray, qdot: np.ndarray, horizon: float, columns: np.ndarray | None = None
+    ) -> bool:
+        """``bool(predict(q, qdot, horizon, columns))`` without building the prediction (a rule
+        condition asks it every tick)."""
+        return bool(self._hits(q, qdot, horizon, columns))
+
+    def _hits(
+        self, q: np.ndarray, qdot: np.ndarray, horizon: float, columns: np.ndarray | None
+    ) -> list[tuple[int, float, float]]:
+        """(watched index, q + q̇·T, threshold crossed) of each joint :meth:`predict` names."""
         if horizon < 0:
             raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
         idx, lo, hi = self._watched(columns)
@@ -109,21 +132,14 @@ class JointLimits:
         rates = np.asarray(qdot)[idx].tolist()
         # A Python loop over the few watched joints (2 for the neck) beats a dozen numpy calls;
         # q + T·q̇ is the same multiply and add per joint as numpy's, so the same bits.
-        hit: list[tuple[int, float, float]] = []  # (watched index, q + q̇·T, threshold)
+        hit: list[tuple[int, float, float]] = []
         for i, (now, rate, low, high) in enumerate(zip(q_now, rates, lo, hi, strict=True)):
             pred = now + horizon * rate
             if pred < low or now < low:
                 hit.append((i, pred, low))
             elif pred > high or now > high:
                 hit.append((i, pred, high))
-        if not hit:  # the usual case: no tuples to build
-            return LimitPrediction((), (), (), float(horizon))
-        return LimitPrediction(
-            tuple(self.names[int(idx[i])] for i, _, _ in hit),
-            tuple(pred for _, pred, _ in hit),
-            tuple(threshold for _, _, threshold in hit),
-            float(horizon),
-        )
+        return hit
 
     def _watched(
         self, columns: np.ndarray | None
@@ -176,3 +192,15 @@ def approaching_limit(
     """``approaching_limit(group, within: T)`` of the language: q + q̇·T of any joint of
     ``group`` beyond its activation threshold (q, q̇ over the controlled joints, (nc,))."""
     return limits.predict(q, qdot, within, group_columns(robot, group))
+
+
+def is_approaching_limit(
+    robot: RobotModel,
+    limits: JointLimits,
+    q: np.ndarray,
+    qdot: np.ndarray,
+    group: str,
+    within: float,
+) -> bool:
+    """``bool(approaching_limit(...))``, without building the prediction."""
+    return limits.approaching(q, qdot, within, group_columns(robot, group))

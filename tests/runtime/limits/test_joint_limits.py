@@ -10,6 +10,7 @@ from runtime.limits import (
     JointLimits,
     approaching_limit,
     controlled_limits,
+    is_approaching_limit,
     velocity_bounds,
 )
 from runtime.robots.model import load_robot
@@ -91,6 +92,8 @@ def test_prediction_of_a_group(robot, limits):
     assert pred.thresholds[0] == pytest.approx(hi)
     assert pred.predicted[0] == pytest.approx(hi + 0.1)
     assert not approaching_limit(robot, limits, q, qdot, "torso", within=0.2)
+    assert is_approaching_limit(robot, limits, q, qdot, "neck", within=0.2)
+    assert not is_approaching_limit(robot, limits, q, qdot, "neck", within=0.05)
 
 
 def test_a_joint_beyond_its_threshold_is_approaching_even_moving_back(robot, limits):
@@ -175,3 +178,4 @@ def test_prediction_is_the_numpy_prediction_bit_for_bit(limits, seed, horizon, g
     assert pred.joints == joints
     assert np.array_equal(pred.predicted, predicted)  # exact: the same multiply and add
     assert pred.thresholds == thresholds
+    assert limits.approaching(q, qdot, horizon, idx if group else None) is bool(joints)
