@@ -9,6 +9,7 @@ configuration is logged as ``q``; the commanded one as ``q_ref``.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -209,7 +210,8 @@ class Engine:
             result = self.c.controller.step(self.stack, state, self.world)
         except RuntimeFault as exc:
             raise EngineFault(f"t = {self.t:.3f} s: {exc}") from exc
-        if not np.all(np.isfinite(result.qdot)):
+        # a NaN or an infinity anywhere makes the sum non-finite: one reduction in the usual case
+        if not math.isfinite(result.qdot.sum()) and not np.all(np.isfinite(result.qdot)):
             bad = [self.c.controlled[i] for i in np.flatnonzero(~np.isfinite(result.qdot))]
             raise EngineFault(
                 f"t = {self.t:.3f} s: the solver returned a non-finite joint velocity for "
