@@ -46,6 +46,24 @@ __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
 _I3 = np.eye(3)
 
 
+def _blocks(a: float, b: float, c: float, d: float) -> np.ndarray:
+    """[[a·I₃, b·I₃], [c·I₃, d·I₃]] (6, 6), every entry as ``s * np.eye(3)`` makes it: s·1 on
+    the block diagonals, s·0 off them (so −0 for a negative s, NaN for an infinite one); one
+    array from 36 Python floats instead of a dozen numpy calls (the filter predicts every tick).
+    """
+    a0, b0, c0, d0 = a * 0.0, b * 0.0, c * 0.0, d * 0.0
+    return np.array(
+        [
+            *(a, a0, a0, b, b0, b0),
+            *(a0, a, a0, b0, b, b0),
+            *(a0, a0, a, b0, b0, b),
+            *(c, c0, c0, d, d0, d0),
+            *(c0, c, c0, d0, d, d0),
+            *(c0, c0, c, d0, d0, d),
+        ]
+    ).reshape(6, 6)
+
+
 @dataclass(frozen=True)
 class GaussianState:
     """Estimate at time ``t`` (s): mean ``x`` (6,) = (p, v) and covariance ``P`` (6, 6)."""
@@ -93,15 +111,11 @@ class ConstantVelocityModel:
 
     def transition(self, dt: float) -> np.ndarray:
         """F(dt) (6, 6)."""
-        F = np.eye(6)
         tau = self.velocity_time_constant
         if tau is None:
-            F[:3, 3:] = dt * _I3
-        else:
-            u = -math.expm1(-dt / tau)  # 1 − α, without cancellation when dt ≪ τ
-            F[:3, 3:] = tau * u * _I3
-            F[3:, 3:] = (1.0 - u) * _I3
-        return F
+            return _blocks(1.0, dt, 0.0, 1.0)
+        u = -math.expm1(-dt / tau)  # 1 − α, without cancellation when dt ≪ τ
+        return _blocks(1.0, tau * u, 0.0, 1.0 - u)
 
     def process_noise(self, dt: float) -> np.ndarray:
         """Q(dt) (6, 6) of the continuous white-noise acceleration model (or its OU variant)."""
@@ -116,11 +130,7 @@ class ConstantVelocityModel:
             # dt − 2τ(1−α) + τ/2(1−α²) = τ(x − u − u²/2); its series when it would cancel
             bracket = x - u - 0.5 * u * u if x > 1e-3 else x**3 / 3 - x**4 / 4 + 7 * x**5 / 60
             pp = q * tau**3 * bracket
-        Q = np.empty((6, 6))
-        Q[:3, :3] = pp * _I3
-        Q[:3, 3:] = Q[3:, :3] = pv * _I3
-        Q[3:, 3:] = vv * _I3
-        return Q
+        return _blocks(pp, pv, pv, vv)
 
     def initial(
         self, t: float, z: np.ndarray, R: np.ndarray, velocity_sigma: float

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from runtime.perception import kalman
 from runtime.perception.errors import PerceptionError
 from runtime.perception.kalman import ConstantVelocityModel, GaussianState
 
@@ -98,3 +99,25 @@ def test_ornstein_uhlenbeck_velocity_is_exact_and_settles_when_coasting():
     np.testing.assert_allclose(slow.process_noise(0.1), cv.process_noise(0.1), rtol=1e-4)
     with pytest.raises(PerceptionError, match="velocity_time_constant"):
         ConstantVelocityModel(0.01, velocity_time_constant=0.0)
+
+
+@pytest.mark.parametrize("tau", [None, 2.0])
+def test_model_matrices_are_the_numpy_block_products_bit_for_bit(tau):
+    """F and Q entry by entry as ``s * np.eye(3)`` blocks give them (signed zeros included)."""
+    model = ConstantVelocityModel(0.05, tau)
+    eye = np.eye(3)
+    for dt in (1e-9, 0.005, 0.03, 0.7, 40.0):
+        F = np.eye(6)
+        if tau is None:
+            F[:3, 3:] = dt * eye
+        else:
+            u = -np.expm1(-dt / tau)
+            F[:3, 3:] = tau * u * eye
+            F[3:, 3:] = (1.0 - u) * eye
+        assert model.transition(dt).tobytes() == F.tobytes()
+        Q = model.process_noise(dt)
+        assert Q.shape == (6, 6) and np.array_equal(Q, Q.T)
+        assert Q[0, 1] == 0.0 and Q[0, 4] == 0.0 and Q[3, 4] == 0.0
+    for a, b, c, d in [(-1.0, 2.0, -0.0, 0.0), (1e-300, -3.0, 5.0, -7.5)]:
+        blocks = np.block([[a * eye, b * eye], [c * eye, d * eye]])
+        assert kalman._blocks(a, b, c, d).tobytes() == blocks.tobytes()
