@@ -132,7 +132,17 @@ class KinematicMode:
         # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
         # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
         w.sync()
-        mujoco.mj_collision(m, d)
+        if self._grasping():
+            mujoco.mj_collision(m, d)
+        else:
+            d.ncon = 0  # the grasp test is the only reader of contacts: none computed meanwhile
+
+    def _grasping(self) -> bool:
+        """Whether a gripper is closing on nothing yet (what :meth:`_attach_on_contact` tests)."""
+        return any(
+            self.closing.get(gripper, False) and gripper not in self.attached
+            for gripper in self.world.jaws
+        )
 
     def _attach_on_contact(self) -> None:
         w = self.world
