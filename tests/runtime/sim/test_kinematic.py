@@ -82,6 +82,30 @@ def test_a_closing_gripper_attaches_the_ball_and_carries_it(sim):
     np.testing.assert_array_equal(sim.object_position("ball"), left_at)  # stays where let go
 
 
+def test_contacts_are_computed_while_a_gripper_closes_on_nothing(sim):
+    """The grasp test is the only reader of a kinematic world's contacts: they are those of
+    MuJoCo's collision pass while a gripper closes, and none otherwise."""
+    q = half_sitting(sim)
+    sim.step(q)
+    assert sim.world.data.ncon == 0  # open grippers: nothing computed
+    sim.close("right_gripper")
+    touched = False
+    for _ in range(200):  # the ball is held within 100 ticks (the test above)
+        sim.step(q)
+        if sim.holding("right_gripper", "ball"):
+            break
+        m, d = sim.world.model, sim.world.data
+        check = mujoco.MjData(m)
+        mujoco.mj_copyData(check, m, d)
+        mujoco.mj_collision(m, check)
+        assert check.ncon == d.ncon
+        assert check.contact.geom[: d.ncon].tolist() == d.contact.geom[: d.ncon].tolist()
+        touched |= d.ncon > 0
+    assert touched and sim.holding("right_gripper", "ball")
+    sim.step(q)
+    assert sim.world.data.ncon == 0  # attached: no contact is read any more
+
+
 def test_no_contact_forces_but_the_zmp_the_motion_needs(sim):
     q = half_sitting(sim)
     sim.step(q)
