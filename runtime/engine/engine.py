@@ -85,6 +85,10 @@ class Engine:
             (g, self.robot.profile.grippers[g].frame) for g in self.c.logged_grippers
         ]
         self._object_channels = [_ObjectChannels.of(obj.name, self) for obj in self.plan.objects]
+        self._pinholes = {  # camera -> (f, cx, cy, width, height), px, for _projected
+            cam: (spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height)
+            for cam, spec in self.robot.profile.cameras.items()
+        }
         self.grippers_held: dict[tuple[str, str], bool] = {}
         self.on_event: Callable[[dict], None] = lambda record: None
         self.on_tick: Callable[[dict], None] = lambda row: None
@@ -320,13 +324,11 @@ class Engine:
         """The estimate's centre in the image of the real camera (optical frame ``rotation``
         (3, 3), ``position`` (3,) now; the pinhole model of :mod:`runtime.perception.pinhole`);
         NaN when behind it or far outside the image."""
-        spec = self.robot.profile.cameras[cam]
+        f, cx, cy, w, h = self._pinholes[cam]
         X, Y, Z = (rotation.T @ (est.position - position)).tolist()
         if Z <= 1e-3:
             return _NAN2
-        f = spec.focal_px
-        u, v = 0.5 * spec.width + f * X / Z, 0.5 * spec.height + f * Y / Z
-        w, h = spec.width, spec.height
+        u, v = cx + f * X / Z, cy + f * Y / Z
         return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else _NAN2
 
 
