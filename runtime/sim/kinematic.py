@@ -185,10 +185,11 @@ class KinematicMode:
         base = pin.XYZQUATToSE3(self.q[:7])
         R = base.rotation  # (3, 3), read once: every read is a new array
         f = R @ wrench[:3]
-        n = R @ wrench[3:] + _cross(base.translation, f)
-        if f[2] <= 1e-6:
+        n = (R @ wrench[3:] + _cross(base.translation, f)).tolist()
+        fz = float(f[2])
+        if fz <= 1e-6:
             return np.full(3, np.nan)
-        return np.array([-n[1] / f[2], n[0] / f[2], 0.0])
+        return np.array([-n[1] / fz, n[0] / fz, 0.0])
 
 
 class FingerCoupling:
