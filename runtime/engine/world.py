@@ -3,7 +3,7 @@
 The engine refreshes one :class:`EngineWorld` at the start of every tick with that tick's
 kinematic state, perception estimates and leg references; tasks and rule conditions read from it.
 Task errors that rules ask for (``norm(task)``) are computed on demand and cached for the tick,
-so a task outside the stack costs nothing unless a rule reads it.
+so a task outside the stack costs nothing unless a rule reads it; so are distances.
 """
 
 from __future__ import annotations
@@ -57,6 +57,7 @@ class EngineWorld:
         self.qdot = np.zeros(0)  # (nc,) rad/s, the last joint velocity sent
         self._legs: dict[str, LegReference] = {}
         self._errors: dict[str, np.ndarray] = {}
+        self._distances: dict[tuple[str, str], float] = {}
 
     def refresh(
         self,
@@ -76,6 +77,7 @@ class EngineWorld:
         self.qdot = qdot
         self._legs = legs
         self._errors = {}
+        self._distances = {}
 
     def remember_errors(self, errors: Mapping[str, np.ndarray]) -> None:
         """Errors the controller computed this tick (so rules need not recompute them)."""
@@ -106,7 +108,11 @@ class EngineWorld:
         return self.state.placement(name).translation  # a view of the pose: read at once
 
     def distance(self, a: str, b: str) -> float:
-        return _norm(self._point(a) - self._point(b))
+        """‖a − b‖ (m), kept for the tick (two rules often watch the same pair)."""
+        d = self._distances.get((a, b))
+        if d is None:
+            d = self._distances[a, b] = _norm(self._point(a) - self._point(b))
+        return d
 
     def error(self, task: str) -> np.ndarray:
         """The current error of a declared task, whether or not it is in the stack."""
