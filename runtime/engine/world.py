@@ -3,17 +3,23 @@
 The engine refreshes one :class:`EngineWorld` at the start of every tick with that tick's
 kinematic state, perception estimates and leg references; tasks and rule conditions read from it.
 Task errors that rules ask for (``norm(task)``) are computed on demand and cached for the tick,
-so a task outside the stack costs nothing unless a rule reads it.
+so a task outside the stack costs nothing unless a rule reads it; so are distances.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from runtime.limits.joint_limits import JointLimits, LimitPrediction, approaching_limit
+from runtime.limits.joint_limits import (
+    JointLimits,
+    LimitPrediction,
+    approaching_limit,
+    is_approaching_limit,
+)
 from runtime.perception.estimate import ObjectEstimate
 from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState
@@ -51,6 +57,7 @@ class EngineWorld:
         self.qdot = np.zeros(0)  # (nc,) rad/s, the last joint velocity sent
         self._legs: dict[str, LegReference] = {}
         self._errors: dict[str, np.ndarray] = {}
+        self._distances: dict[tuple[str, str], float] = {}
 
     def refresh(
         self,
@@ -70,6 +77,7 @@ class EngineWorld:
         self.qdot = qdot
         self._legs = legs
         self._errors = {}
+        self._distances = {}
 
     def remember_errors(self, errors: Mapping[str, np.ndarray]) -> None:
         """Errors the controller computed this tick (so rules need not recompute them)."""
@@ -92,13 +100,19 @@ class EngineWorld:
 
     # -- RuleState -------------------------------------------------------------------------------
     def _point(self, name: str) -> np.ndarray:
-        if name in self.estimates:
-            return self.estimates[name].position
+        """An object's estimated position, or a frame's origin (3,), m: only read, not kept."""
+        est = self.estimates.get(name)
+        if est is not None:
+            return est.position
         assert self.state is not None
-        return self.state.position(name)
+        return self.state.placement(name).translation  # a view of the pose: read at once
 
     def distance(self, a: str, b: str) -> float:
-        return float(np.linalg.norm(self._point(a) - self._point(b)))
+        """‖a − b‖ (m), kept for the tick (two rules often watch the same pair)."""
+        d = self._distances.get((a, b))
+        if d is None:
+            d = self._distances[a, b] = _norm(self._point(a) - self._point(b))
+        return d
 
     def error(self, task: str) -> np.ndarray:
         """The current error of a declared task, whether or not it is in the stack."""
@@ -110,10 +124,12 @@ class EngineWorld:
         return e
 
     def error_norm(self, task: str) -> float:
-        return float(np.linalg.norm(self.error(task)))
+        return _norm(self.error(task))
 
     def approaching_limit(self, group: str, within: float) -> bool:
-        return bool(self.limit_prediction(group, within))
+        return is_approaching_limit(
+            self.robot, self.limits, self.q_controlled, self.qdot, group, within
+        )
 
     def limit_prediction(self, group: str, within: float) -> LimitPrediction:
         return approaching_limit(
@@ -131,3 +147,9 @@ class EngineWorld:
 
     def active(self, task: str) -> bool:
         return task in self.stack
+
+
+def _norm(x: np.ndarray) -> float:
+    """‖x‖ of a vector (n,): √(x·x), what ``np.linalg.norm`` computes for it (the same bits),
+    without its argument checks (a few µs per call)."""
+    return math.sqrt(x.dot(x))

@@ -129,7 +129,20 @@ class KinematicMode:
                 w.place_object(name, self.resting[name])
             else:
                 w.place_object(name, self.hands[name].position(t))
-        mujoco.mj_fwdPosition(m, d)
+        # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
+        # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
+        w.sync()
+        if self._grasping():
+            mujoco.mj_collision(m, d)
+        else:
+            d.ncon = 0  # the grasp test is the only reader of contacts: none computed meanwhile
+
+    def _grasping(self) -> bool:
+        """Whether a gripper is closing on nothing yet (what :meth:`_attach_on_contact` tests)."""
+        return any(
+            self.closing.get(gripper, False) and gripper not in self.attached
+            for gripper in self.world.jaws
+        )
 
     def _attach_on_contact(self) -> None:
         w = self.world
@@ -170,11 +183,13 @@ class KinematicMode:
         model = self.world.robot.model
         wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)[:6]  # base frame
         base = pin.XYZQUATToSE3(self.q[:7])
-        f = base.rotation @ wrench[:3]
-        n = base.rotation @ wrench[3:] + _cross(base.translation, f)
-        if f[2] <= 1e-6:
+        R = base.rotation  # (3, 3), read once: every read is a new array
+        f = R @ wrench[:3]
+        n = (R @ wrench[3:] + _cross(base.translation, f)).tolist()
+        fz = float(f[2])
+        if fz <= 1e-6:
             return np.full(3, np.nan)
-        return np.array([-n[1] / f[2], n[0] / f[2], 0.0])
+        return np.array([-n[1] / fz, n[0] / fz, 0.0])
 
 
 class FingerCoupling:
