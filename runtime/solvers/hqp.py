@@ -42,6 +42,10 @@ REGULARIZATION = 1e-12  # ε: keeps the Hessian definite; DAQP fails for some ε
 _SOLVER_OPTIONS: dict[str, dict[str, Any]] = {
     "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True, "max_iter": 100_000},
 }
+# a level the solver leaves unfinished is solved again from where it stopped, with more room:
+# OSQP's ADMM needs ~4x its 10^5 iterations on some degenerate levels (many redundant bounds,
+# a rank-deficient objective) that a test of random stacks found
+_RETRY: dict[str, dict[str, Any]] = {"osqp": {"max_iter": 1_000_000}}
 _SLACK = 1e-12  # how far outside a bound an unconstrained step may be and still count as inside
 _ACTIVE = 1e-7  # relative multiplier (and gap) above which a bound counts as active
 
@@ -141,6 +145,25 @@ def _quiet_stdout() -> Iterator[None]:
         os.close(saved)
 
 
+def _solve(
+    problem: qpsolvers.Problem,
+    solver: str,
+    options: dict[str, Any],
+    start: np.ndarray | None = None,
+) -> qpsolvers.Solution:
+    with (
+        _quiet_stdout() if solver == "osqp" else contextlib.nullcontext(),
+        warnings.catch_warnings(),
+    ):
+        warnings.simplefilter("ignore", PendingDeprecationWarning)  # OSQP 1.1 on raise_error
+        warnings.simplefilter("ignore", UserWarning)  # "maximum iterations reached": retried
+        return qpsolvers.solve_problem(problem, solver=solver, initvals=start, **options)
+
+
+def _found(sol: qpsolvers.Solution) -> bool:
+    return bool(sol.found and sol.x is not None and np.all(np.isfinite(sol.x)))
+
+
 def _inside(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> bool:
     return bool(np.all(x >= lo - _SLACK) and np.all(x <= hi + _SLACK))
 
@@ -174,13 +197,12 @@ def _level_qp(
         (sp.csc_matrix(G) if sparse else G) if G.size else None,
         h if G.size else None,
     )
-    with (
-        _quiet_stdout() if solver == "osqp" else contextlib.nullcontext(),
-        warnings.catch_warnings(),
-    ):
-        warnings.simplefilter("ignore", PendingDeprecationWarning)  # OSQP 1.1 on raise_error
-        sol = qpsolvers.solve_problem(problem, solver=solver, **_SOLVER_OPTIONS.get(solver, {}))
-    if not sol.found or sol.x is None or not np.all(np.isfinite(sol.x)):
+    sol = _solve(problem, solver, _SOLVER_OPTIONS.get(solver, {}))
+    if not _found(sol) and solver in _RETRY:  # e.g. OSQP's ADMM, slow on degenerate bounds
+        options = {**_SOLVER_OPTIONS.get(solver, {}), **_RETRY[solver]}
+        start = sol.x if sol.x is not None and np.all(np.isfinite(sol.x)) else None
+        sol = _solve(problem, solver, options, start)
+    if not _found(sol):
         others = ", ".join(s for s in available_qp_solvers() if s != solver) or "none"
         raise SolverError(
             f"{what}: QP solver {solver!r} found no solution ({k} variables, {h.size} bounds); "

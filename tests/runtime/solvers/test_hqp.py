@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import lsq_linear
 
@@ -47,6 +47,7 @@ def test_never_violates_bounds(stack, width, offset):
 
 @settings(max_examples=25, deadline=None)
 @given(stacks)
+@example((23411, 15, [5, 1, 5, 2]))  # OSQP needs ~4x its usual iterations on level 3: retried
 def test_strict_priority_when_bounds_bind(stack):
     seed, n, dims = stack
     levels = random_stack(seed, n, dims)
