@@ -14,7 +14,8 @@ not an approximation). Each level is then a small QP in y (k_i variables, DoF le
 
 If the unconstrained minimiser ``y = A⁺b`` (the step of eq. (1)) already satisfies the bounds, it
 is the solution and no QP is solved: with slack bounds ``hqp_solve`` returns exactly eq. (1).
-Otherwise the QP goes to ``qpsolvers`` (OSQP by default, tolerances tightened). After the last
+Otherwise the QP goes to ``qpsolvers`` (OSQP by default, tolerances tightened; a level it
+cannot finish is retried, then solved by DAQP, :data:`_FALLBACKS`). After the last
 level, if a bound was active, a final QP picks the smallest-norm x among the optimal ones (what
 eq. (1) returns when nothing binds). x is finally clipped to the bounds, removing the QP solver's
 tolerance (≤ 1e-8) so that the bounds hold exactly.
@@ -42,10 +43,13 @@ REGULARIZATION = 1e-12  # ε: keeps the Hessian definite; DAQP fails for some ε
 _SOLVER_OPTIONS: dict[str, dict[str, Any]] = {
     "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True, "max_iter": 100_000},
 }
-# a level the solver leaves unfinished is solved again from where it stopped, with more room:
-# OSQP's ADMM needs ~4x its 10^5 iterations on some degenerate levels (many redundant bounds,
-# a rank-deficient objective) that a test of random stacks found
+# A level the solver leaves unfinished is solved again from where it stopped, with more room,
+# then by an exact dual active-set solver: OSQP's ADMM needs ~4x its 10^5 iterations on some
+# degenerate levels (many redundant bounds through the null-space basis, a rank-1 objective)
+# and never converges on others, found by a test of random stacks; DAQP (a dependency) solves
+# both exactly in microseconds.
 _RETRY: dict[str, dict[str, Any]] = {"osqp": {"max_iter": 1_000_000}}
+_FALLBACKS = ("daqp",)
 _SLACK = 1e-12  # how far outside a bound an unconstrained step may be and still count as inside
 _ACTIVE = 1e-7  # relative multiplier (and gap) above which a bound counts as active
 
@@ -202,6 +206,10 @@ def _level_qp(
         options = {**_SOLVER_OPTIONS.get(solver, {}), **_RETRY[solver]}
         start = sol.x if sol.x is not None and np.all(np.isfinite(sol.x)) else None
         sol = _solve(problem, solver, options, start)
+    for fallback in _FALLBACKS:
+        if _found(sol) or fallback == solver or fallback not in qpsolvers.available_solvers:
+            continue
+        sol = _solve(problem, fallback, _SOLVER_OPTIONS.get(fallback, {}))
     if not _found(sol):
         others = ", ".join(s for s in available_qp_solvers() if s != solver) or "none"
         raise SolverError(
