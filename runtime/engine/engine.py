@@ -83,7 +83,9 @@ class Engine:
         self._cameras = (
             CameraWorker(self.sim) if threads and self.c.perception.needs_images else None
         )
-        self._video_worker = CameraWorker(self.sim) if threads and options.video else None
+        # the video's frames and the key frames: rendered from snapshots, written, in order
+        reports = options.video or options.frames
+        self._reports = CameraWorker(self.sim) if threads and reports else None
         # the log row's channel names, made once, and NaN fillers (shared, read-only: the log
         # copies every value)
         self._error_channels = [
@@ -219,7 +221,7 @@ class Engine:
         for record in effects.events:
             self.on_event(record)
         if effects.key_frame:
-            self.on_frames(f"t{t:06.2f}s_tick{self.k:05d}", self.key_images())
+            self.save_key_frames(f"t{t:06.2f}s_tick{self.k:05d}")
         return effects
 
     def _solve(self, state: KinematicState) -> TickResult:
@@ -265,13 +267,13 @@ class Engine:
             return
         self._next_video += 1.0 / self.options.video_fps
         inset = self._last_left
-        if self._video_worker is None:
+        if self._reports is None:
             left = inset if inset is not None else self.sim.render("left")
             self.on_video(self.sim.render_external(), left)
             return
-        self._video_worker.throttle(_VIDEO_BACKLOG)
-        images = self._video_worker.grab(("external",) if inset is not None else VIDEO_VIEWS)
-        self._video_worker.submit(_write_video_frame, self.on_video, images, inset)
+        self._reports.throttle(_REPORTS_BACKLOG)
+        images = self._reports.grab(("external",) if inset is not None else KEY_VIEWS)
+        self._reports.submit(_write_video_frame, self.on_video, images, inset)
 
     def close(self) -> None:
         """Close the viewer window and the camera worker, if any (the run directory is the
@@ -282,9 +284,22 @@ class Engine:
         if self._cameras is not None:
             self._cameras.shutdown(cancel_futures=True)
             self._cameras = None
-        if self._video_worker is not None:
-            self._video_worker.shutdown()  # the frames it holds are written first
-            self._video_worker = None
+        if self._reports is not None:
+            self._reports.shutdown()  # the frames it holds are written first
+            self._reports = None
+
+    def save_key_frames(self, label: str) -> None:
+        """The key frames of now (paper Figs. 6–7) to ``on_frames`` under ``label``: rendered
+        from a snapshot and written by the reports worker when there is one, else at once."""
+        if not self.options.frames:
+            return
+        if self._reports is None:
+            self.on_frames(label, self.key_images())
+            return
+        self._reports.throttle(_REPORTS_BACKLOG)
+        self._reports.submit(
+            _write_key_frames, self.on_frames, label, self._reports.grab(KEY_VIEWS)
+        )
 
     def key_images(self) -> dict[str, np.ndarray]:
         """The external view and the left camera's image now (paper Figs. 6–7)."""
@@ -362,8 +377,17 @@ class Engine:
 
 
 _SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
-VIDEO_VIEWS = ("external", "left")
-_VIDEO_BACKLOG = 4  # video frames waiting in the worker, at most (each holds a snapshot)
+KEY_VIEWS = ("external", "left")  # the key frames' views; the video's without an inset
+_REPORTS_BACKLOG = 4  # frames waiting in the reports worker, at most (each holds a snapshot)
+
+
+def _write_key_frames(
+    write: Callable[[str, dict[str, np.ndarray]], None],
+    label: str,
+    images: Callable[[], dict[str, np.ndarray]],
+) -> None:
+    """Render grabbed key frames and write them (in the reports worker's thread)."""
+    write(label, images())
 
 
 def _write_video_frame(

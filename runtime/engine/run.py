@@ -85,13 +85,13 @@ def run_mission(
             _static_channels(recorder, engine)
             on_event(_record(engine, "start", []))
             if options.frames:
-                recorder.key_frames("t000.00s_start", engine.key_images())
+                engine.save_key_frames("t000.00s_start")
             timing["setup_s"] = time.perf_counter() - wall0
             _loop(engine, plan.control_dt, progress, timing)
             assert engine.outcome is not None  # the loop ends only with an outcome
             outcome = engine.outcome
             if options.frames:
-                recorder.key_frames(f"t{engine.t:06.2f}s_end", engine.key_images())
+                engine.save_key_frames(f"t{engine.t:06.2f}s_end")
     except KeyboardInterrupt:
         outcome = Outcome("error", "interrupted")
     except RuntimeFault as exc:

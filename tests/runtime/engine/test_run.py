@@ -131,27 +131,29 @@ def _video_frames(path) -> list[np.ndarray]:
 
 
 @pytest.mark.parametrize("perception", ["oracle", "camera"])
-def test_the_video_worker_writes_every_frame_in_order(tmp_path, perception):
-    """Video frames rendered and written in their own thread: the same video as inline."""
-    videos = []
+def test_the_reports_worker_writes_every_frame_in_order(tmp_path, perception):
+    """Video frames and key frames rendered and written in their own thread: the same video
+    and the same images as inline."""
+    videos, frames = [], []
     for threaded in (True, False):
         out = tmp_path / str(threaded)
         options = RunOptions(
             out=out,
             mode="kinematic",
             perception=perception,
-            frames=False,
             plots=False,
             video_fps=20.0,
             max_time=0.5,
             vision_thread=threaded,
         )
-        run_mission(look_plan(rules=()), options)
+        run_mission(look_plan(), options)
         videos.append(_video_frames(out / "video.mp4"))
+        frames.append({p.name: p.read_bytes() for p in (out / "frames").glob("*.png")})
     threaded_frames, inline_frames = videos
     assert len(threaded_frames) == len(inline_frames) == 10
     assert all(np.array_equal(a, b) for a, b in zip(threaded_frames, inline_frames, strict=True))
     assert not np.array_equal(threaded_frames[0], threaded_frames[-1])  # the robot moved
+    assert len(frames[0]) >= 6 and frames[0] == frames[1]  # start, the rules' events, end
 
 
 def test_max_time_ends_a_mission_without_an_ending(tmp_path):
