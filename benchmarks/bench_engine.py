@@ -29,9 +29,11 @@ from __future__ import annotations
 
 import argparse
 import functools
+import math
 import statistics
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -52,8 +54,11 @@ SHOWCASE = Path(__file__).resolve().parents[1] / "missions" / "grasp_while_walki
 class StageTimer:
     """Inclusive and exclusive (own) wall and CPU time of named, possibly nested stages.
 
-    CPU time is the process's (every thread: the software renderer's too); on a machine shared
-    with other work it varies much less than wall time, which includes the waits for a core.
+    CPU time is the calling thread's (``time.thread_time``): on a machine shared with other work
+    it varies much less than wall time, which includes the waits for a core. Stages of the
+    control loop run in the main thread; those that run in another thread (the camera and
+    reports workers) are kept apart, per thread name, with their own nesting. The process's CPU
+    time over the loop (every thread: the workers and the software renderer's too) is kept too.
     """
 
     loop_stage: str = "tick: other"  # stages nested in this one are the loop's
@@ -61,26 +66,48 @@ class StageTimer:
     own_cpu: dict[str, float] = field(default_factory=dict)  # loop stages, CPU s
     outside: dict[str, float] = field(default_factory=dict)  # setup and reports, wall s
     calls: dict[str, int] = field(default_factory=dict)
-    _stack: list[list[float]] = field(default_factory=list)  # wall, CPU: start, of children
+    worker: dict[str, list[float]] = field(default_factory=dict)  # name -> wall, CPU, calls
+    loop_process_cpu: list[float] = field(default_factory=lambda: [math.nan, math.nan])
+    _local: threading.local = field(default_factory=threading.local)
     _depth_in_loop: int = 0
+
+    def _stack(self) -> list[list[float]]:
+        stack = getattr(self._local, "stack", None)
+        if stack is None:
+            stack = self._local.stack = []
+        return stack
 
     def enter(self, name: str) -> list[float]:
         """Start stage ``name``; give the returned frame to :meth:`exit`."""
-        frame = [time.perf_counter(), 0.0, time.process_time(), 0.0]
-        self._stack.append(frame)
-        self._depth_in_loop += name == self.loop_stage
+        frame = [time.perf_counter(), 0.0, time.thread_time(), 0.0]
+        self._stack().append(frame)
+        if _in_main_thread() and name == self.loop_stage:
+            self._depth_in_loop += 1
+            if math.isnan(self.loop_process_cpu[0]):
+                self.loop_process_cpu[0] = time.process_time()
         return frame
 
     def exit(self, name: str, frame: list[float]) -> None:
         """End stage ``name`` (its own time: the elapsed time less its nested stages')."""
         elapsed = time.perf_counter() - frame[0]
-        cpu = time.process_time() - frame[2]
-        self._stack.pop()
+        cpu = time.thread_time() - frame[2]
+        stack = self._stack()
+        stack.pop()
+        if stack:
+            stack[-1][1] += elapsed
+            stack[-1][3] += cpu
+        if not _in_main_thread():
+            entry = self.worker.setdefault(
+                f"{threading.current_thread().name.split('_')[0]}: {name}", [0.0, 0.0, 0]
+            )
+            entry[0] += elapsed - frame[1]
+            entry[1] += cpu - frame[3]
+            entry[2] += 1
+            return
         in_loop = self._depth_in_loop > 0
-        self._depth_in_loop -= name == self.loop_stage
-        if self._stack:
-            self._stack[-1][1] += elapsed
-            self._stack[-1][3] += cpu
+        if name == self.loop_stage:
+            self._depth_in_loop -= 1
+            self.loop_process_cpu[1] = time.process_time()
         bucket = self.own if in_loop else self.outside
         bucket[name] = bucket.get(name, 0.0) + elapsed - frame[1]
         if in_loop:
@@ -112,6 +139,10 @@ class StageTimer:
         return lambda: setattr(owner, attr, original)
 
 
+def _in_main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()
+
+
 def _targets() -> list[tuple[Any, str, str]]:
     """(owner, attribute, stage) of every timed stage, outermost first."""
     import runtime.engine.engine as eng
@@ -121,6 +152,7 @@ def _targets() -> list[tuple[Any, str, str]]:
     from runtime.perception.base import Perception
     from runtime.reports import plots
     from runtime.rules.engine import RuleEngine
+    from runtime.sim.render import OffscreenRenderer
     from runtime.sim.simulation import Simulation
     from runtime.tasks.base import TASK_KINDS
     from runtime.walking.pattern import WalkingPattern
@@ -139,6 +171,9 @@ def _targets() -> list[tuple[Any, str, str]]:
         (RuleEngine, "step", "rules: evaluation"),
         (eng, "apply_firings", "rules: actions"),
         (eng.Engine, "key_images", "key frames (render)"),
+        (eng.Engine, "save_key_frames", "key frames (grab)"),
+        (OffscreenRenderer, "render", "render an image"),
+        (Perception, "_process", "perception: frame to stereo points"),
         (Recorder, "key_frames", "key frames (write png)"),
         (ctl.StackController, "step", "solve: controller other"),
         (ctl, "nullspace_decompose", "solve: eq. (1) solver"),
@@ -180,6 +215,8 @@ class RunResult:
     outside: dict[str, float]
     calls: dict[str, int]
     compile_s: float
+    worker: dict[str, list[float]]
+    loop_process_cpu: float
 
 
 def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
@@ -203,8 +240,17 @@ def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
     finally:
         for u in reversed(undo):
             u()
+    first, last = timer.loop_process_cpu
     return RunResult(
-        label, summary, timer.own, timer.own_cpu, timer.outside, timer.calls, compile_s
+        label,
+        summary,
+        timer.own,
+        timer.own_cpu,
+        timer.outside,
+        timer.calls,
+        compile_s,
+        timer.worker,
+        last - first,
     )
 
 
@@ -241,12 +287,14 @@ def report(result: RunResult, base_tick: float, base_solve: float) -> None:
     s = result.summary
     ticks, sim_s, loop_s = s["ticks"], s["sim_time_s"], s["loop_s"]
     loop_cpu = sum(result.own_cpu.values())
+    worker_cpu = sum(cpu for _, cpu, _ in result.worker.values())
     print(
         f"\n== {result.label}: {s['outcome']} at t = {sim_s:.3f} s, {ticks} ticks; "
-        f"real-time factor {s['real_time_factor']:.2f}× (loop {loop_s:.2f} s wall, "
-        f"{loop_cpu:.2f} s CPU: {sim_s / loop_cpu:.2f}× on free cores); setup "
-        f"{s['setup_s']:.2f} s, run_mission {s['wall_time_s']:.2f} s, compile "
-        f"{result.compile_s:.2f} s"
+        f"real-time factor {s['real_time_factor']:.2f}× (loop {loop_s:.2f} s wall); CPU over "
+        f"the loop: control thread {loop_cpu:.2f} s ({sim_s / loop_cpu:.2f}× if it had a core "
+        f"to itself), workers {worker_cpu:.2f} s, whole process {result.loop_process_cpu:.2f} s "
+        f"(the software renderer's threads too); setup {s['setup_s']:.2f} s, run_mission "
+        f"{s['wall_time_s']:.2f} s, compile {result.compile_s:.2f} s"
     )
     for name, sec in sorted(result.outside.items(), key=lambda kv: -kv[1]):
         print(f"   outside the loop: {name:44s} {sec:8.3f} s")
@@ -270,17 +318,23 @@ def report(result: RunResult, base_tick: float, base_solve: float) -> None:
         f"{1e3 * loop_cpu / ticks:7.3f} {1e3 * wall_total / sim_s:9.1f} "
         f"{1e3 * loop_cpu / sim_s:12.1f} {'':6s} {loop_cpu / ticks / base_tick:10.3f}"
     )
+    for name, (wall, cpu, calls) in sorted(result.worker.items(), key=lambda kv: -kv[1][1]):
+        print(
+            f"   in a worker: {name:53s} {calls:6d} calls, {1e3 * wall / calls:7.2f} ms wall "
+            f"each, {1e3 * cpu / sim_s:7.1f} CPU ms/sim s (its thread)"
+        )
     images = sum(result.own.get(k, 0.0) for k in _IMAGE_STAGES)
     images_cpu = sum(result.own_cpu.get(k, 0.0) for k in _IMAGE_STAGES)
     print(
         f"   key frames and video in the loop: {images:.2f} s wall, {images_cpu:.2f} s CPU; "
         f"without them the real-time factor would be {sim_s / (loop_s - images):.2f}× "
-        f"({sim_s / (loop_cpu - images_cpu):.2f}× on free cores)"
+        f"({sim_s / (loop_cpu - images_cpu):.2f}× with a core to itself)"
     )
 
 
 _IMAGE_STAGES = (
     "key frames (render)",
+    "key frames (grab)",
     "key frames (write png)",
     "video: render",
     "video: compose and encode",

@@ -85,7 +85,7 @@ class Engine:
         )
         # the video's frames and the key frames: rendered from snapshots, written, in order
         reports = options.video or options.frames
-        self._reports = CameraWorker(self.sim) if threads and reports else None
+        self._reports = CameraWorker(self.sim, "reports") if threads and reports else None
         # the log row's channel names, made once, and NaN fillers (shared, read-only: the log
         # copies every value)
         self._error_channels = [

@@ -34,9 +34,9 @@ Images = Callable[[], dict[str, np.ndarray]]  # call it in the worker's thread
 class CameraWorker(Executor):
     """One thread, one OpenGL context: renders snapshots of ``sim``'s robot cameras."""
 
-    def __init__(self, sim: Simulation) -> None:
+    def __init__(self, sim: Simulation, name: str = "cameras") -> None:
         self._sim = sim
-        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="cameras")
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=name)
         self._renderer: OffscreenRenderer | None = None
         self._thread: threading.Thread | None = None
         self._jobs: list[Future[Any]] = []  # submitted and not collected yet
