@@ -11,13 +11,20 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from runtime.engine.frames import (
+    KEY_VIEWS,
+    REPORTS_BACKLOG,
+    occlude,
+    write_key_frames,
+    write_video_frame,
+)
 from runtime.engine.options import RunOptions
-from runtime.engine.plan import MissionPlan, ObjectPlan
+from runtime.engine.plan import MissionPlan
 from runtime.engine.rules_apply import Outcome, RuleEffects, apply_firings
 from runtime.engine.setup import Components, build_components
 from runtime.engine.viewer import LiveViewer
@@ -190,7 +197,7 @@ class Engine:
             rendered = images() if images is not None else self._render_now()
             views = [CameraView(c, specs[c], *poses[c], rendered[c]) for c in self.plan.cameras]
             if hidden:
-                views = [_occlude(view, self.plan.objects, truth) for view in views]
+                views = [occlude(view, self.plan.objects, truth) for view in views]
             for view in views:
                 if view.name == "left" and view.image is not None:
                     self._left_images[t] = view.image  # the video's inset, once delivered
@@ -271,9 +278,9 @@ class Engine:
             left = inset if inset is not None else self.sim.render("left")
             self.on_video(self.sim.render_external(), left)
             return
-        self._reports.throttle(_REPORTS_BACKLOG)
+        self._reports.throttle(REPORTS_BACKLOG)
         images = self._reports.grab(("external",) if inset is not None else KEY_VIEWS)
-        self._reports.submit(_write_video_frame, self.on_video, images, inset)
+        self._reports.submit(write_video_frame, self.on_video, images, inset)
 
     def close(self) -> None:
         """Close the viewer window and the camera worker, if any (the run directory is the
@@ -296,10 +303,8 @@ class Engine:
         if self._reports is None:
             self.on_frames(label, self.key_images())
             return
-        self._reports.throttle(_REPORTS_BACKLOG)
-        self._reports.submit(
-            _write_key_frames, self.on_frames, label, self._reports.grab(KEY_VIEWS)
-        )
+        self._reports.throttle(REPORTS_BACKLOG)
+        self._reports.submit(write_key_frames, self.on_frames, label, self._reports.grab(KEY_VIEWS))
 
     def key_images(self) -> dict[str, np.ndarray]:
         """The external view and the left camera's image now (paper Figs. 6–7)."""
@@ -377,27 +382,6 @@ class Engine:
 
 
 _SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
-KEY_VIEWS = ("external", "left")  # the key frames' views; the video's without an inset
-_REPORTS_BACKLOG = 4  # frames waiting in the reports worker, at most (each holds a snapshot)
-
-
-def _write_key_frames(
-    write: Callable[[str, dict[str, np.ndarray]], None],
-    label: str,
-    images: Callable[[], dict[str, np.ndarray]],
-) -> None:
-    """Render grabbed key frames and write them (in the reports worker's thread)."""
-    write(label, images())
-
-
-def _write_video_frame(
-    write: Callable[[np.ndarray, np.ndarray | None], None],
-    images: Callable[[], dict[str, np.ndarray]],
-    inset: np.ndarray | None,
-) -> None:
-    """Render a grabbed video frame and write it (in the video worker's thread)."""
-    rendered = images()
-    write(rendered["external"], inset if inset is not None else rendered["left"])
 
 
 @dataclass(frozen=True)
@@ -437,22 +421,3 @@ def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
     import pinocchio as pin
 
     return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w
-
-
-def _occlude(
-    view: CameraView, objects: Sequence[ObjectPlan], truth: Mapping[str, np.ndarray]
-) -> CameraView:
-    """``view`` with a grey disc painted over each object's image (an occlusion fault)."""
-    if view.image is None:
-        return view
-    import cv2
-
-    image = view.image.copy()
-    for obj in objects:
-        centre = view.project(truth[obj.name], obj.radius)
-        if not np.all(np.isfinite(centre)):
-            continue
-        depth = float(np.linalg.norm(view.to_camera(truth[obj.name])))
-        r = 1.6 * view.focal_px * obj.radius / max(depth, obj.radius) + 3.0  # px, with margin
-        cv2.circle(image, (int(centre[0]), int(centre[1])), int(r), (128, 128, 128), -1)
-    return CameraView(view.name, view.spec, view.rotation, view.position, image)
