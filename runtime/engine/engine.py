@@ -93,6 +93,10 @@ class Engine:
         # the video's frames and the key frames: rendered from snapshots, written, in order
         reports = options.video or options.frames
         self._reports = CameraWorker(self.sim, "reports") if threads and reports else None
+        if self._cameras is not None:
+            self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
+        if self._reports is not None:
+            self._reports.start(KEY_VIEWS)
         # the log row's channel names, made once, and NaN fillers (shared, read-only: the log
         # copies every value)
         self._error_channels = [

@@ -39,6 +39,7 @@ class CameraWorker(Executor):
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=name)
         self._renderer: OffscreenRenderer | None = None
         self._thread: threading.Thread | None = None
+        self._size: tuple[int, int] | None = None  # off-screen buffer; the model's by default
         self._jobs: list[Future[Any]] = []  # submitted and not collected yet
 
     def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
@@ -100,8 +101,15 @@ class CameraWorker(Executor):
             )
         if self._renderer is None:
             self._thread = here
-            self._renderer = OffscreenRenderer(self._sim.world.model)
+            self._renderer = OffscreenRenderer(self._sim.world.model, size=self._size)
         return self._renderer
+
+    def start(self, cameras: Sequence[str]) -> None:
+        """Make the worker's OpenGL context now (the caller waits), with an off-screen buffer
+        just large enough for ``cameras`` (the views its jobs will render)."""
+        sizes = [self._view(cam)[1:3] for cam in cameras]
+        self._size = (max(w for w, _ in sizes), max(h for _, h in sizes))
+        self.submit(self._own_renderer).result()
 
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
         """Finish (or cancel) the jobs, free the OpenGL context in its thread, end the thread."""

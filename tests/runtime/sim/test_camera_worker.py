@@ -17,9 +17,17 @@ def sim(robot):
     s.close_renderer()
 
 
-def test_a_snapshot_renders_in_the_worker_what_the_cameras_saw_then(sim):
+@pytest.mark.parametrize("started", [True, False])
+def test_a_snapshot_renders_in_the_worker_what_the_cameras_saw_then(sim, started):
+    """Pixel for pixel what the simulation's own renderer draws, also from the worker's
+    smaller off-screen buffer (``start``: 320×240 instead of the model's 640×480)."""
+    sim.world.place_object("ball", np.array([1.0, -0.2, 1.0]))
+    sim.world.sync()
     worker = CameraWorker(sim)
     try:
+        if started:
+            worker.start(("left", "right"))
+            assert worker._renderer is not None and worker._size == (320, 240)
         before = {cam: sim.render(cam) for cam in ("left", "right")}
         grabbed = worker.grab(("left", "right"))
         sim.world.place_object("ball", np.array([1.0, 0.3, 0.7]))  # the scene moves on
