@@ -4,7 +4,8 @@ Each fault has a name and a value in the language's notation, checked for its di
 
     drop_frames=0.2                  fraction of camera frames lost, in [0, 1)
     pixel_noise=2                    px, standard deviation added to each centroid coordinate
-    latency=50 ms                    delay of each camera frame
+    latency=50 ms                    delay of each camera frame, on top of the vision
+                                     loop's own 30 ms
     occlusion=5 s..5.5 s             the objects hidden from the cameras in that window
                                      (several windows: 5 s..5.5 s, 8 s..8.2 s)
     actuator_noise=0.02              torque noise on every joint, as a fraction of its effort
