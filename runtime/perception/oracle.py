@@ -19,7 +19,7 @@ import numpy as np
 from runtime.perception.base import Perception
 from runtime.perception.detection import Detection
 from runtime.perception.errors import PerceptionError
-from runtime.perception.pinhole import CameraView, sphere_image_radius
+from runtime.perception.pinhole import CameraView
 
 __all__ = ["OraclePerception"]
 
@@ -51,8 +51,7 @@ class OraclePerception(Perception):
 
 
 def _detect(view: CameraView, p: np.ndarray, radius: float) -> Detection:
-    vis = view.visibility(p, radius)
+    vis, uv, rho = view.sighting(p, radius)  # uv = view.project(p, radius) when visible
     if vis != "visible":
         return Detection.missing(_STATUS[vis])
-    rho = view.focal_px * sphere_image_radius(view.to_camera(p), radius)
-    return Detection("ok", view.project(p, radius), math.pi * rho * rho, rho)
+    return Detection("ok", uv, math.pi * rho * rho, rho)

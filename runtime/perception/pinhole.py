@@ -218,13 +218,22 @@ class CameraView:
         (the image crosses the border band of ``margin_px``) or "visible". Occlusion by other
         bodies is not modelled (no pixels).
         """
+        return self.sighting(p_world, radius, margin_px)[0]
+
+    def sighting(
+        self, p_world: np.ndarray, radius: float, margin_px: float = 1.0
+    ) -> tuple[str, np.ndarray, float]:
+        """:meth:`visibility`, with what it computed on the way: the pixel (2,) of the image's
+        centre (:meth:`project`; NaN when "behind") and the image's radial half-extent ρ (px,
+        f·:func:`sphere_image_radius`; NaN unless "partial" or "visible")."""
         pc = self.to_camera(p_world)
         if pc[2] <= radius + 0.01:
-            return "behind"
+            return "behind", np.full(2, np.nan), math.nan
         uv = self.pixel_of_normalized(sphere_image_center(pc, radius))
         w, h = self.spec.width, self.spec.height
         if not (0.0 <= uv[0] < w and 0.0 <= uv[1] < h):
-            return "outside"
-        rho = self.focal_px * sphere_image_radius(pc, radius) + margin_px
+            return "outside", uv, math.nan
+        rho_image = self.focal_px * sphere_image_radius(pc, radius)
+        rho = rho_image + margin_px
         inside = rho <= uv[0] <= w - rho and rho <= uv[1] <= h - rho
-        return "visible" if inside else "partial"
+        return ("visible" if inside else "partial"), uv, rho_image

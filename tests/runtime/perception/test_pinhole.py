@@ -97,6 +97,22 @@ def test_visibility():
     assert v.visibility(np.array([x_edge, 0.0, 1.5]), 0.04) == "partial"
 
 
+def test_sighting_returns_the_projection_and_image_radius_it_tests():
+    v = _view()
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        p = rng.uniform([-1.0, -1.0, 0.2], [1.0, 1.0, 2.5])
+        status, uv, rho = v.sighting(p, 0.04)
+        assert status == v.visibility(p, 0.04)
+        if status in ("visible", "partial"):
+            assert uv.tobytes() == v.project(p, 0.04).tobytes()  # the same bits
+            assert rho == v.focal_px * sphere_image_radius(v.to_camera(p), 0.04)
+        else:
+            assert math.isnan(rho)
+    status, uv, rho = v.sighting(np.array([0.0, 0.0, -1.5]), 0.04)
+    assert status == "behind" and np.isnan(uv).all()
+
+
 def test_view_validates_its_inputs():
     with pytest.raises(PerceptionError, match=r"rotation must be \(3, 3\)"):
         CameraView("left", SPEC, np.eye(2), (0, 0, 0))
