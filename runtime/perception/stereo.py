@@ -33,6 +33,7 @@ import numpy as np
 
 from runtime.perception.errors import PerceptionError
 from runtime.perception.pinhole import CameraView
+from runtime.solvers import small
 
 __all__ = [
     "STEREO_STATUSES",
@@ -90,14 +91,13 @@ class StereoPoint:
 
 def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarray]) -> np.ndarray:
     """DLT point (3,) (world) from n ≥ 2 views and their pixels (2,); NaN if at infinity."""
-    rows = []
-    for view, uv in zip(views, pixels, strict=True):
-        P = view.projection_matrix()  # (3, 4)
-        rows.append(uv[0] * P[2] - P[0])
-        rows.append(uv[1] * P[2] - P[1])
-    A = np.array(rows)  # (2n, 4)
-    A /= np.linalg.norm(A, axis=1, keepdims=True)
-    X = np.linalg.svd(A)[2][-1]
+    A = np.empty((2 * len(views), 4))  # (2n, 4)
+    for i, (view, uv) in enumerate(zip(views, pixels, strict=True)):
+        P = view.P  # (3, 4)
+        A[2 * i] = uv[0] * P[2] - P[0]
+        A[2 * i + 1] = uv[1] * P[2] - P[1]
+    A /= np.sqrt(np.add.reduce(A * A, axis=1, keepdims=True))  # np.linalg.norm's row norms
+    X = small.svd(A)[2][-1]
     if abs(X[3]) < 1e-12:
         return np.full(3, np.nan)
     return X[:3] / X[3]
@@ -109,7 +109,7 @@ def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.n
     t_ba = b.rotation.T @ (a.position - b.position)
     tx = np.array([[0.0, -t_ba[2], t_ba[1]], [t_ba[2], 0.0, -t_ba[0]], [-t_ba[1], t_ba[0], 0.0]])
     F = b.K_inv.T @ tx @ R_ba @ a.K_inv  # (3, 3)
-    xa, xb = np.append(uv_a, 1.0), np.append(uv_b, 1.0)
+    xa, xb = np.array((uv_a[0], uv_a[1], 1.0)), np.array((uv_b[0], uv_b[1], 1.0))
     line_b, line_a = F @ xa, F.T @ xb
     e = float(xb @ F @ xa)
     return 0.5 * abs(e) * (1.0 / math.hypot(*line_b[:2]) + 1.0 / math.hypot(*line_a[:2]))
@@ -155,7 +155,7 @@ def triangulate(
     z = np.concatenate(pixels)  # (2n,)
     for _ in range(config.iterations):
         h, J = _stack(views, X, radius)  # (2n,), (2n, 3)
-        step = np.linalg.solve(J.T @ J, J.T @ (z - h))
+        step = small.solve(J.T @ J, J.T @ (z - h))
         X = X + step
         if float(step @ step) < 1e-16:  # converged to 10 nm
             break
@@ -187,10 +187,10 @@ def triangulation_covariance(
     """
     J = _stack(views, X, radius)[1]  # (2n, 3)
     JtJ = J.T @ J
-    eig = np.linalg.eigvalsh(JtJ)
+    eig = small.eigvalsh(JtJ)
     if not eig[0] > 1e-12 * eig[-1]:  # rays (nearly) parallel: depth unobservable
         return np.full((3, 3), np.nan)
-    cov = max(float(sigma_px), 1e-3) ** 2 * np.linalg.inv(JtJ)
+    cov = max(float(sigma_px), 1e-3) ** 2 * small.inv(JtJ)
     return 0.5 * (cov + cov.T)
 
 
@@ -198,8 +198,10 @@ def _stack(
     views: Sequence[CameraView], X: np.ndarray, radius: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Predicted pixels (2n,) and their Jacobian (2n, 3) at the world point X."""
-    pairs = [v.project_with_jacobian(X, radius) for v in views]
-    return np.concatenate([p[0] for p in pairs]), np.vstack([p[1] for p in pairs])
+    h, J = np.empty(2 * len(views)), np.empty((2 * len(views), 3))
+    for i, v in enumerate(views):
+        h[2 * i : 2 * i + 2], J[2 * i : 2 * i + 2] = v.project_with_jacobian(X, radius)
+    return h, J
 
 
 def _size_ratio(
