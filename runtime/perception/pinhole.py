@@ -201,14 +201,14 @@ class CameraView:
         self, p_world: np.ndarray, radius: float = 0.0
     ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`project` (2,) and :meth:`project_jacobian` (2, 3) at once (Z > r assumed)."""
-        pc = self.rotation.T @ (p_world - self.position)
-        X, Y, Z = pc
+        Rt = self.rotation.T
+        X, Y, Z = (Rt @ (p_world - self.position)).tolist()  # Python floats: the same products
         r2 = radius * radius
         D = Z * Z - r2
-        f = self.K[0, 0]
+        f, _, cx, _, _, cy = self.K[:2].ravel().tolist()
         a, c = f * Z / D, -f * (Z * Z + r2) / (D * D)
-        uv = np.array([self.K[0, 2] + a * X, self.K[1, 2] + a * Y])
-        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]) @ self.rotation.T
+        uv = np.array([cx + a * X, cy + a * Y])
+        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]) @ Rt
         return uv, J
 
     def visibility(self, p_world: np.ndarray, radius: float, margin_px: float = 1.0) -> str:
