@@ -167,7 +167,7 @@ class JointLimits:
         if q.shape != self.span.shape:
             raise JointLimitError(f"q has shape {q.shape}, expected {self.span.shape}")
         lo, hi = self.thresholds
-        return q - np.clip(q, lo, hi)
+        return q - q.clip(lo, hi)  # np.clip calls this method
 
 
 def controlled_limits(robot: RobotModel, rho: float = 0.1) -> JointLimits:

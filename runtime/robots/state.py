@@ -108,7 +108,9 @@ class KinematicState:
         pin.computeJointJacobians(robot.model, self.data, q)
         pin.updateFramePlacements(robot.model, self.data)
         self._jac: dict[tuple[str, str], np.ndarray] = {}
+        self._placements: dict[str, pin.SE3] = {}  # data.oMf's entries (references), by name
         self._frame_ids = _FRAMES.setdefault(robot, {})
+        self._indices = _cache(robot)
 
     # -- indices ---------------------------------------------------------------------------------
     @_once
@@ -126,15 +128,22 @@ class KinematicState:
 
     def group_positions(self, group: str) -> np.ndarray:
         """Joint positions (k,) of a group, rad."""
-        return self.q[group_q(self.robot, group)]
+        idx = self._indices.get("q:" + group)  # group_q's memo, without its look-up per call
+        return self.q[idx if idx is not None else group_q(self.robot, group)]
 
     # -- placements ------------------------------------------------------------------------------
     def placement(self, frame: str) -> pin.SE3:
-        """World pose of a frame (a ``pin.SE3``: rotation (3, 3), translation (3,) in m)."""
-        fid = self._frame_ids.get(frame)
-        if fid is None:
-            fid = frame_index(self.robot, frame)
-        return self.data.oMf[fid]
+        """World pose of a frame (a ``pin.SE3``: rotation (3, 3), translation (3,) in m).
+
+        The entry of ``data.oMf`` itself (a reference, as Pinocchio returns it), kept by name:
+        each ``data.oMf[i]`` builds a container proxy and a wrapper, ~1.5 µs."""
+        M = self._placements.get(frame)
+        if M is None:
+            fid = self._frame_ids.get(frame)
+            if fid is None:
+                fid = frame_index(self.robot, frame)
+            M = self._placements[frame] = self.data.oMf[fid]
+        return M
 
     def position(self, frame: str) -> np.ndarray:
         """World position (3,) of a frame's origin, m."""
