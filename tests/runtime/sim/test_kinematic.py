@@ -152,3 +152,14 @@ def test_cross_product_rounds_like_numpy():
     for _ in range(2000):
         a, b = rng.normal(size=3) * 10.0 ** rng.uniform(-4, 4), rng.normal(size=3)
         assert _cross(a, b).tobytes() == np.cross(a, b).tobytes()
+
+
+def test_world_q_is_the_joint_maps_conversion(sim):
+    rng = np.random.default_rng(5)
+    world = sim.world
+    for _ in range(20):
+        world.data.qpos[:] = rng.normal(size=world.data.qpos.shape)
+        q = world.q()
+        assert q.tobytes() == world.joint_map.from_mujoco_qpos(world.data.qpos).tobytes()
+        q[0] += 1.0  # a new array each time, not a view of qpos
+        assert q.tobytes() != world.q().tobytes()
