@@ -310,8 +310,7 @@ class Engine:
         timing: TickTiming,
     ) -> dict:
         sim = self.sim
-        base = sim.base_pose
-        rotation = base.rotation  # (3, 3), read once: every read is a new array
+        rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
         stack = tuple(self.stack)
         row: dict = {
             "t": t,
@@ -321,7 +320,7 @@ class Engine:
             "com": sim.com(),
             "zmp": sim.zmp(),
             "zmp_ref": self.c.zmp_reference(t),
-            "base": np.concatenate([base.translation, _quaternion_xyzw(rotation)]),
+            "base": np.concatenate([position, _quaternion_xyzw(rotation)]),
             "support": _SUPPORT_CODES[gait.support],
             "active": np.array([name in stack for name in self.c.tasks]),
             "velocity_scale": result.velocity_scale,

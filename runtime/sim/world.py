@@ -107,8 +107,13 @@ class World:
         return R.reshape(3, 3)
 
     def base_pose(self) -> pin.SE3:
+        return pin.SE3(*self.base_frame())
+
+    def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`base_pose` as new arrays (rotation (3, 3), position (3,) m): the same numbers
+        without building a ``pin.SE3`` (~5 µs; the log reads the base every tick)."""
         b = self.joint_map.base_qpos
-        return pin.SE3(self.base_rotation(), self.data.qpos[b : b + 3].copy())
+        return self.base_rotation(), self.data.qpos[b : b + 3].copy()
 
     # -- kinematic quantities (need :meth:`sync` after the state changed) ---------------------
     def sync(self) -> None:

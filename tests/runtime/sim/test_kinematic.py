@@ -163,3 +163,11 @@ def test_world_q_is_the_joint_maps_conversion(sim):
         assert q.tobytes() == world.joint_map.from_mujoco_qpos(world.data.qpos).tobytes()
         q[0] += 1.0  # a new array each time, not a view of qpos
         assert q.tobytes() != world.q().tobytes()
+
+
+def test_base_frame_is_the_base_pose(sim):
+    sim.step(half_sitting(sim))
+    rotation, position = sim.world.base_frame()
+    pose = sim.world.base_pose()
+    assert rotation.tobytes() == pose.rotation.tobytes()
+    assert position.tobytes() == pose.translation.tobytes()
