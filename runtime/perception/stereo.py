@@ -136,7 +136,7 @@ def triangulate(
     sigma = max(float(sigma_px), 1e-3)
     X = linear_triangulation(views, pixels)
     nan3 = np.full(3, np.nan)
-    if not np.all(np.isfinite(X)):
+    if not np.isfinite(X).all():
         return StereoPoint(
             "degenerate",
             nan3,
@@ -148,7 +148,7 @@ def triangulate(
         )
     depths = np.array([v.to_camera(X)[2] for v in views])
     epi = epipolar_distance(views[0], views[1], pixels[0], pixels[1])
-    if np.any(depths <= max(config.min_depth, radius)):
+    if (depths <= max(config.min_depth, radius)).any():
         return StereoPoint(
             "behind", X, np.full((3, 3), np.nan), depths, epi, math.nan, tuple(views)
         )
@@ -160,12 +160,12 @@ def triangulate(
         if float(step @ step) < 1e-16:  # converged to 10 nm
             break
     cov = triangulation_covariance(views, X, radius, sigma)
-    if not np.all(np.isfinite(cov)):
+    if not np.isfinite(cov).all():
         return StereoPoint("degenerate", X, cov, depths, epi, math.nan, tuple(views))
     depths = np.array([v.to_camera(X)[2] for v in views])
     ratio = _size_ratio(views, X, radius, radii_px)
     status = "ok"
-    if np.any(depths <= max(config.min_depth, radius)):
+    if (depths <= max(config.min_depth, radius)).any():
         status = "behind"
     elif epi > config.max_epipolar_px + config.epipolar_sigmas * math.sqrt(2.0) * sigma:
         status = "epipolar"
@@ -211,8 +211,13 @@ def _size_ratio(
     if radii_px is None or radius <= 0.0:
         return math.nan
     ratios = [
-        radius * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / float(np.linalg.norm(v.to_camera(X)))
+        radius * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / _norm(v.to_camera(X))
         for v, rho in zip(views, radii_px, strict=True)
         if math.isfinite(rho) and rho > 0.0
     ]
     return float(np.mean(ratios)) if ratios else math.nan
+
+
+def _norm(x: np.ndarray) -> float:
+    """‖x‖ of a vector (n,): √(x·x), what ``np.linalg.norm`` computes for it (the same bits)."""
+    return math.sqrt(float(x @ x))
