@@ -409,37 +409,9 @@ _NAN2 = _nan(2)
 
 
 def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
-    """The unit quaternion (x, y, z, w) (4,) of the rotation R (3, 3), as ``pin.Quaternion(R)``
-    makes it (Eigen's form of Shepperd's method, the same operations in the same order, so the
-    same bits; tested), on Python floats: 2 µs instead of 7.
+    import pinocchio as pin
 
-    With the trace t = R₀₀ + (R₁₁ + R₂₂) > 0: w = √(t + 1)/2 and (x, y, z) = (R₂₁ − R₁₂,
-    R₀₂ − R₂₀, R₁₀ − R₀₁)/(4w). Otherwise from the largest diagonal entry Rᵢᵢ (j, k the next
-    indices, cyclically): qᵢ = s/2 with s = √(Rᵢᵢ − Rⱼⱼ − Rₖₖ + 1), then w = (Rₖⱼ − Rⱼₖ)/(2s),
-    qⱼ = (Rⱼᵢ + Rᵢⱼ)/(2s), qₖ = (Rₖᵢ + Rᵢₖ)/(2s).
-    """
-    m = R.tolist()
-    t = m[0][0] + (m[1][1] + m[2][2])
-    if t > 0.0:
-        t = math.sqrt(t + 1.0)
-        w = 0.5 * t
-        t = 0.5 / t
-        return np.array(
-            [(m[2][1] - m[1][2]) * t, (m[0][2] - m[2][0]) * t, (m[1][0] - m[0][1]) * t, w]
-        )
-    i = 1 if m[1][1] > m[0][0] else 0
-    if m[2][2] > m[i][i]:
-        i = 2
-    j = (i + 1) % 3
-    k = (j + 1) % 3
-    t = math.sqrt(m[i][i] - m[j][j] - m[k][k] + 1.0)
-    q = [0.0, 0.0, 0.0, 0.0]
-    q[i] = 0.5 * t
-    t = 0.5 / t
-    q[3] = (m[k][j] - m[j][k]) * t
-    q[j] = (m[j][i] + m[i][j]) * t
-    q[k] = (m[k][i] + m[i][k]) * t
-    return np.array(q)
+    return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w
 
 
 def _occlude(
