@@ -77,9 +77,12 @@ class KinematicMode:
         self._write(0.0)
 
     def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
-        pin.framesForwardKinematics(self.world.robot.model, self.pin_data, q)
-        self._placed = False
-        return self.pin_data.oMf[self.sole_frames[side]].copy()
+        """World pose of a sole at ``q``: the joints' placements, then that frame's alone (the
+        same product oMi·placement as framesForwardKinematics makes for every frame)."""
+        model = self.world.robot.model
+        pin.forwardKinematics(model, self.pin_data, q)
+        self._placed = False  # pin_data.oMf holds only this frame of q
+        return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side]).copy()
 
     def _frames(self) -> pin.StdVec_SE3:
         """World poses of the frames at ``self.q`` (``pin_data.oMf``), computed when needed."""

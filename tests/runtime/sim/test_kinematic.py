@@ -171,3 +171,16 @@ def test_base_frame_is_the_base_pose(sim):
     pose = sim.world.base_pose()
     assert rotation.tobytes() == pose.rotation.tobytes()
     assert position.tobytes() == pose.translation.tobytes()
+
+
+def test_sole_pose_is_the_frames_forward_kinematics_one(sim):
+    mode, robot = sim.mode, sim.robot
+    data = robot.create_data()
+    rng = np.random.default_rng(9)
+    for side in ("left", "right"):
+        for _ in range(10):
+            q = pin.integrate(robot.model, robot.q_reference, 0.3 * rng.normal(size=robot.nv))
+            pin.framesForwardKinematics(robot.model, data, q)
+            expected = data.oMf[mode.sole_frames[side]]
+            got = mode._sole_pose(q, side)
+            assert got.homogeneous.tobytes() == expected.homogeneous.tobytes()
