@@ -111,7 +111,7 @@ class World:
 
     def base_frame(self) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`base_pose` as new arrays (rotation (3, 3), position (3,) m): the same numbers
-        without building a ``pin.SE3`` (~5 µs; the log reads the base every tick)."""
+        without building a ``pin.SE3`` (8 -> 4.5 µs; the log reads the base every tick)."""
         b = self.joint_map.base_qpos
         return self.base_rotation(), self.data.qpos[b : b + 3].copy()
 
