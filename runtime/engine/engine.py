@@ -142,7 +142,7 @@ class Engine:
         solve_ms = 1e3 * (time.perf_counter() - solve_start)
         self.world.remember_errors(result.errors)
 
-        self.q_ref = np.clip(self.q_ref + self.dt * result.qdot, *self.c.joint_range)
+        self.q_ref = (self.q_ref + self.dt * result.qdot).clip(*self.c.joint_range)  # np.clip's
         self.qdot = result.qdot
         self.last_result = result
         self._video(t)
@@ -334,8 +334,7 @@ class Engine:
         timing: TickTiming,
     ) -> dict:
         sim = self.sim
-        base = sim.base_pose
-        rotation = base.rotation  # (3, 3), read once: every read is a new array
+        rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
         stack = tuple(self.stack)
         row: dict = {
             "t": t,
@@ -345,7 +344,7 @@ class Engine:
             "com": sim.com(),
             "zmp": sim.zmp(),
             "zmp_ref": self.c.zmp_reference(t),
-            "base": np.concatenate([base.translation, _quaternion_xyzw(rotation)]),
+            "base": np.concatenate([position, _quaternion_xyzw(rotation)]),
             "support": _SUPPORT_CODES[gait.support],
             "active": np.array([name in stack for name in self.c.tasks]),
             "velocity_scale": result.velocity_scale,

@@ -152,3 +152,35 @@ def test_cross_product_rounds_like_numpy():
     for _ in range(2000):
         a, b = rng.normal(size=3) * 10.0 ** rng.uniform(-4, 4), rng.normal(size=3)
         assert _cross(a, b).tobytes() == np.cross(a, b).tobytes()
+
+
+def test_world_q_is_the_joint_maps_conversion(sim):
+    rng = np.random.default_rng(5)
+    world = sim.world
+    for _ in range(20):
+        world.data.qpos[:] = rng.normal(size=world.data.qpos.shape)
+        q = world.q()
+        assert q.tobytes() == world.joint_map.from_mujoco_qpos(world.data.qpos).tobytes()
+        q[0] += 1.0  # a new array each time, not a view of qpos
+        assert q.tobytes() != world.q().tobytes()
+
+
+def test_base_frame_is_the_base_pose(sim):
+    sim.step(half_sitting(sim))
+    rotation, position = sim.world.base_frame()
+    pose = sim.world.base_pose()
+    assert rotation.tobytes() == pose.rotation.tobytes()
+    assert position.tobytes() == pose.translation.tobytes()
+
+
+def test_sole_pose_is_the_frames_forward_kinematics_one(sim):
+    mode, robot = sim.mode, sim.robot
+    data = robot.create_data()
+    rng = np.random.default_rng(9)
+    for side in ("left", "right"):
+        for _ in range(10):
+            q = pin.integrate(robot.model, robot.q_reference, 0.3 * rng.normal(size=robot.nv))
+            pin.framesForwardKinematics(robot.model, data, q)
+            expected = data.oMf[mode.sole_frames[side]]
+            got = mode._sole_pose(q, side)
+            assert got.homogeneous.tobytes() == expected.homogeneous.tobytes()
