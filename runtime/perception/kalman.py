@@ -40,7 +40,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from runtime.perception.errors import PerceptionError
-from runtime.solvers import small
 
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
 
@@ -159,14 +158,14 @@ class ConstantVelocityModel:
         """ν = z − p̂, S = P_pp + R, d² = νᵀS⁻¹ν."""
         nu = z - s.x[:3]
         S = s.P[:3, :3] + R
-        return Innovation(nu, S, float(nu @ small.solve(S, nu)))
+        return Innovation(nu, S, float(nu @ np.linalg.solve(S, nu)))
 
     @staticmethod
     def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:
         """Posterior after a position measurement z (3,) with covariance R (3, 3)."""
         nu = z - s.x[:3]
         S = s.P[:3, :3] + R
-        K = small.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
+        K = np.linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
         IKH = np.eye(6)
         IKH[:, :3] -= K
         P = IKH @ s.P @ IKH.T + K @ R @ K.T

@@ -33,7 +33,6 @@ import numpy as np
 
 from runtime.perception.errors import PerceptionError
 from runtime.perception.pinhole import CameraView
-from runtime.solvers import small
 
 __all__ = [
     "STEREO_STATUSES",
@@ -97,7 +96,7 @@ def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarra
         A[2 * i] = uv[0] * P[2] - P[0]
         A[2 * i + 1] = uv[1] * P[2] - P[1]
     A /= np.sqrt(np.add.reduce(A * A, axis=1, keepdims=True))  # np.linalg.norm's row norms
-    X = small.svd(A)[2][-1]
+    X = np.linalg.svd(A)[2][-1]
     if abs(X[3]) < 1e-12:
         return np.full(3, np.nan)
     return X[:3] / X[3]
@@ -155,7 +154,7 @@ def triangulate(
     z = np.concatenate(pixels)  # (2n,)
     for _ in range(config.iterations):
         h, J = _stack(views, X, radius)  # (2n,), (2n, 3)
-        step = small.solve(J.T @ J, J.T @ (z - h))
+        step = np.linalg.solve(J.T @ J, J.T @ (z - h))
         X = X + step
         if float(step @ step) < 1e-16:  # converged to 10 nm
             break
@@ -187,10 +186,10 @@ def triangulation_covariance(
     """
     J = _stack(views, X, radius)[1]  # (2n, 3)
     JtJ = J.T @ J
-    eig = small.eigvalsh(JtJ)
+    eig = np.linalg.eigvalsh(JtJ)
     if not eig[0] > 1e-12 * eig[-1]:  # rays (nearly) parallel: depth unobservable
         return np.full((3, 3), np.nan)
-    cov = max(float(sigma_px), 1e-3) ** 2 * small.inv(JtJ)
+    cov = max(float(sigma_px), 1e-3) ** 2 * np.linalg.inv(JtJ)
     return 0.5 * (cov + cov.T)
 
 
