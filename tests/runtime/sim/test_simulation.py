@@ -73,6 +73,9 @@ def test_ball_follows_the_hand_until_grasped(sim):
 
 
 def test_truth_snapshot(sim):
+    q = half_sitting(sim)
+    for _ in range(100):  # settled on both feet whatever ran before on this module's sim
+        sim.step(q)
     truth = sim.truth()
     assert isinstance(truth, GroundTruth)
     assert truth.t == sim.t and not truth.fell
