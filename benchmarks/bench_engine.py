@@ -147,6 +147,7 @@ def _targets() -> list[tuple[Any, str, str]]:
     """(owner, attribute, stage) of every timed stage, outermost first."""
     import runtime.engine.engine as eng
     import runtime.stack.controller as ctl
+    from runtime.engine.logrow import LogRow
     from runtime.engine.recorder import Recorder
     from runtime.engine.world import EngineWorld
     from runtime.perception.base import Perception
@@ -181,7 +182,7 @@ def _targets() -> list[tuple[Any, str, str]]:
         (eng.Engine, "_video", "video: render"),
         (Recorder, "video_frame", "video: compose and encode"),
         (Simulation, "step", "simulation step"),
-        (eng.Engine, "_row", "log row"),
+        (LogRow, "build", "log row"),
         (Recorder, "tick", "log append + checkpoint"),
         (Recorder, "finish", "after loop: save log, close video"),
         (plots, "write_plots", "after loop: plots"),

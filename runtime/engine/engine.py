@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -23,6 +22,7 @@ from runtime.engine.frames import (
     write_key_frames,
     write_video_frame,
 )
+from runtime.engine.logrow import NAN2, LogRow
 from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan
 from runtime.engine.rules_apply import Outcome, RuleEffects, apply_firings
@@ -30,25 +30,17 @@ from runtime.engine.setup import Components, build_components
 from runtime.engine.viewer import LiveViewer
 from runtime.engine.world import EngineWorld
 from runtime.errors import RuntimeFault
-from runtime.perception.estimate import ObjectEstimate
 from runtime.perception.pinhole import CameraView
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
 from runtime.sim.camera_worker import CameraWorker
 from runtime.stack.controller import TickResult
-from runtime.walking.reference import LegReference
 
 __all__ = ["Engine", "EngineFault"]
 
 
 class EngineFault(RuntimeFault):
     """The run cannot go on: a NaN, a solver failure, a task that cannot be evaluated."""
-
-
-@dataclass(frozen=True)
-class TickTiming:
-    solve_ms: float
-    tick_ms: float
 
 
 class Engine:
@@ -85,7 +77,7 @@ class Engine:
         self._last_left: np.ndarray | None = None  # the left image of the last frame delivered
         self._left_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
         self._delivered = -np.inf  # capture time of the last frame delivered
-        self._pixels: dict[str, np.ndarray] = {}
+        self.pixels: dict[str, np.ndarray] = {}  # channel -> image point, of frames delivered now
         threads = options.vision_thread
         self._cameras = (
             CameraWorker(self.sim) if threads and self.c.perception.needs_images else None
@@ -97,19 +89,7 @@ class Engine:
             self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
         if self._reports is not None:
             self._reports.start(KEY_VIEWS)
-        # the log row's channel names, made once, and NaN fillers (shared, read-only: the log
-        # copies every value)
-        self._error_channels = [
-            (name, ch.error(name), _nan(task.dim)) for name, task in self.c.tasks.items()
-        ]
-        self._grip_frames = [
-            (g, self.robot.profile.grippers[g].frame) for g in self.c.logged_grippers
-        ]
-        self._object_channels = [_ObjectChannels.of(obj.name, self) for obj in self.plan.objects]
-        self._pinholes = {  # camera -> (f, cx, cy, width, height), px, for _projected
-            cam: (spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height)
-            for cam, spec in self.robot.profile.cameras.items()
-        }
+        self._log_row = LogRow(self)  # the log's channels, named once
         self.grippers_held: dict[tuple[str, str], bool] = {}
         self.on_event: Callable[[dict], None] = lambda record: None
         self.on_tick: Callable[[dict], None] = lambda row: None
@@ -157,7 +137,7 @@ class Engine:
         if self.viewer is not None:
             self.viewer.update(self.t + self.dt)
         tick_ms = 1e3 * (time.perf_counter() - start)
-        self.on_tick(self._row(t, state, result, gait, TickTiming(solve_ms, tick_ms)))
+        self.on_tick(self._log_row.build(t, state, result, gait, solve_ms, tick_ms))
         self.k += 1
         self._judge(effects)
 
@@ -170,15 +150,15 @@ class Engine:
             self._next_camera += 1.0 / self.plan.camera_hz
             self._capture(t)
         perception.predict(t)
-        self._pixels = {}
+        self.pixels = {}
         delivered = perception.last_delivered()
         if delivered is not None and delivered > self._delivered:
             self._delivered = delivered
             self._last_left = self._left_images.pop(delivered, self._last_left)
             for old in [k for k in list(self._left_images) if k < delivered]:
                 del self._left_images[old]
-            self._pixels = {
-                ch.pixel(cam, name): est.pixels.get(cam, _NAN2)
+            self.pixels = {
+                ch.pixel(cam, name): est.pixels.get(cam, NAN2)
                 for name, est in perception.estimates().items()
                 for cam in self.plan.cameras
             }
@@ -323,104 +303,3 @@ class Engine:
             self.outcome = Outcome(
                 "failure", f"no rule ended the mission within {self.options.max_time:g} s"
             )
-
-    # -- the log row ---------------------------------------------------------------------------
-    def _row(
-        self,
-        t: float,
-        state: KinematicState,
-        result: TickResult,
-        gait: LegReference,
-        timing: TickTiming,
-    ) -> dict:
-        sim = self.sim
-        rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
-        stack = tuple(self.stack)
-        row: dict = {
-            "t": t,
-            "q": sim.q,
-            "q_ref": self.q_ref,
-            "qdot": result.qdot,
-            "com": sim.com(),
-            "zmp": sim.zmp(),
-            "zmp_ref": self.c.zmp_reference(t),
-            "base": np.concatenate([position, _quaternion_xyzw(rotation)]),
-            "support": _SUPPORT_CODES[gait.support],
-            "active": np.array([name in stack for name in self.c.tasks]),
-            "velocity_scale": result.velocity_scale,
-            "solve_ms": timing.solve_ms,
-            "tick_ms": timing.tick_ms,
-        }
-        errors = result.errors
-        for name, channel, no_error in self._error_channels:
-            e = errors.get(name)
-            row[channel] = e if e is not None else no_error
-        frames = [(cam, *sim.camera_frame(cam)) for cam in self.plan.cameras]
-        grips = [state.placement(frame) for _, frame in self._grip_frames]
-        for names in self._object_channels:
-            est = self.world.estimates[names.object]
-            row[names.world] = sim.object_position(names.object)
-            row[names.estimate] = est.position
-            for channel, M in zip(names.in_grippers, grips, strict=True):
-                row[channel] = est.position_in(M.rotation, M.translation)
-            for (pixel, projected), (cam, cam_rotation, cam_position) in zip(
-                names.pixels, frames, strict=True
-            ):
-                row[pixel] = self._pixels.get(pixel, _NAN2)
-                row[projected] = self._projected(cam, cam_rotation, cam_position, est)
-        return row
-
-    def _projected(
-        self, cam: str, rotation: np.ndarray, position: np.ndarray, est: ObjectEstimate
-    ) -> np.ndarray:
-        """The estimate's centre in the image of the real camera (optical frame ``rotation``
-        (3, 3), ``position`` (3,) now; the pinhole model of :mod:`runtime.perception.pinhole`);
-        NaN when behind it or far outside the image."""
-        f, cx, cy, w, h = self._pinholes[cam]
-        X, Y, Z = (rotation.T @ (est.position - position)).tolist()
-        if Z <= 1e-3:
-            return _NAN2
-        u, v = cx + f * X / Z, cy + f * Y / Z
-        return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else _NAN2
-
-
-_SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
-
-
-@dataclass(frozen=True)
-class _ObjectChannels:
-    """The log channels of one object, named once (not every tick)."""
-
-    object: str
-    world: str
-    estimate: str
-    in_grippers: tuple[str, ...]  # in the order of Engine._grip_frames
-    pixels: tuple[tuple[str, str], ...]  # (measured, projected estimate) per camera of the plan
-
-    @classmethod
-    def of(cls, name: str, engine: Engine) -> _ObjectChannels:
-        return cls(
-            name,
-            ch.object_world(name),
-            ch.object_estimate(name),
-            tuple(ch.object_in_frame(name, g) for g, _ in engine._grip_frames),
-            tuple(
-                (ch.pixel(cam, name), f"pixel_estimate/{cam}/{name}") for cam in engine.plan.cameras
-            ),
-        )
-
-
-def _nan(n: int) -> np.ndarray:
-    """A read-only NaN vector (n,): the log's value for what is not there."""
-    out = np.full(n, np.nan)
-    out.setflags(write=False)
-    return out
-
-
-_NAN2 = _nan(2)
-
-
-def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
-    import pinocchio as pin
-
-    return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w

@@ -1,0 +1,149 @@
+"""One row of ``log.npz`` per control tick (DESIGN.md §5.3), its channel names made once.
+
+The row holds the measured and commanded joints, the CoM and ZMP, the base (position and
+quaternion x, y, z, w), the support phase, which tasks are active and their errors (NaN while
+inactive), each object's true and estimated position, its estimate in each gripper's frame, and
+per camera the measured image point (written at the tick its frame reached the filter) and the
+estimate projected in the real camera; the solver's and the tick's wall times.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from runtime.perception.estimate import ObjectEstimate
+from runtime.reports import channels as ch
+from runtime.robots.state import KinematicState
+from runtime.stack.controller import TickResult
+from runtime.walking.reference import LegReference
+
+if TYPE_CHECKING:
+    from runtime.engine.engine import Engine
+
+__all__ = ["NAN2", "LogRow"]
+
+SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
+
+
+def _nan(n: int) -> np.ndarray:
+    """A read-only NaN vector (n,): the log's value for what is not there."""
+    out = np.full(n, np.nan)
+    out.setflags(write=False)
+    return out
+
+
+NAN2 = _nan(2)
+
+
+@dataclass(frozen=True)
+class _ObjectChannels:
+    """The log channels of one object, named once (not every tick)."""
+
+    object: str
+    world: str
+    estimate: str
+    in_grippers: tuple[str, ...]  # in the order of LogRow.grip_frames
+    pixels: tuple[tuple[str, str], ...]  # (measured, projected estimate) per camera of the plan
+
+    @classmethod
+    def of(cls, name: str, grippers: list[str], cameras: tuple[str, ...]) -> _ObjectChannels:
+        return cls(
+            name,
+            ch.object_world(name),
+            ch.object_estimate(name),
+            tuple(ch.object_in_frame(name, g) for g in grippers),
+            tuple((ch.pixel(cam, name), f"pixel_estimate/{cam}/{name}") for cam in cameras),
+        )
+
+
+class LogRow:
+    """Builds the row of each tick from an :class:`~runtime.engine.engine.Engine`'s state."""
+
+    def __init__(self, engine: Engine) -> None:
+        self.engine = engine
+        profile = engine.robot.profile
+        # NaN fillers are shared and read-only: the log copies every value
+        self.error_channels = [
+            (name, ch.error(name), _nan(task.dim)) for name, task in engine.c.tasks.items()
+        ]
+        self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
+        grippers = [g for g, _ in self.grip_frames]
+        self.object_channels = [
+            _ObjectChannels.of(obj.name, grippers, engine.plan.cameras)
+            for obj in engine.plan.objects
+        ]
+        self.pinholes = {  # camera -> (f, cx, cy, width, height), px, for _projected
+            cam: (spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height)
+            for cam, spec in profile.cameras.items()
+        }
+
+    def build(
+        self,
+        t: float,
+        state: KinematicState,
+        result: TickResult,
+        gait: LegReference,
+        solve_ms: float,
+        tick_ms: float,
+    ) -> dict:
+        """The row of the tick at ``t`` (s): channel name -> value."""
+        engine = self.engine
+        sim = engine.sim
+        rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
+        stack = tuple(engine.stack)
+        row: dict = {
+            "t": t,
+            "q": sim.q,
+            "q_ref": engine.q_ref,
+            "qdot": result.qdot,
+            "com": sim.com(),
+            "zmp": sim.zmp(),
+            "zmp_ref": engine.c.zmp_reference(t),
+            "base": np.concatenate([position, _quaternion_xyzw(rotation)]),
+            "support": SUPPORT_CODES[gait.support],
+            "active": np.array([name in stack for name in engine.c.tasks]),
+            "velocity_scale": result.velocity_scale,
+            "solve_ms": solve_ms,
+            "tick_ms": tick_ms,
+        }
+        errors = result.errors
+        for name, channel, no_error in self.error_channels:
+            e = errors.get(name)
+            row[channel] = e if e is not None else no_error
+        frames = [(cam, *sim.camera_frame(cam)) for cam in engine.plan.cameras]
+        grips = [state.placement(frame) for _, frame in self.grip_frames]
+        pixels = engine.pixels
+        for names in self.object_channels:
+            est = engine.world.estimates[names.object]
+            row[names.world] = sim.object_position(names.object)
+            row[names.estimate] = est.position
+            for channel, M in zip(names.in_grippers, grips, strict=True):
+                row[channel] = est.position_in(M.rotation, M.translation)
+            for (pixel, projected), (cam, cam_rotation, cam_position) in zip(
+                names.pixels, frames, strict=True
+            ):
+                row[pixel] = pixels.get(pixel, NAN2)
+                row[projected] = self._projected(cam, cam_rotation, cam_position, est)
+        return row
+
+    def _projected(
+        self, cam: str, rotation: np.ndarray, position: np.ndarray, est: ObjectEstimate
+    ) -> np.ndarray:
+        """The estimate's centre in the image of the real camera (optical frame ``rotation``
+        (3, 3), ``position`` (3,) now; the pinhole model of :mod:`runtime.perception.pinhole`);
+        NaN when behind it or far outside the image."""
+        f, cx, cy, w, h = self.pinholes[cam]
+        X, Y, Z = (rotation.T @ (est.position - position)).tolist()
+        if Z <= 1e-3:
+            return NAN2
+        u, v = cx + f * X / Z, cy + f * Y / Z
+        return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else NAN2
+
+
+def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
+    import pinocchio as pin
+
+    return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w
