@@ -32,7 +32,8 @@ Images = Callable[[], dict[str, np.ndarray]]  # call it in the worker's thread
 
 
 class CameraWorker(Executor):
-    """One thread, one OpenGL context: renders snapshots of ``sim``'s robot cameras."""
+    """One thread, one OpenGL context: renders snapshots of ``sim``'s cameras (the robot's and
+    the external view), and runs the jobs that use the images, in submission order."""
 
     def __init__(self, sim: Simulation, name: str = "cameras") -> None:
         self._sim = sim
