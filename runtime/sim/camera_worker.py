@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
+from runtime.sim.errors import SimulationError
 from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer, RenderStyle
 
 if TYPE_CHECKING:
@@ -96,7 +97,7 @@ class CameraWorker(Executor):
     def _own_renderer(self) -> OffscreenRenderer:
         here = threading.current_thread()
         if self._thread is not None and here is not self._thread:
-            raise RuntimeError(
+            raise SimulationError(
                 f"CameraWorker: images rendered in thread {here.name!r}; its OpenGL context is "
                 f"current in {self._thread.name!r} only (call grab()'s function through submit)"
             )
@@ -117,10 +118,7 @@ class CameraWorker(Executor):
         if cancel_futures:
             for future in self._jobs:
                 future.cancel()  # those not started yet
-        else:
-            for future in self._jobs:
-                future.exception()  # wait for it; its error is the caller's to collect
-        self._jobs = []
+        self._jobs = []  # the rest run first: the pool is FIFO, the context is freed after them
         if self._renderer is not None:
             renderer, self._renderer = self._renderer, None
             self._pool.submit(renderer.close)

@@ -7,6 +7,7 @@ import pytest
 
 from runtime.sim import Simulation, sphere
 from runtime.sim.camera_worker import CameraWorker
+from runtime.sim.errors import SimulationError
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +54,7 @@ def test_jobs_run_in_submission_order_and_the_context_stays_in_its_thread(sim):
         assert order == list(range(5))
         grabbed = worker.grab(("left",))
         worker.submit(grabbed).result(timeout=60)
-        with pytest.raises(RuntimeError, match="current in 'cameras"):
+        with pytest.raises(SimulationError, match="current in 'cameras"):
             grabbed()  # in the test's thread: the worker's OpenGL context is not current here
     finally:
         worker.shutdown()
