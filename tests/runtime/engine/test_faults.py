@@ -70,3 +70,20 @@ def test_forces_in_a_kinematic_world_are_refused(tmp_path):
     push = Faults(pushes=(PushFault(0.1, (0.0, 0.1, 0.0)),))
     summary, _ = run(tmp_path, quick(0.2), mode="kinematic", perception="oracle", faults=push)
     assert summary["outcome"] == "error" and "dynamic mode" in summary["reason"]
+
+
+def test_a_frame_reaches_the_filter_after_the_vision_latency_and_the_fault_adds_to_it(tmp_path):
+    firsts = {}
+    for name, faults in (("default", Faults()), ("late", Faults(latency=0.05))):
+        summary, log = run(
+            tmp_path / name, quick(0.3), mode="kinematic", perception="oracle", faults=faults
+        )
+        seen = np.flatnonzero(np.isfinite(log["pixel/left/ball"][:, 0]))
+        firsts[name] = float(log["t"][seen[0]])  # the frame captured at t = 0 arrives then
+        assert summary["perception_stats"]["noise"]["latency_s"] == pytest.approx(
+            RunOptions.vision_latency + faults.latency
+        )
+    assert firsts["default"] == pytest.approx(RunOptions.vision_latency)
+    assert firsts["late"] == pytest.approx(RunOptions.vision_latency + 0.05)
+    with pytest.raises(RuntimeFault, match="vision_latency must be ≥ 0 s"):
+        RunOptions(out=tmp_path, vision_latency=-0.01)
