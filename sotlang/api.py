@@ -160,9 +160,10 @@ def run(
     ``out`` is the run directory (default: a new one under ``runs/``); ``progress`` shows a live
     line on stderr (default: when stderr is a terminal); ``faults`` are ``--fault NAME=VALUE``
     pairs (:mod:`sotlang.faults`; a bad one raises :class:`sotlang.faults.FaultError`)."""
-    from sotlang.execution import RunOptions, execute
+    from sotlang.execution import RunOptions, execute, import_mujoco
     from sotlang.faults import parse_faults
 
+    import_mujoco()  # first: the faults' types come from the runtime, which needs MuJoCo
     options = RunOptions(
         Path(out) if out is not None else None,
         mode,

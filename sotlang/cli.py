@@ -197,6 +197,7 @@ def _fmt(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from runtime.errors import MissingDependencyError
     from sotlang.api import lint_text, run
     from sotlang.errors import MissionError
     from sotlang.faults import FaultError
@@ -231,6 +232,9 @@ def _run(args: argparse.Namespace) -> int:
         return 2
     except FaultError as exc:
         return _misuse(str(exc))
+    except MissingDependencyError as exc:  # what to install; nothing was run
+        print(f"sotlang run: {exc}", file=sys.stderr)
+        return 3
     except Exception as exc:  # a fault of the runtime: exit 3, the run directory says more
         print(f"sotlang run: internal fault: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 3

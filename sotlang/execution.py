@@ -9,6 +9,7 @@ fast.
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from collections.abc import Callable, Mapping
@@ -58,8 +59,29 @@ def default_run_dir(mission: str, root: Path = Path("runs")) -> Path:
     return out
 
 
+def import_mujoco() -> None:
+    """``import mujoco``, which itself loads the OpenGL backend ``MUJOCO_GL`` names: a backend
+    whose library is missing fails there with PyOpenGL's error (an AttributeError on a library
+    it could not load), reported instead as what to install."""
+    try:
+        import mujoco  # noqa: F401
+    except Exception as exc:
+        requested = os.environ.get("MUJOCO_GL", "").strip()
+        if not requested:
+            raise
+        from runtime.errors import MissingDependencyError
+
+        raise MissingDependencyError(
+            f"MuJoCo cannot load the OpenGL backend MUJOCO_GL={requested!r} "
+            f"({type(exc).__name__}: {exc}); install it (egl: apt-get install libegl-mesa0 "
+            f"libegl1 libgl1-mesa-dri; osmesa: apt-get install libosmesa6), or unset MUJOCO_GL "
+            f"to let sotlang pick a backend that works"
+        ) from exc
+
+
 def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object]:
     """Run ``mission`` and return its summary (``summary.json``'s content)."""
+    import_mujoco()
     from runtime.engine import RunOptions as EngineOptions
     from runtime.engine import run_mission
     from sotlang.compiler import compile_mission

@@ -23,7 +23,7 @@ from typing import Any
 
 from runtime.errors import MissingDependencyError
 
-__all__ = ["BACKENDS", "gl_context_class", "prefetch_backend", "select_backend"]
+__all__ = ["BACKENDS", "create_context", "gl_context_class", "prefetch_backend", "select_backend"]
 
 BACKENDS: dict[str, str] = {  # backend -> Debian package that provides it
     "egl": "libegl-mesa0 (and libegl1, libgl1-mesa-dri)",
@@ -120,3 +120,24 @@ def gl_context_class() -> Any:
             f"cannot load the {name} OpenGL backend ({exc}); install {BACKENDS[name]}, and leave "
             f"PYOPENGL_PLATFORM unset or equal to {name!r}"
         ) from exc
+
+
+def create_context(width: int, height: int) -> Any:
+    """An off-screen OpenGL context of (width, height) pixels of the selected backend, current.
+
+    A backend named by ``MUJOCO_GL`` is not probed first (the user chose it): when it cannot
+    make a context (no display for EGL, a broken driver), whatever its platform raises is
+    reported as what to install."""
+    name = select_backend()
+    context_class = gl_context_class()
+    try:
+        context = context_class(width, height)
+        context.make_current()
+    except Exception as exc:
+        raise MissingDependencyError(
+            f"cannot make an off-screen OpenGL context with the {name} backend "
+            f"({type(exc).__name__}: {exc}); install {BACKENDS[name]}, or unset MUJOCO_GL to "
+            f"let sotlang pick a backend that works, or run with perception 'oracle' and "
+            f"without video"
+        ) from exc
+    return context

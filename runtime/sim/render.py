@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from runtime.sim.gl import gl_context_class
+from runtime.sim.gl import create_context
 from runtime.sim.scene import COLLISION_GROUP, HIDDEN_GROUP
 
 __all__ = ["EXTERNAL_STYLE", "ROBOT_STYLE", "OffscreenRenderer", "RenderStyle"]
@@ -73,8 +73,7 @@ class OffscreenRenderer:
         context is made: it is set on the model for that instant and restored.)"""
         self._model = model
         width, height = size or (int(model.vis.global_.offwidth), int(model.vis.global_.offheight))
-        self._gl = gl_context_class()(width, height)
-        self._gl.make_current()
+        self._gl = create_context(width, height)
         with _offscreen_size(model, width, height):
             self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_100)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)

@@ -224,3 +224,26 @@ def test_python_m_sotlang_without_heavy_imports(root: Path) -> None:
         [sys.executable, "-c", probe], cwd=root, capture_output=True, text=True, env=env, timeout=60
     )
     assert "EXIT 0 HEAVY []" in done.stdout, done.stdout + done.stderr
+
+
+def test_a_gl_backend_mujoco_cannot_load_says_what_to_install(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """MUJOCO_GL naming a backend whose library is missing makes ``import mujoco`` itself fail
+    (PyOpenGL's error); the run says what to install, exits 3, and runs nothing."""
+    from runtime.errors import MissingDependencyError
+    from sotlang.execution import import_mujoco
+
+    monkeypatch.setenv("MUJOCO_GL", "osmesa")
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # `import mujoco` now fails
+    with pytest.raises(MissingDependencyError, match="apt-get install libosmesa6"):
+        import_mujoco()
+    code, _, err = run(
+        ["run", str(RUN / "stand_and_succeed.sot"), "--out", str(tmp_path / "r")], capsys
+    )
+    assert code == 3
+    assert "MUJOCO_GL='osmesa'" in err and "unset MUJOCO_GL" in err and "internal" not in err
+    assert not (tmp_path / "r").exists()
+    monkeypatch.delenv("MUJOCO_GL")
+    with pytest.raises(ImportError):  # without MUJOCO_GL the error is not about a backend
+        import_mujoco()
