@@ -8,7 +8,8 @@ Exit codes:
   2 misuse;
 * ``run`` — 0 the mission succeeded, 1 it failed (a ``fail`` rule, a fall, the time limit), 2 the
   mission is invalid or the command is misused, 3 internal fault (the run directory is still
-  written; its ``summary.json`` and ``error.txt`` say what happened);
+  written; its ``summary.json`` and ``error.txt`` say what happened) or a missing dependency
+  (the message says what to install; nothing is run);
 * ``sweep`` — 0 every run succeeded, 1 some run did not, 2 misuse, 3 the sweep itself broke
   (:mod:`sotlang.sweep.command`).
 
