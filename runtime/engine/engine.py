@@ -91,6 +91,8 @@ class Engine:
             self._reports.start(KEY_VIEWS)
         self._log_row = LogRow(self)  # the log's channels, named once
         self.grippers_held: dict[tuple[str, str], bool] = {}
+        # the last command of each gripper (they start open): a rule repeating it changes nothing
+        self.gripper_commands: dict[str, str] = dict.fromkeys(self.robot.profile.grippers, "open")
         self.on_event: Callable[[dict], None] = lambda record: None
         self.on_tick: Callable[[dict], None] = lambda row: None
         self.on_frames: Callable[[str, dict[str, np.ndarray]], None] = lambda label, imgs: None
@@ -112,7 +114,7 @@ class Engine:
         state = KinematicState(self.robot, q_kin, gait.support_foot, self._data)
 
         self._sense(t, state)
-        self._observe_grasps(t)
+        self._observe_grasps(t, state)
         self.world.refresh(
             t, state, self.c.perception.estimates(), tuple(self.stack), self.q_ref, self.qdot, legs
         )
@@ -229,13 +231,21 @@ class Engine:
             )
         return result
 
-    def _observe_grasps(self, t: float) -> None:
-        for gripper in self.robot.profile.grippers:
+    def _observe_grasps(self, t: float, state: KinematicState) -> None:
+        """Grasps begun and ended (events), and what the perception must carry with a hand:
+        a held object's estimate follows the gripper's pose from the robot's own kinematics."""
+        perception = self.c.perception
+        for gripper, spec in self.robot.profile.grippers.items():
             for obj in self.plan.objects:
                 key = (gripper, obj.name)
                 now = self.sim.holding(gripper, obj.name)
+                if now:
+                    M = state.placement(spec.frame)
+                    perception.hold(obj.name, gripper, t, (M.rotation, M.translation))
                 if now != self.grippers_held.get(key, False):
                     self.grippers_held[key] = now
+                    if not now:
+                        perception.release(obj.name, t)
                     self.on_event(
                         {
                             "t": t,

@@ -9,6 +9,12 @@ and reads :meth:`Perception.estimate`. Between the two, for every frame:
     → pixel noise (``pixel_sigma``)  →  stereo triangulation with covariance
     →  delay line (``latency``)  →  track (gating, Kalman update at the capture time)
 
+An object the robot holds (:meth:`Perception.hold`, every control tick while a gripper holds
+it) is estimated in the gripper's frame instead and carried with the hand
+(:mod:`runtime.perception.held`); the frames then refine where in the hand it is, from both
+cameras or from the one that still sees it. :meth:`Perception.release` hands it back to its
+world track.
+
 The paper runs vision and control as two loops, "a Kalman filter is used to synchronize the two
 process loops" (§IV). So may this one: ``observe`` can take the views as a function that makes
 them (renders the images) and an executor to run it in, with the detection and the
@@ -36,6 +42,8 @@ import numpy as np
 from runtime.perception.detection import Detection
 from runtime.perception.errors import PerceptionError
 from runtime.perception.estimate import ObjectEstimate, ObjectSpec
+from runtime.perception.held import HELD_OUTCOMES, HeldConfig, HeldObject, Pose
+from runtime.perception.kalman import GaussianState
 from runtime.perception.noise import DelayLine, PerceptionNoise
 from runtime.perception.pinhole import CameraView
 from runtime.perception.stereo import (
@@ -59,6 +67,8 @@ class _Frame:
     dropped: bool
     detections: Mapping[str, tuple[Detection, ...]] = field(default_factory=dict)
     points: Mapping[str, StereoPoint | None] = field(default_factory=dict)
+    # the object's image point in the only camera that saw it: (that view, pixel (2,))
+    monocular: Mapping[str, tuple[CameraView, np.ndarray]] = field(default_factory=dict)
 
 
 class Perception(ABC):
@@ -93,6 +103,9 @@ class Perception(ABC):
         self._tracks = {
             o.name: ObjectTrack(self.tracker_config, _array(o.prior), t0) for o in objects
         }
+        self._held: dict[str, HeldObject] = {}
+        self.held_config = HeldConfig()
+        self._held_counts = {o.name: dict.fromkeys(HELD_OUTCOMES, 0) for o in objects}
         self._queue: DelayLine[_Frame | Future[_Frame]] = DelayLine()
         self._latest: dict[str, _Frame] = {}
         self._now = t0
@@ -158,9 +171,51 @@ class Perception(ABC):
             self._delivered = frame.t
             for name, track in self._tracks.items():
                 point = frame.points.get(name)
-                if point is not None and point.ok:
+                held = self._held.get(name)
+                if held is not None:
+                    self._deliver_held(name, held, frame, point)
+                elif point is not None and point.ok:
                     track.deliver(self._measurement(name, frame.t, point), t)
                 self._latest[name] = frame
+
+    def hold(self, name: str, gripper: str, t: float, pose: Pose) -> None:
+        """A control tick at ``t`` (s) at which ``gripper``, at world ``pose`` (rotation (3, 3),
+        position (3,)), holds object ``name``: the first call starts carrying the estimate
+        with the hand, from the track's estimate now (the gripper's centre if there is none)."""
+        held = self._held.get(name)
+        if held is not None and held.gripper == gripper:
+            held.carry(t, pose)
+            return
+        self._track(name)
+        state = self._tracks[name].at(t)
+        if state is None:
+            r = self.objects[name].radius
+            state = GaussianState(t, np.concatenate([pose[1], np.zeros(3)]), r * r * np.eye(6))
+        self._held[name] = HeldObject.grasped(gripper, state, pose, self.held_config)
+
+    def release(self, name: str, t: float) -> None:
+        """No gripper holds ``name`` any more at ``t`` (s): its world track restarts from the
+        held estimate (velocity 0 ± the tracker's σ_v)."""
+        held = self._held.pop(name, None)
+        if held is not None:
+            start = held.world_state(t, self.tracker_config.velocity_sigma)
+            self._tracks[name].restart(start, max(held.last_seen, held.t0))
+
+    def held(self) -> dict[str, str]:
+        """The objects held now, with the gripper that holds each."""
+        return {name: h.gripper for name, h in self._held.items()}
+
+    def _deliver_held(
+        self, name: str, held: HeldObject, frame: _Frame, point: StereoPoint | None
+    ) -> None:
+        if point is not None and point.ok:
+            outcome = held.point(frame.t, point.position, point.covariance)
+        elif name in frame.monocular:
+            view, uv = frame.monocular[name]
+            outcome = held.pixel(frame.t, view, uv, self.sigma_px, self.objects[name].radius)
+        else:
+            return
+        self._held_counts[name][outcome] += 1
 
     def pending(self) -> int:
         """Frames captured and not yet delivered to the filter."""
@@ -170,18 +225,26 @@ class Perception(ABC):
         """Capture time (s) of the last frame delivered to the filter (dropped or not), if any."""
         return self._delivered
 
-    def estimate(self, name: str) -> ObjectEstimate:
-        """The estimate of object ``name`` at the current time."""
+    def _track(self, name: str) -> ObjectTrack:
         track = self._tracks.get(name)
         if track is None:
             raise PerceptionError(
                 f"{self.kind} perception: unknown object {name!r}; objects: "
                 f"{', '.join(self._tracks) or 'none'}"
             )
-        state = track.at(self._now)
+        return track
+
+    def estimate(self, name: str) -> ObjectEstimate:
+        """The estimate of object ``name`` at the current time."""
+        track = self._track(name)
+        held = self._held.get(name)
+        state = held.at(self._now) if held is not None else track.at(self._now)
+        last_seen = held.last_seen if held is not None else track.last_seen
         frame = self._latest.get(name)
-        seen = frame is not None and track.last_seen == frame.t  # its measurement was used
-        if state is None:
+        seen = frame is not None and last_seen == frame.t  # its measurement was used
+        if held is not None:
+            status = "held"
+        elif state is None:
             status = "unseen"
         elif not track.measured:
             status = "prior"
@@ -205,7 +268,7 @@ class Perception(ABC):
             covariance=state.P.copy() if state else np.full((6, 6), np.nan),
             pixels=pixels,
             frame_t=frame.t if frame is not None else math.nan,
-            last_seen=track.last_seen,
+            last_seen=last_seen,
         )
 
     def estimates(self) -> dict[str, ObjectEstimate]:
@@ -228,6 +291,7 @@ class Perception(ABC):
                     "stereo": dict(self._stereo_counts[n]),
                     "rejected": dict(self._rejections[n]),
                     "track": self._tracks[n].counts(),
+                    "held": dict(self._held_counts[n]),
                 }
                 for n in self._tracks
             },
@@ -276,7 +340,7 @@ class Perception(ABC):
                 for i, name in enumerate(self.objects)
             }
         points = {n: self._triangulate(n, ordered, d) for n, d in found.items()}
-        return _Frame(t, False, found, points)
+        return _Frame(t, False, found, points, _monocular(ordered, found))
 
     def _measurement(self, name: str, t: float, point: StereoPoint) -> Measurement:
         views, radius, sigma = point.views, self.objects[name].radius, self.sigma_px
@@ -308,6 +372,18 @@ class Perception(ABC):
             rej = self._rejections[name]
             rej[point.status] = rej.get(point.status, 0) + 1
         return point
+
+
+def _monocular(
+    views: Sequence[CameraView], found: Mapping[str, tuple[Detection, ...]]
+) -> dict[str, tuple[CameraView, np.ndarray]]:
+    """The objects seen by exactly one camera, with that view and the image point there."""
+    out = {}
+    for name, dets in found.items():
+        seen = [i for i, d in enumerate(dets) if d.ok]
+        if len(seen) == 1:
+            out[name] = (views[seen[0]], dets[seen[0]].pixel)
+    return out
 
 
 def _array(v: tuple[float, float, float] | None) -> np.ndarray | None:

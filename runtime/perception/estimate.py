@@ -17,8 +17,9 @@ __all__ = ["ESTIMATE_STATUSES", "ObjectEstimate", "ObjectSpec"]
 # "unseen": never measured, no prior; "prior": only the mission's starting position; "tracking":
 # measured in the latest delivered frame; "coasting": not in the latest frame, predicted; "lost":
 # no accepted measurement for more than the tracker's ``lost_after`` (still predicted with the
-# constant-velocity model, its covariance growing; the next measurement restarts the track).
-ESTIMATE_STATUSES = ("unseen", "prior", "tracking", "coasting", "lost")
+# constant-velocity model, its covariance growing; the next measurement restarts the track);
+# "held": in a gripper, carried with the hand (runtime.perception.held).
+ESTIMATE_STATUSES = ("unseen", "prior", "tracking", "coasting", "lost", "held")
 
 
 @dataclass(frozen=True)

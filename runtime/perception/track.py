@@ -202,6 +202,13 @@ class ObjectTrack:
         s = self.model.initial(m.t, m.z, m.R, self.config.velocity_sigma)
         return _Entry(m, _State(s, True, m.t, 0), outcome)
 
+    def restart(self, state: GaussianState, last_seen: float) -> None:
+        """Start again from ``state`` (a held object released): what came before is final."""
+        for e in self._entries:
+            self._finalised[e.outcome] += 1
+        self._entries.clear()
+        self._base, self._base_t = _State(state, True, last_seen), state.t
+
     def _prune(self, now: float) -> None:
         """Fold entries older than now − history into the base state."""
         cutoff = now - self.config.history

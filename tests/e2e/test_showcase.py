@@ -65,3 +65,20 @@ def test_the_chest_is_freed_for_the_neck_and_taken_back(showcase):
     assert chest[-1][0] == "push"
     popped = next(e for e in events if e["action"] == "pop" and e["task"] == "e_chest")
     assert "approaching_limit(neck, 0.2) is true" in popped["why"]
+
+
+@pytest.mark.slow
+def test_the_ball_is_estimated_in_the_hand_after_the_grasp(showcase):
+    """Once held, the estimate rides with the gripper and the left camera (the only one that
+    still sees the ball past the fingers) refines it: no drift away from the hand (Fig. 4)."""
+    summary, events, log = showcase
+    held_at = summary["grasps"][0]["t"]
+    after = log["t"] > held_at + 0.1
+    error = np.linalg.norm(log["object/ball/estimate"] - log["object/ball/world"], axis=1)
+    assert np.median(error[after]) < 0.02 and error[after].max() < 0.05
+    in_hand = log["object/ball/in/right_gripper"][after]
+    assert np.ptp(in_hand, axis=0).max() < 0.05  # Fig. 4 stays flat while the ball is held
+    counts = summary["perception_stats"]["objects"]["ball"]["held"]
+    assert counts["monocular"] > 50
+    closes = [e for e in events if e["action"] == "close"]
+    assert closes[0]["changed"] and not any(e["changed"] for e in closes[1:])

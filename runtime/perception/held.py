@@ -1,0 +1,178 @@
+"""An object held in a gripper: its estimate rides with the hand, the cameras refine the grip.
+
+Once a gripper holds an object (the fingers closed on it: the robot knows this from its own
+gripper, not from the cameras), the object no longer moves in the world on its own: it moves with
+the hand. A world-frame filter (:mod:`runtime.perception.track`) cannot follow that (the hand
+carries it at walking speed, and the hand often hides it from one camera), so the held object's
+state is its position in the gripper frame, p_g (3,), with covariance P_g (3, 3), taken from the
+track when the grasp begins:
+
+    p_g = R_gᵀ (p̂ − o_g),   P_g = R_gᵀ P̂_pp R_g,
+
+with (R_g, o_g) the gripper's world pose from the robot's own kinematics. The model is a slow
+random walk (the object may slip): P_g ← P_g + s·dt·I, ``slip_density`` s in m²/s. The estimate
+at time t is p = o_g(t) + R_g(t) p_g, covariance R_g P_g R_gᵀ, velocity the finite difference of
+p between control ticks (the hand's own motion; no uncertainty modelled for it).
+
+Measurements captured while held refine p_g with the gripper's pose at their capture time:
+
+- a **stereo point** z (3,) with covariance R: z_g = R_gᵀ(z − o_g), R_g' = R_gᵀ R R_g, a linear
+  Kalman update with H = I;
+- the **image point** uv (2,) in the one camera that sees it (a hand in front of the other): an
+  extended Kalman update with h(p_g) = π(o_g + R_g p_g) (the sphere-centre projection of
+  :meth:`CameraView.project`), ∂h/∂p_g = ∂π/∂p · R_g, R = σ²I₂. As the camera moves relative
+  to the hand, the depth along its line of sight becomes observable too.
+
+Each is gated (χ²₃, χ²₂ at 99.9 %); a gated one is only counted. Measurements captured before
+the grasp began are not used for it (``before_grasp``). On release the world track restarts from
+the held estimate (:meth:`HeldObject.world_state`).
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from runtime.perception.kalman import GaussianState
+from runtime.perception.pinhole import CameraView
+
+__all__ = ["HELD_OUTCOMES", "HeldConfig", "HeldObject", "Pose"]
+
+HELD_OUTCOMES = ("stereo", "monocular", "gated", "before_grasp", "no_pose")
+
+Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the gripper, world
+
+
+@dataclass(frozen=True)
+class HeldConfig:
+    """Parameters of a held object's estimate (SI units)."""
+
+    slip_density: float = 1e-5  # s, m²/s: σ grows by 1 cm in 10 s without a measurement
+    gate_d2_point: float = 16.27  # χ²₃ 99.9 %
+    gate_d2_pixel: float = 13.82  # χ²₂ 99.9 %
+    history: float = 1.0  # s of gripper poses kept for late measurements (≥ the latency)
+
+
+@dataclass
+class HeldObject:
+    """One held object; :meth:`carry` every control tick, :meth:`point` / :meth:`pixel` for
+    the measurements the cameras deliver, :meth:`at` for the estimate."""
+
+    gripper: str
+    t0: float  # s, when the grasp began
+    p_g: np.ndarray  # (3,) m, gripper frame
+    P_g: np.ndarray  # (3, 3)
+    config: HeldConfig = field(default_factory=HeldConfig)
+
+    def __post_init__(self) -> None:
+        self._times: list[float] = []
+        self._poses: list[Pose] = []
+        self._t = self.t0  # time of p_g, P_g
+        self.counts = dict.fromkeys(HELD_OUTCOMES, 0)
+        self.last_seen = -np.inf  # capture time of the last measurement used
+
+    @classmethod
+    def grasped(
+        cls, gripper: str, state: GaussianState, pose: Pose, config: HeldConfig | None = None
+    ) -> HeldObject:
+        """The held object from the world estimate ``state`` at the grasp, gripper at ``pose``."""
+        R, o = pose
+        held = cls(
+            gripper,
+            state.t,
+            R.T @ (state.x[:3] - o),
+            R.T @ state.P[:3, :3] @ R,
+            config or HeldConfig(),
+        )
+        held.carry(state.t, pose)
+        return held
+
+    # --- the hand's motion -------------------------------------------------------------------
+    def carry(self, t: float, pose: Pose) -> None:
+        """The gripper's world pose at control time ``t`` (s)."""
+        self._times.append(t)
+        self._poses.append((np.array(pose[0], dtype=float), np.array(pose[1], dtype=float)))
+        cut = bisect.bisect_left(self._times, t - self.config.history) - 1
+        if cut > 0:
+            del self._times[:cut], self._poses[:cut]
+
+    def pose_at(self, t: float) -> Pose | None:
+        """The gripper's pose at the latest control tick not after ``t`` (None if none kept)."""
+        i = bisect.bisect_right(self._times, t + 1e-9) - 1
+        return self._poses[i] if i >= 0 else None
+
+    # --- the estimate ------------------------------------------------------------------------
+    def at(self, t: float) -> GaussianState:
+        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity."""
+        R, o = self._poses[-1]
+        P_g = self._grown(t)
+        x = np.zeros(6)
+        x[:3] = o + R @ self.p_g
+        if len(self._poses) > 1:
+            Rp, op = self._poses[-2]
+            dt = self._times[-1] - self._times[-2]
+            if dt > 0.0:
+                x[3:] = (x[:3] - (op + Rp @ self.p_g)) / dt
+        P = np.zeros((6, 6))
+        P[:3, :3] = R @ P_g @ R.T
+        return GaussianState(t, x, P)
+
+    def world_state(self, t: float, velocity_sigma: float) -> GaussianState:
+        """The estimate at ``t`` as a world filter's start (on release): velocity 0 ± σ_v."""
+        s = self.at(t)
+        P = s.P.copy()
+        P[3:, 3:] = velocity_sigma**2 * np.eye(3)
+        return GaussianState(t, np.concatenate([s.x[:3], np.zeros(3)]), P)
+
+    def _grown(self, t: float) -> np.ndarray:
+        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * np.eye(3)
+
+    # --- measurements ------------------------------------------------------------------------
+    def point(self, t: float, z: np.ndarray, R: np.ndarray) -> str:
+        """A stereo point z (3,) (world, m), covariance R (3, 3), captured at ``t``."""
+        pose = self._pose_for(t)
+        if isinstance(pose, str):
+            return self._count(pose)
+        Rg, o = pose
+        nu = Rg.T @ (z - o) - self.p_g  # z_g − p_g
+        return self._update(t, nu, np.eye(3), Rg.T @ R @ Rg, self.config.gate_d2_point)
+
+    def pixel(self, t: float, view: CameraView, uv: np.ndarray, sigma_px: float, r: float) -> str:
+        """The image point uv (2,) (px) of the sphere of radius ``r`` (m) in ``view`` alone."""
+        pose = self._pose_for(t)
+        if isinstance(pose, str):
+            return self._count(pose)
+        Rg, o = pose
+        p = o + Rg @ self.p_g
+        if not view.to_camera(p)[2] > r + 0.01:
+            return self._count("no_pose")
+        h, J = view.project_with_jacobian(p, r)  # (2,), (2, 3) with respect to p (world)
+        H = J @ Rg  # (2, 3) with respect to p_g
+        return self._update(t, uv - h, H, sigma_px**2 * np.eye(2), self.config.gate_d2_pixel)
+
+    def _pose_for(self, t: float) -> Pose | str:
+        if t < self.t0:
+            return "before_grasp"
+        pose = self.pose_at(t)
+        return "no_pose" if pose is None else pose
+
+    def _update(self, t: float, nu: np.ndarray, H: np.ndarray, R: np.ndarray, gate: float) -> str:
+        """Kalman update of p_g (Joseph form) with innovation ν (k,), Jacobian H (k, 3) and
+        noise R (k, k), gated at d² = νᵀS⁻¹ν > ``gate``."""
+        P = self._grown(t)
+        S = H @ P @ H.T + R
+        if float(nu @ np.linalg.solve(S, nu)) > gate:
+            return self._count("gated")
+        K = np.linalg.solve(S, H @ P).T  # (3, k); S symmetric
+        IKH = np.eye(3) - K @ H
+        P_new = IKH @ P @ IKH.T + K @ R @ K.T
+        self.p_g = self.p_g + K @ nu
+        self.P_g, self._t = 0.5 * (P_new + P_new.T), max(t, self._t)
+        self.last_seen = max(self.last_seen, t)
+        return self._count("stereo" if H.shape[0] == 3 else "monocular")
+
+    def _count(self, outcome: str) -> str:
+        self.counts[outcome] += 1
+        return outcome

@@ -1,0 +1,116 @@
+"""A held object rides with the hand, and the cameras refine where in the hand it is."""
+
+import math
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+from stereo_pair import stereo_pair
+
+from runtime.perception import ObjectSpec, OraclePerception
+from runtime.perception.held import HeldObject
+from runtime.perception.kalman import GaussianState
+
+RADIUS = 0.04
+P_IN_HAND = np.array([0.0, 0.02, -0.1])  # the ball's true position in the gripper frame, m
+
+
+def _hand(t):
+    """A gripper that walks forward at 0.25 m/s and turns about its own z, in front of the
+    (static) stereo head of ``stereo_pair``: (rotation (3, 3), position (3,))."""
+    R = Rotation.from_euler("z", 0.6 * math.sin(t)).as_matrix()
+    o = np.array([0.9 + 0.1 * math.sin(0.7 * t), -0.1 + 0.05 * t, 1.35])
+    return R, o
+
+
+def _world(t, p_g=P_IN_HAND):
+    R, o = _hand(t)
+    return o + R @ p_g
+
+
+def _held(offset, sigma=0.03):
+    R, o = _hand(0.0)
+    p = _world(0.0) + offset
+    state = GaussianState(0.0, np.concatenate([p, np.zeros(3)]), sigma**2 * np.eye(6))
+    return HeldObject.grasped("right_gripper", state, (R, o))
+
+
+def test_the_estimate_follows_the_hand_with_its_velocity():
+    held = _held(np.zeros(3))
+    for k in range(1, 201):
+        t = 0.005 * k
+        held.carry(t, _hand(t))
+        s = held.at(t)
+        assert np.allclose(s.x[:3], _world(t), atol=1e-12)
+    v = (_world(1.0) - _world(0.995)) / 0.005
+    assert np.allclose(s.x[3:], v, atol=1e-9)
+    R, _ = _hand(1.0)
+    assert np.allclose(R.T @ s.P[:3, :3] @ R, held.P_g + 1e-5 * 1.0 * np.eye(3), atol=1e-12)
+
+
+def test_one_camera_corrects_a_grip_offset_in_all_three_axes():
+    """The camera sees the ball from the hand's changing poses: the lateral error goes at
+    once, the depth error as the hand moves relative to the camera."""
+    left = stereo_pair()["left"]
+    offset = np.array([0.03, -0.02, 0.03])
+    held = _held(offset)
+    errors = []
+    for k in range(1, 601):  # 3 s at 200 Hz, a frame every 1/30 s
+        t = 0.005 * k
+        held.carry(t, _hand(t))
+        if k % 7 == 0:
+            assert left.visibility(_world(t), RADIUS) == "visible"
+            uv = left.project(_world(t), RADIUS)
+            assert held.pixel(t, left, uv, 1.0, RADIUS) == "monocular"
+        errors.append(np.linalg.norm(held.p_g - P_IN_HAND))
+    assert errors[0] > 0.04 and errors[-1] < 0.003
+    assert np.linalg.eigvalsh(held.P_g).max() < 0.02**2
+
+
+def test_a_stereo_point_is_a_linear_update_in_the_hand_frame():
+    held = _held(np.array([0.02, 0.0, 0.0]))
+    R, o = _hand(0.0)
+    z = _world(0.0)
+    assert held.point(0.0, z, 1e-6 * np.eye(3)) == "stereo"
+    assert np.allclose(held.p_g, P_IN_HAND, atol=1e-4)
+    assert held.last_seen == 0.0
+
+
+def test_outliers_and_frames_before_the_grasp_are_only_counted():
+    left = stereo_pair()["left"]
+    held = _held(np.zeros(3), sigma=0.005)
+    held.carry(0.1, _hand(0.1))
+    before = held.p_g.copy()
+    far = left.project(_world(0.1) + np.array([0.3, 0.0, 0.0]), RADIUS)
+    assert held.pixel(0.1, left, far, 1.0, RADIUS) == "gated"
+    assert held.pixel(-0.05, left, left.project(_world(0.0), RADIUS), 1.0, RADIUS) == (
+        "before_grasp"
+    )
+    assert np.array_equal(held.p_g, before)
+    assert held.counts["gated"] == 1 and held.counts["before_grasp"] == 1
+    assert held.last_seen == -math.inf
+
+
+def test_perception_carries_a_held_object_and_hands_it_back_on_release():
+    views = stereo_pair()
+    p = OraclePerception([ObjectSpec("ball", "red", RADIUS)])
+    truth = _world(0.0)
+    p.observe(0.0, views, {"ball": truth})
+    p.predict(0.0)
+    assert p.estimate("ball").status == "tracking"
+    for k in range(1, 201):
+        t = 0.005 * k
+        if k % 7 == 0:
+            p.observe(t, views, {"ball": _world(t)})
+        p.predict(t)
+        p.hold("ball", "right_gripper", t, _hand(t))
+        est = p.estimate("ball")
+        assert est.status == "held"
+        assert np.linalg.norm(est.position - _world(t)) < 0.01
+    assert p.held() == {"ball": "right_gripper"}
+    counts = p.summary()["objects"]["ball"]["held"]
+    assert counts["stereo"] > 20 and counts["gated"] == 0
+    p.release("ball", 1.0)
+    est = p.estimate("ball")
+    assert p.held() == {} and est.status == "tracking"
+    assert np.linalg.norm(est.position - _world(1.0)) < 0.01
+    assert np.array_equal(est.velocity, np.zeros(3))
