@@ -115,13 +115,23 @@ def _pop_best_of(a: PopBestOf, c: _Context) -> None:
 
 
 def _close(a: Close, c: _Context) -> None:
-    c.effects.grippers[a.gripper] = "close"
-    c.record("close", None, True, f"close {a.gripper}")
+    _command(a.gripper, "close", c)
 
 
 def _open(a: Open, c: _Context) -> None:
-    c.effects.grippers[a.gripper] = "open"
-    c.record("open", None, True, f"open {a.gripper}")
+    _command(a.gripper, "open", c)
+
+
+def _command(gripper: str, command: Literal["open", "close"], c: _Context) -> None:
+    """A gripper command; repeating the gripper's last one is recorded as no change (no key
+    frame), as a push of a task already in the stack is."""
+    commands = c.engine.gripper_commands
+    changed = commands.get(gripper) != command
+    commands[gripper] = command
+    c.effects.grippers[gripper] = command
+    done = "closed" if command == "close" else "open"
+    note = "" if changed else f": already {done}, no change"
+    c.record(command, None, changed, f"{command} {gripper}{note}")
 
 
 def _set_gain(a: SetGain, c: _Context) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from runtime.engine import MissionPlan, ObjectPlan, TaskPlan, WalkPlanSpec
-from runtime.rules import Call, Compare, Const, Fail, Log, Pop, Push, Rule, Succeed
+from runtime.rules import Call, Close, Compare, Const, Fail, Log, Pop, Push, Rule, Succeed
 
 
 def look_plan(**changes) -> MissionPlan:
@@ -33,6 +33,8 @@ def look_plan(**changes) -> MissionPlan:
             Rule(Compare(">", time, Const(0.5)), (Pop(("e_chest", "e_3D_absent")),), line=12),
             Rule(Compare(">", time, Const(0.8)), (Succeed(),), line=13),
             Rule(Compare(">", time, Const(0.8)), (Fail("too late"),), line=14),
+            Rule(Compare(">", time, Const(0.6)), (Close("left_gripper"),), line=15),
+            Rule(Compare(">", time, Const(0.7)), (Close("left_gripper"),), line=16),
         ),
         smooth_rate=10.0,
     )

@@ -95,6 +95,9 @@ def test_events_record_every_action_with_its_reason(finished):
     assert ("push", "e_chest", True) in rows
     assert ("push", "e_chest", False) in rows  # already in the stack: a logged no-op
     assert ("pop", "e_3D_absent", False) in rows
+    closes = [e for e in events if e["action"] == "close"]
+    assert [(e["rule"], e["changed"]) for e in closes] == [(15, True), (16, False)]
+    assert closes[1]["message"] == "close left_gripper: already closed, no change"
     push = next(e for e in events if e["action"] == "push" and e["changed"])
     assert push["rule"] == 10 and push["stack"] == ["e_legs", "e_chest", "e_G"]
     assert push["why"] == ["time = 0.205 > 0.2"]
