@@ -10,7 +10,8 @@ track when the grasp begins:
     p_g = R_gᵀ (p̂ − o_g),   P_g = R_gᵀ P̂_pp R_g,
 
 with (R_g, o_g) the gripper's world pose from the robot's own kinematics. The model is a slow
-random walk (the object may slip): P_g ← P_g + s·dt·I, ``slip_density`` s in m²/s. The estimate
+random walk: P_g ← P_g + s·dt·I, ``slip_density`` s in m²/s (the object may slip, and the hand's
+pose comes from the commanded joints, off the real one by the servos' tracking error). The estimate
 at time t is p = o_g(t) + R_g(t) p_g, covariance R_g P_g R_gᵀ, velocity the finite difference of
 p between control ticks (the hand's own motion; no uncertainty modelled for it).
 
@@ -49,7 +50,7 @@ Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the 
 class HeldConfig:
     """Parameters of a held object's estimate (SI units)."""
 
-    slip_density: float = 1e-5  # s, m²/s: σ grows by 1 cm in 10 s without a measurement
+    slip_density: float = 5e-4  # s, m²/s: σ grows by 1.6 cm in 0.5 s without a measurement
     gate_d2_point: float = 16.27  # χ²₃ 99.9 %
     gate_d2_pixel: float = 13.82  # χ²₂ 99.9 %
     history: float = 1.0  # s of gripper poses kept for late measurements (≥ the latency)

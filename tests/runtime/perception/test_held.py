@@ -7,7 +7,7 @@ from scipy.spatial.transform import Rotation
 from stereo_pair import stereo_pair
 
 from runtime.perception import ObjectSpec, OraclePerception
-from runtime.perception.held import HeldObject
+from runtime.perception.held import HeldConfig, HeldObject
 from runtime.perception.kalman import GaussianState
 
 RADIUS = 0.04
@@ -27,11 +27,11 @@ def _world(t, p_g=P_IN_HAND):
     return o + R @ p_g
 
 
-def _held(offset, sigma=0.03):
+def _held(offset, sigma=0.03, config=None):
     R, o = _hand(0.0)
     p = _world(0.0) + offset
     state = GaussianState(0.0, np.concatenate([p, np.zeros(3)]), sigma**2 * np.eye(6))
-    return HeldObject.grasped("right_gripper", state, (R, o))
+    return HeldObject.grasped("right_gripper", state, (R, o), config)
 
 
 def test_the_estimate_follows_the_hand_with_its_velocity():
@@ -44,7 +44,8 @@ def test_the_estimate_follows_the_hand_with_its_velocity():
     v = (_world(1.0) - _world(0.995)) / 0.005
     assert np.allclose(s.x[3:], v, atol=1e-9)
     R, _ = _hand(1.0)
-    assert np.allclose(R.T @ s.P[:3, :3] @ R, held.P_g + 1e-5 * 1.0 * np.eye(3), atol=1e-12)
+    grown = held.P_g + held.config.slip_density * 1.0 * np.eye(3)
+    assert np.allclose(R.T @ s.P[:3, :3] @ R, grown, atol=1e-12)
 
 
 def test_one_camera_corrects_a_grip_offset_in_all_three_axes():
@@ -52,7 +53,7 @@ def test_one_camera_corrects_a_grip_offset_in_all_three_axes():
     once, the depth error as the hand moves relative to the camera."""
     left = stereo_pair()["left"]
     offset = np.array([0.03, -0.02, 0.03])
-    held = _held(offset)
+    held = _held(offset, config=HeldConfig(slip_density=1e-6))  # a firm grip: no slip here
     errors = []
     for k in range(1, 601):  # 3 s at 200 Hz, a frame every 1/30 s
         t = 0.005 * k
@@ -68,7 +69,6 @@ def test_one_camera_corrects_a_grip_offset_in_all_three_axes():
 
 def test_a_stereo_point_is_a_linear_update_in_the_hand_frame():
     held = _held(np.array([0.02, 0.0, 0.0]))
-    R, o = _hand(0.0)
     z = _world(0.0)
     assert held.point(0.0, z, 1e-6 * np.eye(3)) == "stereo"
     assert np.allclose(held.p_g, P_IN_HAND, atol=1e-4)
