@@ -67,6 +67,13 @@ class LegIK:
         self.velocity_limit = full.velocityLimit[robot.group_v("legs")]  # (12,)
         self.full_q_legs = full_q
         self.q0 = np.asarray(q0, dtype=float).copy()
+        # Live views into self.data (Pinocchio returns references to its members, updated in
+        # place by every kinematics call): sole placements, base placement, CoM (3,).
+        self._oMf_sole = tuple(self.data.oMf[self.sole[s]] for s in SIDES)
+        self._oMi_base = self.data.oMi[1]
+        self._com = self.data.com[0]
+        self._J0 = np.zeros((18, self.model.nv))  # (18, 18) the constant part of J
+        self._J0[15:18, 3:6] = np.eye(3)
 
     def reduced(self, q_full: np.ndarray) -> np.ndarray:
         """The reduced configuration (19,) of a full one (nq,)."""
@@ -90,11 +97,11 @@ class LegIK:
         q = np.array(guess, dtype=float)
         for _ in range(self.max_iter):
             J = self._jacobian(q)  # (18, 18) local frames; the kinematics are now at q
-            r, Jr = self._residual(target, J)
-            if float(np.max(np.abs(r))) < self.tol:
+            r, errors = self._residual(target)
+            if np.abs(r).max() < self.tol:
                 self._check_limits(q, t)
                 return q, _damped_solve(J, self._task_velocity(target))
-            q = pin.integrate(self.model, q, _damped_solve(Jr, -r))
+            q = pin.integrate(self.model, q, _damped_solve(self._residual_jacobian(J, errors), -r))
         raise IKError(
             f"leg IK did not converge at t = {t:.3f} s: residual {np.max(np.abs(r)):.2e} after "
             f"{self.max_iter} iterations (feet {_fmt(target.feet)}, CoM {np.round(target.com, 4)})"
@@ -108,49 +115,59 @@ class LegIK:
         """[ᴸν_L, ᴸν_R, ċ*, ᴮω*] (18,): the target velocities in the frames of the Jacobian."""
         rhs = np.empty(18)
         for i, side in enumerate(SIDES):
-            R = self.data.oMf[self.sole[side]].rotation
+            Rt = self._oMf_sole[i].rotation.T
             nu = target.feet_velocity[side]
-            rhs[6 * i : 6 * i + 3] = R.T @ nu[:3]
-            rhs[6 * i + 3 : 6 * i + 6] = R.T @ nu[3:]
+            rhs[6 * i : 6 * i + 3] = Rt @ nu[:3]
+            rhs[6 * i + 3 : 6 * i + 6] = Rt @ nu[3:]
         rhs[12:15] = target.com_velocity
-        rhs[15:18] = self.data.oMi[1].rotation.T @ target.waist_velocity
+        rhs[15:18] = self._oMi_base.rotation.T @ target.waist_velocity
         return rhs
 
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
         m, d = self.model, self.data
         pin.computeJointJacobians(m, d, q)
         pin.updateFramePlacements(m, d)
-        J = np.zeros((18, m.nv))
-        for i, side in enumerate(SIDES):
-            J[6 * i : 6 * i + 6] = pin.getFrameJacobian(m, d, self.sole[side], pin.LOCAL)
+        J = self._J0.copy()
+        J[0:6] = pin.getFrameJacobian(m, d, self.sole["left"], pin.LOCAL)
+        J[6:12] = pin.getFrameJacobian(m, d, self.sole["right"], pin.LOCAL)
         J[12:15] = pin.jacobianCenterOfMass(m, d, False)
-        J[15:18, 3:6] = np.eye(3)
         return J
 
-    def _residual(self, target: IKTarget, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """r (18,) and its Jacobian (18, 18) from the local Jacobian J at the current q."""
-        Jr = J.copy()
+    def _residual(self, target: IKTarget) -> tuple[np.ndarray, tuple[pin.SE3, pin.SE3, np.ndarray]]:
+        """r (18,) at the current kinematics, and the pose errors it is the log of (M*ᵀM per
+        sole, R*ᵀR of the waist) for :meth:`_residual_jacobian`."""
         r = np.empty(18)
-        for i, side in enumerate(SIDES):
-            dM = target.feet[side].actInv(self.data.oMf[self.sole[side]])
-            r[6 * i : 6 * i + 6] = pin.log6(dM).vector
-            Jr[6 * i : 6 * i + 6] = pin.Jlog6(dM) @ J[6 * i : 6 * i + 6]
-        r[12:15] = self.data.com[0] - target.com
-        dR = target.waist.T @ self.data.oMi[1].rotation
+        dM = [target.feet[side].actInv(self._oMf_sole[i]) for i, side in enumerate(SIDES)]
+        r[0:6] = pin.log6(dM[0]).vector
+        r[6:12] = pin.log6(dM[1]).vector
+        r[12:15] = self._com - target.com
+        dR = target.waist.T @ self._oMi_base.rotation
         r[15:18] = pin.log3(dR)
+        return r, (dM[0], dM[1], dR)
+
+    def _residual_jacobian(
+        self, J: np.ndarray, errors: tuple[pin.SE3, pin.SE3, np.ndarray]
+    ) -> np.ndarray:
+        """dr/dv (18, 18) from the local Jacobian J at the current q: Jlog₆ · ᴸJ per sole,
+        J_com, Jlog₃ · [0 I 0] for the waist."""
+        dM_left, dM_right, dR = errors
+        Jr = J.copy()
+        Jr[0:6] = pin.Jlog6(dM_left) @ J[0:6]
+        Jr[6:12] = pin.Jlog6(dM_right) @ J[6:12]
         Jr[15:18] = pin.Jlog3(dR) @ J[15:18]
-        return r, Jr
+        return Jr
 
     def _check_limits(self, q: np.ndarray, t: float) -> None:
         legs = q[self.leg_q]
-        bad = np.flatnonzero((legs < self.lower) | (legs > self.upper))
-        if bad.size:
-            i = int(bad[0])
-            raise IKError(
-                f"leg IK at t = {t:.3f} s puts {self.leg_names[i]} at {legs[i]:.4f} rad, outside "
-                f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
-                "the CoM too high for this robot"
-            )
+        outside = (legs < self.lower) | (legs > self.upper)
+        if not outside.any():
+            return
+        i = int(np.flatnonzero(outside)[0])
+        raise IKError(
+            f"leg IK at t = {t:.3f} s puts {self.leg_names[i]} at {legs[i]:.4f} rad, outside "
+            f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
+            "the CoM too high for this robot"
+        )
 
 
 def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.ndarray:
