@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -109,11 +110,7 @@ class SwingFoot:
         if self.track is None:
             return self._chord(u, du * rate, b, db * rate)
         p0, p1 = self.start.translation, self.end.translation
-        R0, R1 = self.start.rotation, self.end.rotation
-        a0, yaw0, _, _ = self.track.at(0.0)
-        a1, yaw1, _, _ = self.track.at(1.0)
-        d0, d1 = p0[:2] - a0, p1[:2] - a1
-        dy0, dy1 = wrap_angle(_yaw(R0) - yaw0), wrap_angle(_yaw(R1) - yaw1)
+        d0, d1, dy0, dy1, tilt = self._track_ends
         a, yaw, da, dyaw = self.track.at(u)
         xy = a + (1.0 - u) * d0 + u * d1
         vxy = (da - d0 + d1) * du * rate
@@ -121,15 +118,32 @@ class SwingFoot:
         psi_rate = (dyaw - dy0 + dy1) * du * rate
         z = p0[2] + (p1[2] - p0[2]) * u + self.height * b
         vz = (p1[2] - p0[2]) * du * rate + self.height * db * rate
-        tilt = pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(R0)).T @ R0)  # (3,) w₀
         R = pin.rpy.rpyToMatrix(0.0, 0.0, psi) @ pin.exp3((1.0 - u) * tilt)
         omega = np.array([0.0, 0.0, psi_rate]) - R @ tilt * du * rate
         return FootSample(np.array([xy[0], xy[1], z]), R, np.array([vxy[0], vxy[1], vz]), omega)
 
+    @cached_property
+    def _track_ends(self) -> tuple[np.ndarray, np.ndarray, float, float, np.ndarray]:
+        """What a swing along its track does not change: the offsets δ₀, δ₁ (2,) and δψ₀, δψ₁
+        of the real start and end poses from the track's ends, and the start's tilt w₀ (3,)."""
+        assert self.track is not None
+        R0, R1 = self.start.rotation, self.end.rotation
+        a0, yaw0, _, _ = self.track.at(0.0)
+        a1, yaw1, _, _ = self.track.at(1.0)
+        d0, d1 = self.start.translation[:2] - a0, self.end.translation[:2] - a1
+        dy0, dy1 = wrap_angle(_yaw(R0) - yaw0), wrap_angle(_yaw(R1) - yaw1)
+        tilt = pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(R0)).T @ R0)  # (3,) w₀
+        return d0, d1, dy0, dy1, tilt
+
+    @cached_property
+    def _chord_rotation(self) -> np.ndarray:
+        """w₀₁ = log(R₀ᵀ R₁) (3,), the body-frame rotation vector of the chord's geodesic."""
+        return pin.log3(self.start.rotation.T @ self.end.rotation)
+
     def _chord(self, u: float, du: float, b: float, db: float) -> FootSample:
         p0, p1 = self.start.translation, self.end.translation
         R0 = self.start.rotation
-        w01 = pin.log3(R0.T @ self.end.rotation)  # (3,) body-frame rotation vector
+        w01 = self._chord_rotation  # (3,) body-frame rotation vector
         lift = np.array([0.0, 0.0, self.height])
         rot = R0 @ pin.exp3(u * w01)
         return FootSample(
