@@ -3,7 +3,8 @@
 1. :func:`measure_start`: the initial soles, CoM and start frame on the robot at q0.
 2. :func:`foot_tables`: sole poses and twists per sample, from the footsteps (swing feet).
 3. :func:`waist_heading`: the waist yaw, the mean of the two sole yaws (level waist).
-4. :func:`solve_motion`: the leg IK at every sample, warm-started, with its velocities.
+4. :func:`pose_targets`: the sole and waist targets of every sample (shared by both stages).
+5. :func:`solve_motion`: the leg IK at every sample, warm-started, with its velocities.
 """
 
 from __future__ import annotations
@@ -22,9 +23,11 @@ from runtime.walking.swing import FootTrajectory, SwingFoot, Track
 
 __all__ = [
     "FootTable",
+    "PoseTargets",
     "Start",
     "foot_tables",
     "measure_start",
+    "pose_targets",
     "solve_motion",
     "waist_heading",
     "yaw_of",
@@ -120,30 +123,57 @@ def waist_heading(feet: Mapping[Side, FootTable]) -> tuple[np.ndarray, np.ndarra
     return yaw, rate
 
 
+@dataclass(frozen=True)
+class PoseTargets:
+    """The IK targets that do not depend on the CoM, per sample k (T of each): sole poses
+    (world), sole twists (6,) (world), waist rotation (3, 3) and angular velocity (3,) (world).
+    Both stages of the pattern solve the IK on the same ones."""
+
+    feet: tuple[dict[Side, pin.SE3], ...]
+    feet_velocity: tuple[dict[Side, np.ndarray], ...]
+    waist: tuple[np.ndarray, ...]
+    waist_velocity: tuple[np.ndarray, ...]
+
+
+def pose_targets(
+    feet: Mapping[Side, FootTable], yaw: np.ndarray, yaw_rate: np.ndarray
+) -> PoseTargets:
+    """The sole and waist targets of every sample from the foot tables and the waist yaw (T,)
+    and yaw rate (T,) (:func:`waist_heading`); the waist is level, turning about z."""
+    T = yaw.shape[0]
+    return PoseTargets(
+        feet=tuple(
+            {s: pin.SE3(feet[s].rotation[k], feet[s].position[k]) for s in SIDES} for k in range(T)
+        ),
+        feet_velocity=tuple({s: feet[s].twist[k] for s in SIDES} for k in range(T)),
+        waist=tuple(pin.rpy.rpyToMatrix(0.0, 0.0, float(yaw[k])) for k in range(T)),
+        waist_velocity=tuple(np.array([0.0, 0.0, yaw_rate[k]]) for k in range(T)),
+    )
+
+
 def solve_motion(
     ik: LegIK,
-    feet: Mapping[Side, FootTable],
+    poses: PoseTargets,
     com: np.ndarray,
     com_velocity: np.ndarray,
-    yaw: np.ndarray,
-    yaw_rate: np.ndarray,
     q_start: np.ndarray,
     dt: float,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The IK at every sample: q (T, 19) and v (T, 18) of the reduced model, each sample
-    warm-started from the previous one by the second-order (Adams-Bashforth) prediction
-    q_k ⊕ dt (3v_k − v_{k−1})/2, so that one Newton step usually suffices."""
+    """The IK at every sample (sole and waist targets ``poses``, CoM (T, 3) and its velocity
+    (T, 3)): q (T, 19) and v (T, 18) of the reduced model, each sample warm-started from the
+    previous one by the second-order (Adams-Bashforth) prediction q_k ⊕ dt (3v_k − v_{k−1})/2,
+    so that one Newton step usually suffices."""
     T = com.shape[0]
     qs, vs = np.empty((T, ik.model.nq)), np.empty((T, ik.model.nv))
     guess = ik.reduced(q_start)
     for k in range(T):
         target = IKTarget(
-            feet={s: pin.SE3(feet[s].rotation[k], feet[s].position[k]) for s in SIDES},
+            feet=poses.feet[k],
             com=com[k],
-            waist=pin.rpy.rpyToMatrix(0.0, 0.0, float(yaw[k])),
-            feet_velocity={s: feet[s].twist[k] for s in SIDES},
+            waist=poses.waist[k],
+            feet_velocity=poses.feet_velocity[k],
             com_velocity=com_velocity[k],
-            waist_velocity=np.array([0.0, 0.0, yaw_rate[k]]),
+            waist_velocity=poses.waist_velocity[k],
         )
         qs[k], vs[k] = ik.solve(target, guess, t=k * dt)
         step = 1.5 * vs[k] - 0.5 * vs[k - 1] if k else vs[k]

@@ -30,6 +30,7 @@ from runtime.walking.generator import (
     FootTable,
     foot_tables,
     measure_start,
+    pose_targets,
     solve_motion,
     waist_heading,
     yaw_of,
@@ -119,15 +120,16 @@ class WalkingPattern:
             start, self.steps, plan.step_height, self.t, plan.centre_line(start.frame)
         )
         self.waist_yaw, yaw_rate = waist_heading(self.feet)
+        poses = pose_targets(self.feet, self.waist_yaw, yaw_rate)
         com, com_vel = self._com3(x, start.com[2])
-        q, v = solve_motion(ik, self.feet, com, com_vel, self.waist_yaw, yaw_rate, q0, dt)
+        q, v = solve_motion(ik, poses, com, com_vel, q0, dt)
         self.zmp_multibody_first = self._multibody(q, v, start.ground_z)  # (T, 2)
         self.zmp_multibody = self.zmp_multibody_first
         if second_stage:
             dp = self.zmp_model - self.zmp_multibody_first
             dx, _ = preview_states(dp, dt, self.com_height, horizon, com0=np.zeros(2), gains=gains)
             com, com_vel = self._com3(x + dx, start.com[2])
-            q, v = solve_motion(ik, self.feet, com, com_vel, self.waist_yaw, yaw_rate, q0, dt)
+            q, v = solve_motion(ik, poses, com, com_vel, q0, dt)
             self.zmp_multibody = self._multibody(q, v, start.ground_z)
         self.com, self.com_velocity = com, com_vel  # (T, 3) each
         self.q, self.v = q, v  # (T, 19), (T, 18) base and legs
