@@ -101,15 +101,7 @@ def foot_tables(
     out: dict[Side, FootTable] = {}
     for side in SIDES:
         traj = FootTrajectory(side, start.feet[side], tuple(swings[side]))
-        T = times.size
-        pos, rot, tw = np.empty((T, 3)), np.empty((T, 3, 3)), np.empty((T, 6))
-        contact = np.empty(T, dtype=bool)
-        for k, t in enumerate(times):
-            s = traj.sample(float(t))
-            pos[k], rot[k] = s.position, s.rotation
-            tw[k, :3], tw[k, 3:] = s.velocity, s.angular_velocity
-            contact[k] = traj.in_contact(float(t))
-        out[side] = FootTable(pos, rot, tw, contact)
+        out[side] = FootTable(*traj.table(times))
     return out
 
 

@@ -175,3 +175,30 @@ class FootTrajectory:
 
     def in_contact(self, t: float) -> bool:
         return not any(s.t_lift - TIME_EPS <= t < s.t_land - TIME_EPS for s in self.swings)
+
+    def table(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`sample` and :meth:`in_contact` at every time of ``times`` (T,) (s): position
+        (T, 3), rotation (T, 3, 3), twist (T, 6) (linear, angular; world frame) and contact
+        (T,) (bool). The same decisions as :meth:`sample`, swing by swing, so that the samples
+        at rest are filled a whole interval at a time and only the swings are evaluated one by
+        one."""
+        T = times.size
+        pos, rot, twist = np.empty((T, 3)), np.empty((T, 3, 3)), np.zeros((T, 6))
+        undecided = np.ones(T, dtype=bool)
+        here = self.initial
+        for swing in self.swings:
+            rest = undecided & (times < swing.t_lift)
+            pos[rest], rot[rest] = here.translation, here.rotation
+            undecided &= ~rest
+            moving = undecided & (times < swing.t_land)
+            for k in np.flatnonzero(moving):
+                s = swing.sample(float(times[k]))
+                pos[k], rot[k] = s.position, s.rotation
+                twist[k, :3], twist[k, 3:] = s.velocity, s.angular_velocity
+            undecided &= ~moving
+            here = swing.end
+        pos[undecided], rot[undecided] = here.translation, here.rotation
+        contact = np.ones(T, dtype=bool)
+        for s in self.swings:
+            contact &= ~((times >= s.t_lift - TIME_EPS) & (times < s.t_land - TIME_EPS))
+        return pos, rot, twist, contact

@@ -94,3 +94,20 @@ def test_tracked_swing_velocities_are_the_time_derivatives() -> None:
         np.testing.assert_allclose((b.position - a.position) / h, a.velocity, atol=1e-4)
         omega_fd = a.rotation @ pin.log3(a.rotation.T @ b.rotation) / h
         np.testing.assert_allclose(omega_fd, a.angular_velocity, atol=1e-4)
+
+
+def test_table_is_sample_and_in_contact_at_every_time_bit_for_bit() -> None:
+    """Two swings (a chord, then along a track), the instants at the lift-off and touch-down
+    events included: the table holds exactly what sample-by-sample evaluation gives."""
+    first = _swing()
+    tracked, _ = _arc_track()
+    second = SwingFoot(first.end, tracked.end, 2.2, 2.84, 0.04, tracked.track)
+    traj = FootTrajectory("right", first.start, (first, second))
+    times = np.concatenate((np.arange(0.0, 3.5, 0.005), [1.0, 1.64, 2.2, 2.84, 1.64 - 1e-10]))
+    pos, rot, twist, contact = traj.table(times)
+    for k, t in enumerate(times):
+        s = traj.sample(float(t))
+        assert np.array_equal(pos[k], s.position) and np.array_equal(rot[k], s.rotation)
+        assert np.array_equal(twist[k], np.concatenate((s.velocity, s.angular_velocity)))
+        assert contact[k] == traj.in_contact(float(t))
+    assert not contact.all() and contact.any()
