@@ -192,13 +192,13 @@ class FootTrajectory:
             undecided &= ~rest
             moving = undecided & (times < swing.t_land)
             for k in np.flatnonzero(moving):
-                s = swing.sample(float(times[k]))
-                pos[k], rot[k] = s.position, s.rotation
-                twist[k, :3], twist[k, 3:] = s.velocity, s.angular_velocity
+                at = swing.sample(float(times[k]))
+                pos[k], rot[k] = at.position, at.rotation
+                twist[k, :3], twist[k, 3:] = at.velocity, at.angular_velocity
             undecided &= ~moving
             here = swing.end
         pos[undecided], rot[undecided] = here.translation, here.rotation
         contact = np.ones(T, dtype=bool)
-        for s in self.swings:
-            contact &= ~((times >= s.t_lift - TIME_EPS) & (times < s.t_land - TIME_EPS))
+        for swing in self.swings:
+            contact &= ~((times >= swing.t_lift - TIME_EPS) & (times < swing.t_land - TIME_EPS))
         return pos, rot, twist, contact
