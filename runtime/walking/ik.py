@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from runtime.robots.model import RobotModel
 from runtime.walking.errors import IKError
@@ -171,11 +172,16 @@ class LegIK:
 
 
 def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.ndarray:
-    """J⁻¹ rhs, or the damped least squares Jᵀ(JJᵀ + μ²I)⁻¹ rhs when J is singular."""
-    try:
-        return np.linalg.solve(J, rhs)
-    except np.linalg.LinAlgError:
-        return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), rhs)
+    """J⁻¹ rhs, or the damped least squares Jᵀ(JJᵀ + μ²I)⁻¹ rhs when J is singular.
+
+    LAPACK's dgesv (LU with partial pivoting) directly: what ``np.linalg.solve`` calls, without
+    its re-validation of the arguments, which costs twice the solve of an (18, 18) system."""
+    _, _, x, info = _dgesv(J, rhs)
+    if info == 0:
+        return x
+    if info < 0:
+        raise ValueError(f"dgesv: argument {-info} is invalid (J {J.shape}, rhs {rhs.shape})")
+    return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), rhs)
 
 
 def _fmt(feet: Mapping[Side, pin.SE3]) -> str:

@@ -83,3 +83,18 @@ def test_a_solution_outside_the_joint_limits_is_refused(ik: LegIK, robot: RobotM
     target = IKTarget(turned, base.com, np.eye(3), base.feet_velocity, np.zeros(3), np.zeros(3))
     with pytest.raises(IKError, match=r"leg_left_1_joint.*outside its limits"):
         ik.solve(target, q0)
+
+
+def test_linear_solve_is_numpys_and_falls_back_to_damped_least_squares() -> None:
+    from runtime.walking.ik import _damped_solve
+
+    rng = np.random.default_rng(3)
+    for _ in range(50):  # what the pattern was computed with: np.linalg.solve, bit for bit
+        J, rhs = rng.standard_normal((18, 18)), rng.standard_normal(18)
+        assert np.array_equal(_damped_solve(J, rhs), np.linalg.solve(J, rhs))
+    J = rng.standard_normal((18, 18))
+    J[5] = 0.0  # singular: a row of zeros, as a lost direction
+    x = _damped_solve(J, rhs)
+    mu = 1e-6
+    np.testing.assert_allclose(x, J.T @ np.linalg.solve(J @ J.T + mu**2 * np.eye(18), rhs))
+    assert np.all(np.isfinite(x)) and x.shape == (18,)
