@@ -71,7 +71,8 @@ class LegIK:
         # Live views into self.data (Pinocchio returns references to its members, updated in
         # place by every kinematics call): sole placements, base placement, CoM (3,).
         self._oMf_sole = tuple(self.data.oMf[self.sole[s]] for s in SIDES)
-        self._oMi_base = self.data.oMi[1]
+        self._R_sole = tuple(M.rotation for M in self._oMf_sole)  # (3, 3) each
+        self._R_base = self.data.oMi[1].rotation  # (3, 3)
         self._com = self.data.com[0]
         self._J0 = np.zeros((18, self.model.nv))  # (18, 18) the constant part of J
         self._J0[15:18, 3:6] = np.eye(3)
@@ -116,12 +117,12 @@ class LegIK:
         """[ᴸν_L, ᴸν_R, ċ*, ᴮω*] (18,): the target velocities in the frames of the Jacobian."""
         rhs = np.empty(18)
         for i, side in enumerate(SIDES):
-            Rt = self._oMf_sole[i].rotation.T
+            Rt = self._R_sole[i].T
             nu = target.feet_velocity[side]
             rhs[6 * i : 6 * i + 3] = Rt @ nu[:3]
             rhs[6 * i + 3 : 6 * i + 6] = Rt @ nu[3:]
         rhs[12:15] = target.com_velocity
-        rhs[15:18] = self._oMi_base.rotation.T @ target.waist_velocity
+        rhs[15:18] = self._R_base.T @ target.waist_velocity
         return rhs
 
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
@@ -138,13 +139,14 @@ class LegIK:
         """r (18,) at the current kinematics, and the pose errors it is the log of (M*ᵀM per
         sole, R*ᵀR of the waist) for :meth:`_residual_jacobian`."""
         r = np.empty(18)
-        dM = [target.feet[side].actInv(self._oMf_sole[i]) for i, side in enumerate(SIDES)]
-        r[0:6] = pin.log6(dM[0]).vector
-        r[6:12] = pin.log6(dM[1]).vector
+        left = target.feet["left"].actInv(self._oMf_sole[0])
+        right = target.feet["right"].actInv(self._oMf_sole[1])
+        r[0:6] = pin.log6(left).vector
+        r[6:12] = pin.log6(right).vector
         r[12:15] = self._com - target.com
-        dR = target.waist.T @ self._oMi_base.rotation
+        dR = target.waist.T @ self._R_base
         r[15:18] = pin.log3(dR)
-        return r, (dM[0], dM[1], dR)
+        return r, (left, right, dR)
 
     def _residual_jacobian(
         self, J: np.ndarray, errors: tuple[pin.SE3, pin.SE3, np.ndarray]
@@ -174,8 +176,9 @@ class LegIK:
 def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.ndarray:
     """J⁻¹ rhs, or the damped least squares Jᵀ(JJᵀ + μ²I)⁻¹ rhs when J is singular.
 
-    LAPACK's dgesv (LU with partial pivoting) directly: what ``np.linalg.solve`` calls, without
-    its re-validation of the arguments, which costs twice the solve of an (18, 18) system."""
+    LAPACK's dgesv (LU with partial pivoting) directly, as ``np.linalg.solve`` calls it, without
+    its re-validation of the arguments, which costs twice the solve of an (18, 18) system. (SciPy
+    and NumPy link their own OpenBLAS builds; their dgesv agree bit for bit here, see the test.)"""
     _, _, x, info = _dgesv(J, rhs)
     if info == 0:
         return x
