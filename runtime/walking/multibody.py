@@ -37,12 +37,13 @@ def multibody_zmp(
     for k in range(q.shape[0]):
         tau = pin.rnea(model, data, q[k], v[k], a[k])
         base = pin.XYZQUATToSE3(q[k, :7])  # rnea does not update data.oMi
-        f = base.rotation @ tau[:3]
-        r = base.translation - o
-        n = base.rotation @ tau[3:6]
-        nx = n[0] + r[1] * f[2] - r[2] * f[1]  # n + r × f, the x and y rows
-        ny = n[1] + r[2] * f[0] - r[0] * f[2]
-        out[k] = (-ny / f[2], nx / f[2])
+        R = base.rotation  # (3, 3)
+        fx, fy, fz = (R @ tau[:3]).tolist()  # the scalars as floats: the same IEEE arithmetic
+        rx, ry, rz = (base.translation - o).tolist()
+        n = (R @ tau[3:6]).tolist()
+        nx = n[0] + ry * fz - rz * fy  # n + r × f, the x and y rows
+        ny = n[1] + rz * fx - rx * fz
+        out[k] = (-ny / fz, nx / fz)
     return out
 
 

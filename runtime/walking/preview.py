@@ -153,12 +153,13 @@ def preview_states(
     x[0] = ref[0] if com0 is None else np.asarray(com0, dtype=float)
     err_sum = np.zeros(d)
     states, zmp = np.empty((T, 3, d)), np.empty((T, d))
+    gi, gx, b = g.Gi, g.Gx, B[:, None]  # b u = np.outer(B, u), (3, d)
     for k in range(T):
         p = C @ x
         states[k], zmp[k] = x, p
         err_sum += p - ref[k]
-        u = -g.Gi * err_sum - g.Gx @ x - ff[k]
-        x = A @ x + np.outer(B, u)
+        u = -gi * err_sum - gx @ x - ff[k]
+        x = A @ x + b * u
     return states, zmp
 
 
