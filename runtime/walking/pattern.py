@@ -19,6 +19,7 @@ the next control period, see there).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -211,7 +212,7 @@ class WalkingPattern:
     # -- helpers --------------------------------------------------------------------------
     def _index(self, t: float) -> tuple[int, float]:
         u = min(max(t / self.dt, 0.0), self.t.size - 1.0)
-        k = int(np.floor(u + 1e-9))
+        k = math.floor(u + 1e-9)
         f = u - k
         if k >= self.t.size - 1:
             return self.t.size - 1, 0.0
