@@ -84,12 +84,12 @@ def main() -> None:
         )
 
     print(f"\n== pattern: straight({args.length} m, step {args.step} m, period {args.period} s)")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     first = WalkingPattern(robot, plan, second_stage=False)
-    t_first = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_first, c_first = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
     p = WalkingPattern(robot, plan)
-    t_both = time.perf_counter() - t0
+    t_both, c_both = time.perf_counter() - t0, time.process_time() - c0
     print(
         f"plan duration {plan.duration:.2f} s, {p.t.size} samples, {plan.n_steps} steps, "
         f"CoM height {p.com_height:.4f} m"
@@ -97,6 +97,12 @@ def main() -> None:
     print(
         f"build: first stage {t_first:.2f} s, with second stage {t_both:.2f} s "
         f"({t_both / plan.duration:.2f} s per s of walk)"
+    )
+    showcase = (args.length, args.step, args.period) == (2.4, 0.2, 0.8)
+    print(
+        f"build CPU time{' (the showcase pattern, grasp_while_walking)' if showcase else ''}: "
+        f"first stage {c_first:.2f} s, with second stage {c_both:.2f} s "
+        f"({1e6 * c_both / (2 * p.t.size):.0f} µs per sample and stage)"
     )
     ticks = np.arange(p.t.size) * p.dt
     i = iter(np.resize(ticks, 20000))
