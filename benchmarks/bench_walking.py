@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -43,17 +44,18 @@ def _tracking(p: WalkingPattern) -> dict[str, float]:
         for s in SIDES:
             M = data.oMf[robot.frame_id(f"{s}_sole")]
             out["foot_mm"] = max(
-                out["foot_mm"], 1e3 * np.linalg.norm(M.translation - p.feet[s].position[k])
+                out["foot_mm"], float(1e3 * np.linalg.norm(M.translation - p.feet[s].position[k]))
             )
             out["foot_rad"] = max(
-                out["foot_rad"], np.linalg.norm(pin.log3(p.feet[s].rotation[k].T @ M.rotation))
+                out["foot_rad"],
+                float(np.linalg.norm(pin.log3(p.feet[s].rotation[k].T @ M.rotation))),
             )
         R = pin.rpy.rpyToMatrix(0.0, 0.0, p.waist_yaw[k])
         out["waist_rad"] = max(
-            out["waist_rad"], np.linalg.norm(pin.log3(R.T @ data.oMi[1].rotation))
+            out["waist_rad"], float(np.linalg.norm(pin.log3(R.T @ data.oMi[1].rotation)))
         )
         com = pin.centerOfMass(robot.model, data, q)
-        out["com_mm"] = max(out["com_mm"], 1e3 * np.linalg.norm(com - p.com[k]))
+        out["com_mm"] = max(out["com_mm"], float(1e3 * np.linalg.norm(com - p.com[k])))
     return out
 
 
@@ -170,7 +172,7 @@ def _mujoco(p: WalkingPattern, label: str, stabilised: bool) -> None:
     from runtime.sim.simulation import Simulation
 
     robot = p.robot
-    options = {} if stabilised else {"stabilizer": None}
+    options: dict[str, Any] = {} if stabilised else {"stabilizer": None}
     sim = Simulation("talos", mode="dynamic", seed=0, **options)
     sim.reset()
     q, v = robot.q_reference.copy(), np.zeros(robot.nv)
