@@ -115,14 +115,14 @@ class LegIK:
 
     def _task_velocity(self, target: IKTarget) -> np.ndarray:
         """[ᴸν_L, ᴸν_R, ċ*, ᴮω*] (18,): the target velocities in the frames of the Jacobian."""
-        rhs = np.empty(18)
+        rhs = np.empty(18)  # .dot here: the BLAS products of @, without matmul's overhead
         for i, side in enumerate(SIDES):
             Rt = self._R_sole[i].T
             nu = target.feet_velocity[side]
-            rhs[6 * i : 6 * i + 3] = Rt @ nu[:3]
-            rhs[6 * i + 3 : 6 * i + 6] = Rt @ nu[3:]
+            rhs[6 * i : 6 * i + 3] = Rt.dot(nu[:3])
+            rhs[6 * i + 3 : 6 * i + 6] = Rt.dot(nu[3:])
         rhs[12:15] = target.com_velocity
-        rhs[15:18] = self._R_base.T @ target.waist_velocity
+        rhs[15:18] = self._R_base.T.dot(target.waist_velocity)
         return rhs
 
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
@@ -144,7 +144,7 @@ class LegIK:
         r[0:6] = pin.log6(left).vector
         r[6:12] = pin.log6(right).vector
         r[12:15] = self._com - target.com
-        dR = target.waist.T @ self._R_base
+        dR = target.waist.T.dot(self._R_base)
         r[15:18] = pin.log3(dR)
         return r, (left, right, dR)
 
@@ -155,9 +155,9 @@ class LegIK:
         J_com, Jlog₃ · [0 I 0] for the waist."""
         dM_left, dM_right, dR = errors
         Jr = J.copy()
-        Jr[0:6] = pin.Jlog6(dM_left) @ J[0:6]
-        Jr[6:12] = pin.Jlog6(dM_right) @ J[6:12]
-        Jr[15:18] = pin.Jlog3(dR) @ J[15:18]
+        Jr[0:6] = pin.Jlog6(dM_left).dot(J[0:6])
+        Jr[6:12] = pin.Jlog6(dM_right).dot(J[6:12])
+        Jr[15:18] = pin.Jlog3(dR).dot(J[15:18])
         return Jr
 
     def _check_limits(self, q: np.ndarray, t: float) -> None:

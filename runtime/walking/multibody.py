@@ -38,9 +38,9 @@ def multibody_zmp(
         tau = pin.rnea(model, data, q[k], v[k], a[k])
         base = pin.XYZQUATToSE3(q[k, :7])  # rnea does not update data.oMi
         R = base.rotation  # (3, 3)
-        fx, fy, fz = (R @ tau[:3]).tolist()  # the scalars as floats: the same IEEE arithmetic
+        fx, fy, fz = R.dot(tau[:3]).tolist()  # scalars as floats: the same IEEE arithmetic
         rx, ry, rz = (base.translation - o).tolist()
-        n = (R @ tau[3:6]).tolist()
+        n = R.dot(tau[3:6]).tolist()
         nx = n[0] + ry * fz - rz * fy  # n + r × f, the x and y rows
         ny = n[1] + rz * fx - rx * fz
         out[k] = (-ny / fz, nx / fz)

@@ -154,12 +154,12 @@ def preview_states(
     err_sum = np.zeros(d)
     states, zmp = np.empty((T, 3, d)), np.empty((T, d))
     gi, gx, b = g.Gi, g.Gx, B[:, None]  # b u = np.outer(B, u), (3, d)
-    for k in range(T):
-        p = C @ x
+    for k in range(T):  # .dot: the BLAS products of @, without matmul's per-call overhead
+        p = C.dot(x)
         states[k], zmp[k] = x, p
         err_sum += p - ref[k]
-        u = -gi * err_sum - gx @ x - ff[k]
-        x = A @ x + b * u
+        u = -gi * err_sum - gx.dot(x) - ff[k]
+        x = A.dot(x) + b * u
     return states, zmp
 
 
