@@ -128,10 +128,12 @@ class LegIK:
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
         m, d = self.model, self.data
         pin.computeJointJacobians(m, d, q)
-        pin.updateFramePlacements(m, d)
+        left, right = self.sole["left"], self.sole["right"]
+        pin.updateFramePlacement(m, d, left)  # the soles: the only frames used
+        pin.updateFramePlacement(m, d, right)
         J = self._J0.copy()
-        J[0:6] = pin.getFrameJacobian(m, d, self.sole["left"], pin.LOCAL)
-        J[6:12] = pin.getFrameJacobian(m, d, self.sole["right"], pin.LOCAL)
+        J[0:6] = pin.getFrameJacobian(m, d, left, pin.LOCAL)
+        J[6:12] = pin.getFrameJacobian(m, d, right, pin.LOCAL)
         J[12:15] = pin.jacobianCenterOfMass(m, d, False)
         return J
 
