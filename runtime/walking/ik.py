@@ -100,7 +100,7 @@ class LegIK:
         for _ in range(self.max_iter):
             J = self._jacobian(q)  # (18, 18) local frames; the kinematics are now at q
             r, errors = self._residual(target)
-            if np.abs(r).max() < self.tol:
+            if _within(r, self.tol):
                 self._check_limits(q, t)
                 return q, _damped_solve(J, self._task_velocity(target))
             q = pin.integrate(self.model, q, _damped_solve(self._residual_jacobian(J, errors), -r))
@@ -173,6 +173,13 @@ class LegIK:
             f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
             "the CoM too high for this robot"
         )
+
+
+def _within(r: np.ndarray, tol: float) -> bool:
+    """max |r_i| < tol, i.e. −tol < r_i < tol for every i (False with a NaN, as the max would
+    be): on floats, cheaper than np.abs(r).max() for an (18,) vector, stopping at the first
+    component outside."""
+    return all(-tol < x < tol for x in r.tolist())
 
 
 def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.ndarray:

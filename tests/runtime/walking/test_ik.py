@@ -98,3 +98,17 @@ def test_linear_solve_is_numpys_and_falls_back_to_damped_least_squares() -> None
     mu = 1e-6
     np.testing.assert_allclose(x, J.T @ np.linalg.solve(J @ J.T + mu**2 * np.eye(18), rhs))
     assert np.all(np.isfinite(x)) and x.shape == (18,)
+
+
+def test_convergence_test_is_the_max_norm_and_refuses_nan() -> None:
+    from runtime.walking.ik import _within
+
+    rng = np.random.default_rng(5)
+    for scale in (1e-10, 3e-10, 1e-9, 1e-8):
+        r = scale * rng.standard_normal(18)
+        assert _within(r, 1e-9) == (np.abs(r).max() < 1e-9)
+    r = np.zeros(18)
+    r[7] = -1e-9  # on the bound: outside, as |r| < tol is strict
+    assert not _within(r, 1e-9) and _within(np.zeros(18), 1e-9)
+    r[7] = np.nan
+    assert not _within(r, 1e-9)
