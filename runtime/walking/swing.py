@@ -69,12 +69,17 @@ class Track:
 
     def at(self, u: float) -> tuple[np.ndarray, float, np.ndarray, float]:
         """Position (2,), yaw, d(position)/du (2,), d(yaw)/du at u ∈ [0, 1]."""
+        x, y, yaw, dx, dy, dyaw = self.at_scalars(u)
+        return np.array([x, y]), yaw, np.array([dx, dy]), dyaw
+
+    def at_scalars(self, u: float) -> tuple[float, float, float, float, float, float]:
+        """:meth:`at` as floats: x, y, yaw, dx/du, dy/du, d(yaw)/du."""
         ds = self.s1 - self.s0
         pose, kappa = self.path.pose_and_curvature(self.s0 + ds * u)
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        p = pose.xy + self.lateral * np.array([-s, c])
-        dp = (1.0 - kappa * self.lateral) * ds * np.array([c, s])
-        return p, pose.yaw, dp, kappa * ds
+        d = self.lateral
+        g = (1.0 - kappa * d) * ds
+        return pose.x + d * -s, pose.y + d * c, pose.yaw, g * c, g * s, kappa * ds
 
 
 @dataclass(frozen=True)
@@ -110,30 +115,35 @@ class SwingFoot:
         if self.track is None:
             return self._chord(u, du * rate, b, db * rate)
         p0, p1 = self.start.translation, self.end.translation
-        d0, d1, dy0, dy1, tilt = self._track_ends
-        a, yaw, da, dyaw = self.track.at(u)
-        xy = a + (1.0 - u) * d0 + u * d1
-        vxy = (da - d0 + d1) * du * rate
+        (d0x, d0y), (d1x, d1y), dy0, dy1, tilt = self._track_ends
+        ax, ay, yaw, dax, day, dyaw = self.track.at_scalars(u)  # floats: the same arithmetic
+        x = ax + (1.0 - u) * d0x + u * d1x  # as on (2,) arrays, per component
+        y = ay + (1.0 - u) * d0y + u * d1y
+        vx = (dax - d0x + d1x) * du * rate
+        vy = (day - d0y + d1y) * du * rate
         psi = yaw + (1.0 - u) * dy0 + u * dy1
         psi_rate = (dyaw - dy0 + dy1) * du * rate
         z = p0[2] + (p1[2] - p0[2]) * u + self.height * b
         vz = (p1[2] - p0[2]) * du * rate + self.height * db * rate
-        R = pin.rpy.rpyToMatrix(0.0, 0.0, psi) @ pin.exp3((1.0 - u) * tilt)
-        omega = np.array([0.0, 0.0, psi_rate]) - R @ tilt * du * rate
-        return FootSample(np.array([xy[0], xy[1], z]), R, np.array([vxy[0], vxy[1], vz]), omega)
+        R = pin.rpy.rpyToMatrix(0.0, 0.0, psi).dot(pin.exp3((1.0 - u) * tilt))
+        omega = np.array([0.0, 0.0, psi_rate]) - R.dot(tilt) * du * rate
+        return FootSample(np.array([x, y, z]), R, np.array([vx, vy, vz]), omega)
 
     @cached_property
-    def _track_ends(self) -> tuple[np.ndarray, np.ndarray, float, float, np.ndarray]:
+    def _track_ends(
+        self,
+    ) -> tuple[tuple[float, float], tuple[float, float], float, float, np.ndarray]:
         """What a swing along its track does not change: the offsets δ₀, δ₁ (2,) and δψ₀, δψ₁
         of the real start and end poses from the track's ends, and the start's tilt w₀ (3,)."""
         assert self.track is not None
         R0, R1 = self.start.rotation, self.end.rotation
         a0, yaw0, _, _ = self.track.at(0.0)
         a1, yaw1, _, _ = self.track.at(1.0)
-        d0, d1 = self.start.translation[:2] - a0, self.end.translation[:2] - a1
+        d0x, d0y = (self.start.translation[:2] - a0).tolist()
+        d1x, d1y = (self.end.translation[:2] - a1).tolist()
         dy0, dy1 = wrap_angle(_yaw(R0) - yaw0), wrap_angle(_yaw(R1) - yaw1)
         tilt = pin.log3(pin.rpy.rpyToMatrix(0.0, 0.0, _yaw(R0)).T @ R0)  # (3,) w₀
-        return d0, d1, dy0, dy1, tilt
+        return (d0x, d0y), (d1x, d1y), dy0, dy1, tilt
 
     @cached_property
     def _chord_rotation(self) -> np.ndarray:
