@@ -65,6 +65,7 @@ class LegIK:
         lo, hi = full.lowerPositionLimit, full.upperPositionLimit
         full_q = robot.group_q("legs")
         self.lower, self.upper = lo[full_q], hi[full_q]  # (12,)
+        self._limits = (self.lower.tolist(), self.upper.tolist())
         self.velocity_limit = full.velocityLimit[robot.group_v("legs")]  # (12,)
         self.full_q_legs = full_q
         self.q0 = np.asarray(q0, dtype=float).copy()
@@ -164,10 +165,11 @@ class LegIK:
 
     def _check_limits(self, q: np.ndarray, t: float) -> None:
         legs = q[self.leg_q]
-        outside = (legs < self.lower) | (legs > self.upper)
-        if not outside.any():
+        bounds = zip(legs.tolist(), self._limits[0], self._limits[1], strict=True)
+        outside = [x < lo or x > hi for x, lo, hi in bounds]  # on floats: 12 comparisons
+        if not any(outside):
             return
-        i = int(np.flatnonzero(outside)[0])
+        i = outside.index(True)
         raise IKError(
             f"leg IK at t = {t:.3f} s puts {self.leg_names[i]} at {legs[i]:.4f} rad, outside "
             f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
