@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -43,17 +44,18 @@ def _tracking(p: WalkingPattern) -> dict[str, float]:
         for s in SIDES:
             M = data.oMf[robot.frame_id(f"{s}_sole")]
             out["foot_mm"] = max(
-                out["foot_mm"], 1e3 * np.linalg.norm(M.translation - p.feet[s].position[k])
+                out["foot_mm"], float(1e3 * np.linalg.norm(M.translation - p.feet[s].position[k]))
             )
             out["foot_rad"] = max(
-                out["foot_rad"], np.linalg.norm(pin.log3(p.feet[s].rotation[k].T @ M.rotation))
+                out["foot_rad"],
+                float(np.linalg.norm(pin.log3(p.feet[s].rotation[k].T @ M.rotation))),
             )
         R = pin.rpy.rpyToMatrix(0.0, 0.0, p.waist_yaw[k])
         out["waist_rad"] = max(
-            out["waist_rad"], np.linalg.norm(pin.log3(R.T @ data.oMi[1].rotation))
+            out["waist_rad"], float(np.linalg.norm(pin.log3(R.T @ data.oMi[1].rotation)))
         )
         com = pin.centerOfMass(robot.model, data, q)
-        out["com_mm"] = max(out["com_mm"], 1e3 * np.linalg.norm(com - p.com[k]))
+        out["com_mm"] = max(out["com_mm"], float(1e3 * np.linalg.norm(com - p.com[k])))
     return out
 
 
@@ -84,12 +86,12 @@ def main() -> None:
         )
 
     print(f"\n== pattern: straight({args.length} m, step {args.step} m, period {args.period} s)")
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     first = WalkingPattern(robot, plan, second_stage=False)
-    t_first = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_first, c_first = time.perf_counter() - t0, time.process_time() - c0
+    t0, c0 = time.perf_counter(), time.process_time()
     p = WalkingPattern(robot, plan)
-    t_both = time.perf_counter() - t0
+    t_both, c_both = time.perf_counter() - t0, time.process_time() - c0
     print(
         f"plan duration {plan.duration:.2f} s, {p.t.size} samples, {plan.n_steps} steps, "
         f"CoM height {p.com_height:.4f} m"
@@ -97,6 +99,12 @@ def main() -> None:
     print(
         f"build: first stage {t_first:.2f} s, with second stage {t_both:.2f} s "
         f"({t_both / plan.duration:.2f} s per s of walk)"
+    )
+    showcase = (args.length, args.step, args.period) == (2.4, 0.2, 0.8)
+    print(
+        f"build CPU time{' (the showcase pattern, grasp_while_walking)' if showcase else ''}: "
+        f"first stage {c_first:.2f} s, with second stage {c_both:.2f} s "
+        f"({1e6 * c_both / (2 * p.t.size):.0f} µs per sample and stage)"
     )
     ticks = np.arange(p.t.size) * p.dt
     i = iter(np.resize(ticks, 20000))
@@ -164,7 +172,7 @@ def _mujoco(p: WalkingPattern, label: str, stabilised: bool) -> None:
     from runtime.sim.simulation import Simulation
 
     robot = p.robot
-    options = {} if stabilised else {"stabilizer": None}
+    options: dict[str, Any] = {} if stabilised else {"stabilizer": None}
     sim = Simulation("talos", mode="dynamic", seed=0, **options)
     sim.reset()
     q, v = robot.q_reference.copy(), np.zeros(robot.nv)

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dgesv as _dgesv
 
 from runtime.robots.model import RobotModel
 from runtime.walking.errors import IKError
@@ -64,9 +65,18 @@ class LegIK:
         lo, hi = full.lowerPositionLimit, full.upperPositionLimit
         full_q = robot.group_q("legs")
         self.lower, self.upper = lo[full_q], hi[full_q]  # (12,)
+        self._limits = (self.lower.tolist(), self.upper.tolist())
         self.velocity_limit = full.velocityLimit[robot.group_v("legs")]  # (12,)
         self.full_q_legs = full_q
         self.q0 = np.asarray(q0, dtype=float).copy()
+        # Live views into self.data (Pinocchio returns references to its members, updated in
+        # place by every kinematics call): sole placements, base placement, CoM (3,).
+        self._oMf_sole = tuple(self.data.oMf[self.sole[s]] for s in SIDES)
+        self._R_sole = tuple(M.rotation for M in self._oMf_sole)  # (3, 3) each
+        self._R_base = self.data.oMi[1].rotation  # (3, 3)
+        self._com = self.data.com[0]
+        self._J0 = np.zeros((18, self.model.nv))  # (18, 18) the constant part of J
+        self._J0[15:18, 3:6] = np.eye(3)
 
     def reduced(self, q_full: np.ndarray) -> np.ndarray:
         """The reduced configuration (19,) of a full one (nq,)."""
@@ -90,11 +100,11 @@ class LegIK:
         q = np.array(guess, dtype=float)
         for _ in range(self.max_iter):
             J = self._jacobian(q)  # (18, 18) local frames; the kinematics are now at q
-            r, Jr = self._residual(target, J)
-            if float(np.max(np.abs(r))) < self.tol:
+            r, errors = self._residual(target)
+            if _within(r, self.tol):
                 self._check_limits(q, t)
                 return q, _damped_solve(J, self._task_velocity(target))
-            q = pin.integrate(self.model, q, _damped_solve(Jr, -r))
+            q = pin.integrate(self.model, q, _damped_solve(self._residual_jacobian(J, errors), -r))
         raise IKError(
             f"leg IK did not converge at t = {t:.3f} s: residual {np.max(np.abs(r)):.2e} after "
             f"{self.max_iter} iterations (feet {_fmt(target.feet)}, CoM {np.round(target.com, 4)})"
@@ -106,59 +116,86 @@ class LegIK:
 
     def _task_velocity(self, target: IKTarget) -> np.ndarray:
         """[ᴸν_L, ᴸν_R, ċ*, ᴮω*] (18,): the target velocities in the frames of the Jacobian."""
-        rhs = np.empty(18)
+        rhs = np.empty(18)  # .dot here: the BLAS products of @, without matmul's overhead
         for i, side in enumerate(SIDES):
-            R = self.data.oMf[self.sole[side]].rotation
+            Rt = self._R_sole[i].T
             nu = target.feet_velocity[side]
-            rhs[6 * i : 6 * i + 3] = R.T @ nu[:3]
-            rhs[6 * i + 3 : 6 * i + 6] = R.T @ nu[3:]
+            rhs[6 * i : 6 * i + 3] = Rt.dot(nu[:3])
+            rhs[6 * i + 3 : 6 * i + 6] = Rt.dot(nu[3:])
         rhs[12:15] = target.com_velocity
-        rhs[15:18] = self.data.oMi[1].rotation.T @ target.waist_velocity
+        rhs[15:18] = self._R_base.T.dot(target.waist_velocity)
         return rhs
 
     def _jacobian(self, q: np.ndarray) -> np.ndarray:
         m, d = self.model, self.data
         pin.computeJointJacobians(m, d, q)
-        pin.updateFramePlacements(m, d)
-        J = np.zeros((18, m.nv))
-        for i, side in enumerate(SIDES):
-            J[6 * i : 6 * i + 6] = pin.getFrameJacobian(m, d, self.sole[side], pin.LOCAL)
+        left, right = self.sole["left"], self.sole["right"]
+        pin.updateFramePlacement(m, d, left)  # the soles: the only frames used
+        pin.updateFramePlacement(m, d, right)
+        J = self._J0.copy()
+        J[0:6] = pin.getFrameJacobian(m, d, left, pin.LOCAL)
+        J[6:12] = pin.getFrameJacobian(m, d, right, pin.LOCAL)
         J[12:15] = pin.jacobianCenterOfMass(m, d, False)
-        J[15:18, 3:6] = np.eye(3)
         return J
 
-    def _residual(self, target: IKTarget, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """r (18,) and its Jacobian (18, 18) from the local Jacobian J at the current q."""
-        Jr = J.copy()
+    def _residual(self, target: IKTarget) -> tuple[np.ndarray, tuple[pin.SE3, pin.SE3, np.ndarray]]:
+        """r (18,) at the current kinematics, and the pose errors it is the log of (M*ᵀM per
+        sole, R*ᵀR of the waist) for :meth:`_residual_jacobian`."""
         r = np.empty(18)
-        for i, side in enumerate(SIDES):
-            dM = target.feet[side].actInv(self.data.oMf[self.sole[side]])
-            r[6 * i : 6 * i + 6] = pin.log6(dM).vector
-            Jr[6 * i : 6 * i + 6] = pin.Jlog6(dM) @ J[6 * i : 6 * i + 6]
-        r[12:15] = self.data.com[0] - target.com
-        dR = target.waist.T @ self.data.oMi[1].rotation
+        left = target.feet["left"].actInv(self._oMf_sole[0])
+        right = target.feet["right"].actInv(self._oMf_sole[1])
+        r[0:6] = pin.log6(left).vector
+        r[6:12] = pin.log6(right).vector
+        r[12:15] = self._com - target.com
+        dR = target.waist.T.dot(self._R_base)
         r[15:18] = pin.log3(dR)
-        Jr[15:18] = pin.Jlog3(dR) @ J[15:18]
-        return r, Jr
+        return r, (left, right, dR)
+
+    def _residual_jacobian(
+        self, J: np.ndarray, errors: tuple[pin.SE3, pin.SE3, np.ndarray]
+    ) -> np.ndarray:
+        """dr/dv (18, 18) from the local Jacobian J at the current q: Jlog₆ · ᴸJ per sole,
+        J_com, Jlog₃ · [0 I 0] for the waist."""
+        dM_left, dM_right, dR = errors
+        Jr = J.copy()
+        Jr[0:6] = pin.Jlog6(dM_left).dot(J[0:6])
+        Jr[6:12] = pin.Jlog6(dM_right).dot(J[6:12])
+        Jr[15:18] = pin.Jlog3(dR).dot(J[15:18])
+        return Jr
 
     def _check_limits(self, q: np.ndarray, t: float) -> None:
         legs = q[self.leg_q]
-        bad = np.flatnonzero((legs < self.lower) | (legs > self.upper))
-        if bad.size:
-            i = int(bad[0])
-            raise IKError(
-                f"leg IK at t = {t:.3f} s puts {self.leg_names[i]} at {legs[i]:.4f} rad, outside "
-                f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
-                "the CoM too high for this robot"
-            )
+        bounds = zip(legs.tolist(), self._limits[0], self._limits[1], strict=True)
+        outside = [x < lo or x > hi for x, lo, hi in bounds]  # on floats: 12 comparisons
+        if not any(outside):
+            return
+        i = outside.index(True)
+        raise IKError(
+            f"leg IK at t = {t:.3f} s puts {self.leg_names[i]} at {legs[i]:.4f} rad, outside "
+            f"its limits [{self.lower[i]:.4f}, {self.upper[i]:.4f}]: the step is too long or "
+            "the CoM too high for this robot"
+        )
+
+
+def _within(r: np.ndarray, tol: float) -> bool:
+    """max |r_i| < tol, i.e. −tol < r_i < tol for every i (False with a NaN, as the max would
+    be): on floats, cheaper than np.abs(r).max() for an (18,) vector, stopping at the first
+    component outside."""
+    return all(-tol < x < tol for x in r.tolist())
 
 
 def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.ndarray:
-    """J⁻¹ rhs, or the damped least squares Jᵀ(JJᵀ + μ²I)⁻¹ rhs when J is singular."""
-    try:
-        return np.linalg.solve(J, rhs)
-    except np.linalg.LinAlgError:
-        return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), rhs)
+    """J⁻¹ rhs, or the damped least squares Jᵀ(JJᵀ + μ²I)⁻¹ rhs when J is singular.
+
+    LAPACK's dgesv (LU with partial pivoting) directly, as ``np.linalg.solve`` calls it, without
+    its re-validation of the arguments, which costs twice the solve of an (18, 18) system. (SciPy
+    and NumPy link their own OpenBLAS builds; their dgesv agree bit for bit here, see the test.)"""
+    _, _, x, info = _dgesv(J, rhs)
+    if info == 0:
+        return x
+    if info < 0:
+        raise ValueError(f"dgesv: argument {-info} is invalid (J {J.shape}, rhs {rhs.shape})")
+    return J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(J.shape[0]), rhs)
 
 
 def _fmt(feet: Mapping[Side, pin.SE3]) -> str:
