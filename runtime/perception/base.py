@@ -181,13 +181,14 @@ class Perception(ABC):
     def hold(self, name: str, gripper: str, t: float, pose: Pose) -> None:
         """A control tick at ``t`` (s) at which ``gripper``, at world ``pose`` (rotation (3, 3),
         position (3,)), holds object ``name``: the first call starts carrying the estimate
-        with the hand, from the track's estimate now (the gripper's centre if there is none)."""
+        with the hand, from the track's estimate now (the gripper's centre if there is none,
+        the other hand's estimate in a hand-over)."""
         held = self._held.get(name)
         if held is not None and held.gripper == gripper:
             held.carry(t, pose)
             return
-        self._track(name)
-        state = self._tracks[name].at(t)
+        # a hand-over from the other gripper starts from the held estimate, else from the track
+        state = held.at(t) if held is not None else self._track(name).at(t)
         if state is None:
             r = self.objects[name].radius
             state = GaussianState(t, np.concatenate([pose[1], np.zeros(3)]), r * r * np.eye(6))

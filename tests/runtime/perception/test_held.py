@@ -114,3 +114,19 @@ def test_perception_carries_a_held_object_and_hands_it_back_on_release():
     assert p.held() == {} and est.status == "tracking"
     assert np.linalg.norm(est.position - _world(1.0)) < 0.01
     assert np.array_equal(est.velocity, np.zeros(3))
+
+
+def test_a_hand_over_starts_from_the_held_estimate():
+    views = stereo_pair()
+    p = OraclePerception([ObjectSpec("ball", "red", RADIUS)])
+    p.observe(0.0, views, {"ball": _world(0.0)})
+    p.predict(0.0)
+    p.hold("ball", "right_gripper", 0.0, _hand(0.0))
+    for k in range(1, 41):  # carried 0.2 s away from where the world track last saw it
+        p.predict(0.005 * k)
+        p.hold("ball", "right_gripper", 0.005 * k, _hand(0.005 * k))
+    R, o = _hand(0.2)
+    other = (R, o + np.array([0.0, 0.1, 0.0]))  # the left hand, 10 cm beside
+    p.hold("ball", "left_gripper", 0.2, other)
+    assert p.held() == {"ball": "left_gripper"}
+    assert np.linalg.norm(p.estimate("ball").position - _world(0.2)) < 1e-9
