@@ -21,8 +21,8 @@ them (renders the images) and an executor to run it in, with the detection and t
 triangulation, while the control loop goes on. The frame reaches the filter ``latency`` after its
 capture either way; :meth:`Perception.predict` waits for the work then if it is not done. All
 random draws (drop, then the pixel noise of each object in each camera) happen in ``observe``, in
-capture order, and the worker changes nothing but its own frame and the frame counts, so where
-the work runs never changes a result.
+capture order, and the worker changes nothing but its own frame (the summary counts it when it is
+delivered), so where the work runs never changes a result.
 
 A subclass only implements :meth:`Perception.detect`; ``kind`` labels every estimate.
 """
@@ -170,6 +170,7 @@ class Perception(ABC):
             frame = item.result() if isinstance(item, Future) else item
             self._delivered = frame.t
             for name, track in self._tracks.items():
+                self._count(name, frame)
                 point = frame.points.get(name)
                 held = self._held.get(name)
                 if held is not None:
@@ -355,13 +356,9 @@ class Perception(ABC):
     def _triangulate(
         self, name: str, views: Sequence[CameraView], dets: tuple[Detection, ...]
     ) -> StereoPoint | None:
-        counts = self._stereo_counts[name]
-        ok = [d.ok for d in dets]
-        if not all(ok):
-            counts["one" if any(ok) else "none"] += 1
+        if not all(d.ok for d in dets):
             return None
-        counts["both"] += 1
-        point = triangulate(
+        return triangulate(
             views,
             [d.pixel for d in dets],
             self.objects[name].radius,
@@ -369,10 +366,18 @@ class Perception(ABC):
             self.stereo_config,
             [d.radius_px for d in dets],
         )
-        if not point.ok:
+
+    def _count(self, name: str, frame: _Frame) -> None:
+        """The summary's counts of a delivered frame, made on delivery: a frame still in the
+        camera worker when the run ends counts in neither mode (the counts stay the same)."""
+        ok = [d.ok for d in frame.detections.get(name, ())]
+        if not ok:
+            return
+        self._stereo_counts[name]["both" if all(ok) else "one" if any(ok) else "none"] += 1
+        point = frame.points.get(name)
+        if point is not None and not point.ok:
             rej = self._rejections[name]
             rej[point.status] = rej.get(point.status, 0) + 1
-        return point
 
 
 def _monocular(

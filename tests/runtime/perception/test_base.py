@@ -112,6 +112,17 @@ def test_summary_counts_what_happened():
     assert ball["track"]["init"] == 1 and ball["track"]["accepted"] == ball["stereo"]["both"] - 1
 
 
+def test_a_frame_counts_in_the_summary_when_it_is_delivered():
+    """Not when it is processed: with a camera worker, a frame still there at the end of a run
+    would otherwise count or not depending on the thread's timing."""
+    p = OraclePerception(BALL, noise=PerceptionNoise(latency=0.03))
+    p.observe(0.0, VIEWS, {"ball": _truth(0.0)})
+    p.predict(0.025)
+    assert p.summary()["objects"]["ball"]["stereo"]["both"] == 0
+    p.predict(0.03)
+    assert p.summary()["objects"]["ball"]["stereo"]["both"] == 1
+
+
 def test_misuse_is_reported_with_the_facts():
     p = OraclePerception(BALL)
     p.observe(1.0, VIEWS, {"ball": _truth(1.0)})
