@@ -108,6 +108,7 @@ class Perception(ABC):
         self._held_counts = {o.name: dict.fromkeys(HELD_OUTCOMES, 0) for o in objects}
         self._queue: DelayLine[_Frame | Future[_Frame]] = DelayLine()
         self._latest: dict[str, _Frame] = {}
+        self._pixel_memo: dict[str, tuple[_Frame | None, dict[str, np.ndarray]]] = {}
         self._now = t0
         self._last_capture = -math.inf
         self._delivered: float | None = None
@@ -236,40 +237,64 @@ class Perception(ABC):
 
     def estimate(self, name: str) -> ObjectEstimate:
         """The estimate of object ``name`` at the current time."""
-        track = self._track(name)
+        track = self._tracks.get(name)
+        if track is None:
+            track = self._track(name)  # raises: an unknown name
+        now = self._now
         held = self._held.get(name)
-        state = held.at(self._now) if held is not None else track.at(self._now)
-        last_seen = held.last_seen if held is not None else track.last_seen
         frame = self._latest.get(name)
-        seen = frame is not None and last_seen == frame.t  # its measurement was used
         if held is not None:
+            state: GaussianState | None = held.at(now)  # new arrays
+            own = False
+            last_seen = held.last_seen
+            seen = frame is not None and last_seen == frame.t  # its measurement was used
             status = "held"
-        elif state is None:
-            status = "unseen"
-        elif not track.measured:
-            status = "prior"
-        elif track.lost(self._now):
-            status = "lost"
         else:
-            status = "tracking" if seen else "coasting"
-        dets = frame.detections.get(name) if frame is not None else None
-        pixels = {
-            c: (dets[i].pixel.copy() if dets is not None else np.full(2, np.nan))
-            for i, c in enumerate(self.cameras)
-        }
+            state, own, measured, last_seen, lost = track.reading(now)
+            seen = frame is not None and last_seen == frame.t
+            if state is None:
+                status = "unseen"
+            elif not measured:
+                status = "prior"
+            elif lost:
+                status = "lost"
+            else:
+                status = "tracking" if seen else "coasting"
+        if state is None:
+            position, velocity = np.full(3, np.nan), np.full(3, np.nan)
+            covariance = np.full((6, 6), np.nan)
+        elif own:  # the filter's own arrays: copies
+            position, velocity, covariance = state.x[:3].copy(), state.x[3:].copy(), state.P.copy()
+        else:  # a prediction made for this call: nobody else holds its arrays
+            position, velocity, covariance = state.x[:3], state.x[3:], state.P
         return ObjectEstimate(
             kind=self.kind,
             name=name,
-            t=self._now,
+            t=now,
             status=status,
             seen=seen,
-            position=state.x[:3].copy() if state else np.full(3, np.nan),
-            velocity=state.x[3:].copy() if state else np.full(3, np.nan),
-            covariance=state.P.copy() if state else np.full((6, 6), np.nan),
-            pixels=pixels,
+            position=position,
+            velocity=velocity,
+            covariance=covariance,
+            pixels=self._pixels(name, frame),
             frame_t=frame.t if frame is not None else math.nan,
             last_seen=last_seen,
         )
+
+    def _pixels(self, name: str, frame: _Frame | None) -> dict[str, np.ndarray]:
+        """Camera -> the object's image point (2,) px in ``frame`` (NaN without a detection),
+        read-only arrays made once per frame and object: every tick's estimate reads them."""
+        kept = self._pixel_memo.get(name)
+        if kept is not None and kept[0] is frame:
+            return kept[1]
+        dets = frame.detections.get(name) if frame is not None else None
+        pixels = {}
+        for i, c in enumerate(self.cameras):
+            px = dets[i].pixel.copy() if dets is not None else np.full(2, np.nan)
+            px.setflags(write=False)
+            pixels[c] = px
+        self._pixel_memo[name] = (frame, pixels)
+        return pixels
 
     def estimates(self) -> dict[str, ObjectEstimate]:
         return {name: self.estimate(name) for name in self._tracks}

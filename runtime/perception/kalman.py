@@ -35,7 +35,7 @@ squared Mahalanobis distance d² = νᵀS⁻¹ν used for gating (χ² with 3 de
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -44,6 +44,7 @@ from runtime.perception.errors import PerceptionError
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
 
 _I3 = np.eye(3)
+_MEMO_SIZE = 256  # distinct dt whose F(dt), Q(dt) a model keeps
 
 
 def _blocks(a: float, b: float, c: float, d: float) -> np.ndarray:
@@ -97,6 +98,11 @@ class ConstantVelocityModel:
 
     accel_density: float
     velocity_time_constant: float | None = None
+    # dt (s) -> (F, Q), read-only: a 200 Hz loop predicting from 30 Hz frames asks for a few
+    # dozen distinct dt over and over; the same dt gives the same matrices, bit for bit
+    _matrices: dict[float, tuple[np.ndarray, np.ndarray]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         if not self.accel_density > 0.0:
@@ -147,8 +153,16 @@ class ConstantVelocityModel:
             raise PerceptionError(f"Kalman filter: cannot predict backwards (dt = {dt!r} s)")
         if dt == 0.0:
             return s
-        F = self.transition(dt)
-        return GaussianState(s.t + dt, F @ s.x, F @ s.P @ F.T + self.process_noise(dt))
+        matrices = self._matrices.get(dt)
+        if matrices is None:
+            if len(self._matrices) >= _MEMO_SIZE:
+                self._matrices.clear()
+            F, Q = self.transition(dt), self.process_noise(dt)
+            F.setflags(write=False)
+            Q.setflags(write=False)
+            matrices = self._matrices[dt] = (F, Q)
+        F, Q = matrices
+        return GaussianState(s.t + dt, F @ s.x, F @ s.P @ F.T + Q)
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)

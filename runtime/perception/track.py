@@ -144,10 +144,21 @@ class ObjectTrack:
 
     def at(self, t: float) -> GaussianState | None:
         """The estimate predicted to time ``t`` (s) (None before any measurement or prior)."""
-        s = self._last.filter
+        s = (self._entries[-1].after if self._entries else self._base).filter
         if s is None:
             return None
-        return self.model.predict_to(s, max(t, s.t))
+        return self.model.predict(s, max(t, s.t) - s.t)
+
+    def reading(self, t: float) -> tuple[GaussianState | None, bool, bool, float, bool]:
+        """(:meth:`at` t, whether that state is the filter's own (not a new prediction: copy
+        before handing it out), :attr:`measured`, :attr:`last_seen`, :meth:`lost` at t): what
+        an estimate reads, in one call."""
+        last = self._entries[-1].after if self._entries else self._base
+        s = last.filter
+        state = None if s is None else self.model.predict(s, max(t, s.t) - s.t)
+        seen = last.last_seen
+        lost = t - seen > self.config.lost_after
+        return state, state is s, last.measured, seen, lost
 
     @property
     def measured(self) -> bool:

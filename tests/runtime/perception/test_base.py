@@ -179,3 +179,24 @@ def test_a_deferred_frame_is_collected_when_due_and_its_errors_surface_there():
         p.predict(0.025)
         with pytest.raises(PerceptionError, match="render failed"):
             p.predict(0.03)
+
+
+def test_estimates_share_nothing_the_filter_keeps_and_pixels_are_read_only():
+    """Writing into an estimate cannot change the next one; its pixels cannot be written."""
+    perception = OraclePerception(BALL, tracker=CV)
+    perception.observe(0.0, VIEWS, {"ball": _truth(0.0)})
+    perception.predict(0.0)
+    first = perception.estimate("ball")  # at the capture time: the filter's own state
+    kept = (first.position.copy(), first.covariance.copy())
+    first.position[:] = 0.0
+    first.covariance[:] = 0.0
+    again = perception.estimate("ball")
+    assert np.array_equal(again.position, kept[0]) and np.array_equal(again.covariance, kept[1])
+    px = again.pixels["left"]
+    assert np.all(np.isfinite(px)) and not px.flags.writeable
+    with pytest.raises(ValueError):
+        px[0] = 1.0
+    perception.predict(0.005)
+    later = perception.estimate("ball")  # a prediction: new arrays, the same frame's pixels
+    assert not np.shares_memory(later.position, again.position)
+    assert later.pixels["left"] is px

@@ -121,3 +121,21 @@ def test_model_matrices_are_the_numpy_block_products_bit_for_bit(tau):
     for a, b, c, d in [(-1.0, 2.0, -0.0, 0.0), (1e-300, -3.0, 5.0, -7.5)]:
         blocks = np.block([[a * eye, b * eye], [c * eye, d * eye]])
         assert kalman._blocks(a, b, c, d).tobytes() == blocks.tobytes()
+
+
+@pytest.mark.parametrize("tau", [None, 0.3])
+def test_predict_keeps_its_matrices_per_dt_and_gives_the_same_bits(tau):
+    """A repeated dt reuses F(dt), Q(dt) (read-only), with the result of fresh matrices."""
+    model = ConstantVelocityModel(0.01, tau)
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(6, 6))
+    s = GaussianState(0.0, rng.normal(size=6), A @ A.T)
+    for dt in (0.005, 0.01, 0.005, 0.035, 0.01):
+        F, Q = model.transition(dt), model.process_noise(dt)
+        fresh = GaussianState(dt, F @ s.x, F @ s.P @ F.T + Q)
+        got = model.predict(s, dt)
+        assert got.x.tobytes() == fresh.x.tobytes() and got.P.tobytes() == fresh.P.tobytes()
+    assert sorted(model._matrices) == [0.005, 0.01, 0.035]
+    F, Q = model._matrices[0.005]
+    assert not F.flags.writeable and not Q.flags.writeable
+    assert model == ConstantVelocityModel(0.01, tau)  # the memo is not part of the value

@@ -143,3 +143,19 @@ def test_covariance_is_evaluated_at_the_prediction():
 def test_config_is_checked():
     with pytest.raises(PerceptionError, match=r"lost_after=0\.0"):
         TrackerConfig(lost_after=0.0)
+
+
+def test_reading_is_at_measured_last_seen_and_lost_in_one_call():
+    track = ObjectTrack(TrackerConfig(accel_density=0.05), prior=np.array([1.0, 0.0, 1.0]))
+    state, own, measured, seen, lost = track.reading(0.0)
+    assert own and state is track.at(0.0) and not measured and seen == -np.inf and lost
+    for m in _measurements(10):
+        track.deliver(m, m.t)
+    for t in (9 / 30, 9 / 30 + 0.2, 9 / 30 + 0.6):
+        state, own, measured, seen, lost = track.reading(t)
+        expected = track.at(t)
+        assert state.x.tobytes() == expected.x.tobytes()
+        assert state.P.tobytes() == expected.P.tobytes()
+        assert own == (t == 9 / 30)  # no prediction at the last capture time: the filter's own
+        assert (measured, seen, lost) == (track.measured, track.last_seen, track.lost(t))
+    assert ObjectTrack().reading(1.0) == (None, True, False, -np.inf, True)
