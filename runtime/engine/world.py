@@ -18,11 +18,10 @@ from runtime.limits.joint_limits import (
     JointLimits,
     LimitPrediction,
     approaching_limit,
-    is_approaching_limit,
 )
 from runtime.perception.estimate import ObjectEstimate
 from runtime.robots.model import RobotModel
-from runtime.robots.state import KinematicState
+from runtime.robots.state import KinematicState, group_columns
 from runtime.tasks.base import Task
 from runtime.tasks.world import UnknownWorldName
 from runtime.walking.reference import LegReference, LegReferenceProvider
@@ -58,6 +57,7 @@ class EngineWorld:
         self._legs: dict[str, LegReference] = {}
         self._errors: dict[str, np.ndarray] = {}
         self._distances: dict[tuple[str, str], float] = {}
+        self._columns: dict[str, np.ndarray] = {}  # group -> its columns (k,), for the limits
 
     def refresh(
         self,
@@ -108,10 +108,17 @@ class EngineWorld:
         return self.state.placement(name).translation  # a view of the pose: read at once
 
     def distance(self, a: str, b: str) -> float:
-        """‖a − b‖ (m), kept for the tick (two rules often watch the same pair)."""
+        """‖a − b‖ (m), kept for the tick (two rules often watch the same pair); the points as
+        :meth:`_point` reads them and the norm as :func:`_norm` takes it, inlined."""
         d = self._distances.get((a, b))
         if d is None:
-            d = self._distances[a, b] = _norm(self._point(a) - self._point(b))
+            estimates = self.estimates
+            est = estimates.get(a)
+            pa = est.position if est is not None else self._point(a)
+            est = estimates.get(b)
+            pb = est.position if est is not None else self._point(b)
+            x = pa - pb
+            d = self._distances[a, b] = math.sqrt(x.dot(x))
         return d
 
     def error(self, task: str) -> np.ndarray:
@@ -127,9 +134,12 @@ class EngineWorld:
         return _norm(self.error(task))
 
     def approaching_limit(self, group: str, within: float) -> bool:
-        return is_approaching_limit(
-            self.robot, self.limits, self.q_controlled, self.qdot, group, within
-        )
+        """:func:`~runtime.limits.joint_limits.is_approaching_limit`: the limits' ``approaching``
+        on the group's columns, those looked up once per group."""
+        columns = self._columns.get(group)
+        if columns is None:
+            columns = self._columns[group] = group_columns(self.robot, group)
+        return self.limits.approaching(self.q_controlled, self.qdot, within, columns)
 
     def limit_prediction(self, group: str, within: float) -> LimitPrediction:
         return approaching_limit(

@@ -12,6 +12,7 @@ reads of the tick's state (:class:`~runtime.rules.expr.RuleState`), so they read
 from __future__ import annotations
 
 from collections.abc import Callable
+from operator import attrgetter, methodcaller
 
 from runtime.rules.expr import (
     ARITHMETIC,
@@ -29,12 +30,29 @@ from runtime.rules.expr import (
     Value,
 )
 
-__all__ = ["Condition", "compile_condition"]
+__all__ = ["SIGNAL_READS", "Condition", "compile_condition"]
 
 Condition = Callable[[RuleState], Value]
 """A compiled condition: the value :func:`evaluate` gives, without the *why*."""
 
 _Number = Callable[[RuleState], float]
+
+SIGNAL_READS: dict[str, tuple[Callable[..., Value], str]] = {
+    name: (FUNCTIONS[name], attribute)
+    for name, attribute in (
+        ("time", "time"),
+        ("distance", "distance"),
+        ("norm", "error_norm"),
+        ("approaching_limit", "approaching_limit"),
+        ("holding", "holding"),
+        ("visible", "visible"),
+        ("finished", "finished"),
+        ("active", "active"),
+    )
+}
+"""Signal -> (its :data:`FUNCTIONS` reader, the :class:`RuleState` attribute it reads): a
+compiled call reads the attribute directly (``operator.methodcaller``, no Python frame) while
+the registry still holds that reader; another reader registered in its place is called as is."""
 
 
 def compile_condition(expr: Expr) -> Condition:
@@ -63,6 +81,12 @@ def compile_condition(expr: Expr) -> Condition:
 def _call(name: str, args: tuple[str | float, ...]) -> Condition:
     """A signal read through the :data:`FUNCTIONS` registry, its arguments bound."""
     read = FUNCTIONS[name]
+    direct = SIGNAL_READS.get(name)
+    if direct is not None and direct[0] is read:
+        if name != "time":
+            return methodcaller(direct[1], *args)
+        if not args:
+            return attrgetter(direct[1])
     if not args:
         return lambda state: read(state)
     if len(args) == 1:
@@ -87,21 +111,39 @@ def _number(expr: Expr) -> _Number:
 
 
 def _compare(op: str, left: Expr, right: Expr) -> Condition:
-    """``left op right`` on floats; a constant right side (the usual threshold) is inlined."""
+    """``left op right`` on floats; a constant right side (the usual threshold) is inlined, and
+    so is the ``float`` of a signal on the left (one closure for ``distance(a, b) < d``)."""
     test = COMPARISONS[op]
-    lf = _number(left)
     if isinstance(right, Const):
         threshold = float(right.value)
+        if isinstance(left, Call):
+            read = _call(left.name, left.args)
+            return lambda state: test(float(read(state)), threshold)
+        lf = _number(left)
         return lambda state: test(lf(state), threshold)
-    rf = _number(right)
+    lf, rf = _number(left), _number(right)
     return lambda state: test(lf(state), rf(state))
 
 
 def _all(terms: tuple[Condition, ...]) -> Condition:
     """``and``: False at the first false term (later terms are not read), else True."""
-    return lambda state: all(term(state) for term in terms)
+
+    def every(state: RuleState) -> Value:
+        for term in terms:  # noqa: SIM110 (all() of a generator: a generator made per tick)
+            if not term(state):
+                return False
+        return True
+
+    return every
 
 
 def _any(terms: tuple[Condition, ...]) -> Condition:
     """``or``: True at the first true term (later terms are not read), else False."""
-    return lambda state: any(term(state) for term in terms)
+
+    def some(state: RuleState) -> Value:
+        for term in terms:  # noqa: SIM110 (any() of a generator: a generator made per tick)
+            if term(state):
+                return True
+        return False
+
+    return some

@@ -122,3 +122,43 @@ def test_arithmetic_value_is_the_float_evaluate_gives():
 def test_unknown_node_is_rejected():
     with pytest.raises(TypeError, match="not a condition node"):
         compile_condition("distance < 1")  # type: ignore[arg-type]
+
+
+class EchoState:
+    """Every signal returns what was read: (attribute, arguments)."""
+
+    time = ("time", ())
+
+    def __getattr__(self, attribute):
+        return lambda *args: (attribute, args)
+
+
+SIGNAL_ARGS = {
+    "time": (),
+    "distance": ("a", "b"),
+    "norm": ("e",),
+    "approaching_limit": ("neck", 0.2),
+    "holding": ("g", "ball"),
+    "visible": ("ball", "left"),
+    "finished": ("path",),
+    "active": ("e",),
+}
+
+
+def test_direct_reads_are_the_registry_readers():
+    """Each signal read straight from the state's attribute reads what its reader reads."""
+    from runtime.rules.compiled import SIGNAL_READS, _call
+    from runtime.rules.expr import FUNCTIONS
+
+    assert set(SIGNAL_READS) == set(FUNCTIONS) == set(SIGNAL_ARGS)
+    state = EchoState()
+    for name, args in SIGNAL_ARGS.items():
+        assert _call(name, args)(state) == FUNCTIONS[name](state, *args)
+
+
+def test_a_reader_registered_in_place_of_the_default_is_called(monkeypatch):
+    from runtime.rules import expr
+
+    monkeypatch.setitem(expr.FUNCTIONS, "distance", lambda s, a, b: 42.0)
+    condition = compile_condition(Compare(">", Call("distance", ("a", "b")), Const(41.0)))
+    assert condition(RecordingState({"a": 0.0}, {})) is True
