@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
-from runtime.perception.estimate import ObjectEstimate
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
 from runtime.stack.controller import TickResult
@@ -79,6 +79,8 @@ class LogRow:
             cam: (spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height)
             for cam, spec in profile.cameras.items()
         }
+        self.plan_pinholes = [(cam, self.pinholes[cam]) for cam in engine.plan.cameras]
+        self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
 
     def build(
         self,
@@ -93,6 +95,7 @@ class LogRow:
         engine = self.engine
         sim = engine.sim
         rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
+        quaternion = pin.Quaternion(rotation)  # alive while its coefficients (a view) are read
         stack = tuple(engine.stack)
         row: dict = {
             "t": t,
@@ -102,9 +105,9 @@ class LogRow:
             "com": sim.com(),
             "zmp": sim.zmp(),
             "zmp_ref": engine.c.zmp_reference(t),
-            "base": np.concatenate([position, _quaternion_xyzw(rotation)]),
+            "base": np.concatenate([position, quaternion.coeffs()]),  # x, y, z, w
             "support": SUPPORT_CODES[gait.support],
-            "active": np.array([name in stack for name in engine.c.tasks]),
+            "active": np.array([name in stack for name in self.task_names]),
             "velocity_scale": result.velocity_scale,
             "solve_ms": solve_ms,
             "tick_ms": tick_ms,
@@ -113,37 +116,38 @@ class LogRow:
         for name, channel, no_error in self.error_channels:
             e = errors.get(name)
             row[channel] = e if e is not None else no_error
-        frames = [(cam, *sim.camera_frame(cam)) for cam in engine.plan.cameras]
+        # per camera: (its optical frame's rotation (3, 3) and position (3,) now, its pinhole)
+        frames = [(*sim.camera_frame(cam), pinhole) for cam, pinhole in self.plan_pinholes]
         grips = [state.placement(frame) for _, frame in self.grip_frames]
         pixels = engine.pixels
+        estimates = engine.world.estimates
         for names in self.object_channels:
-            est = engine.world.estimates[names.object]
+            p = estimates[names.object].position  # (3,) m, world
             row[names.world] = sim.object_position(names.object)
-            row[names.estimate] = est.position
+            row[names.estimate] = p
             for channel, M in zip(names.in_grippers, grips, strict=True):
-                row[channel] = est.position_in(M.rotation, M.translation)
-            for (pixel, projected), (cam, cam_rotation, cam_position) in zip(
+                # ObjectEstimate.position_in's Rᵀ(p − o), its arrays already arrays
+                row[channel] = M.rotation.T @ (p - M.translation)
+            for (pixel, projected), (cam_rotation, cam_position, pinhole) in zip(
                 names.pixels, frames, strict=True
             ):
                 row[pixel] = pixels.get(pixel, NAN2)
-                row[projected] = self._projected(cam, cam_rotation, cam_position, est)
+                row[projected] = _projected(pinhole, cam_rotation, cam_position, p)
         return row
 
-    def _projected(
-        self, cam: str, rotation: np.ndarray, position: np.ndarray, est: ObjectEstimate
-    ) -> np.ndarray:
-        """The estimate's centre in the image of the real camera (optical frame ``rotation``
-        (3, 3), ``position`` (3,) now; the pinhole model of :mod:`runtime.perception.pinhole`);
-        NaN when behind it or far outside the image."""
-        f, cx, cy, w, h = self.pinholes[cam]
-        X, Y, Z = (rotation.T @ (est.position - position)).tolist()
-        if Z <= 1e-3:
-            return NAN2
-        u, v = cx + f * X / Z, cy + f * Y / Z
-        return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else NAN2
 
-
-def _quaternion_xyzw(R: np.ndarray) -> np.ndarray:
-    import pinocchio as pin
-
-    return np.asarray(pin.Quaternion(R).coeffs())  # x, y, z, w
+def _projected(
+    pinhole: tuple[float, float, float, int, int],
+    rotation: np.ndarray,
+    position: np.ndarray,
+    p: np.ndarray,
+) -> np.ndarray:
+    """An estimated centre p (3,) in the image of the real camera (optical frame ``rotation``
+    (3, 3), ``position`` (3,) now; ``pinhole`` (f, cx, cy, width, height) px, the model of
+    :mod:`runtime.perception.pinhole`); NaN when behind it or far outside the image."""
+    f, cx, cy, w, h = pinhole
+    X, Y, Z = (rotation.T @ (p - position)).tolist()
+    if Z <= 1e-3:
+        return NAN2
+    u, v = cx + f * X / Z, cy + f * Y / Z
+    return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else NAN2
