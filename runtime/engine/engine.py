@@ -63,6 +63,7 @@ class Engine:
             self.robot, self.sim, self.c.tasks, self.c.providers, self.c.controller.limits
         )
         self._data = self.robot.create_data()
+        self._providers = tuple(self.c.providers.items())  # (plan, leg reference provider)
         self.viewer = LiveViewer(self.sim) if options.view else None
         seed = plan.seed if options.seed is None else options.seed
         self._rng = np.random.default_rng([seed, 0xAC7])  # torque noise, apart from the rest
@@ -106,12 +107,14 @@ class Engine:
     def tick(self) -> None:
         """Run one control tick at time t = k·dt, then advance the simulation by dt."""
         start = time.perf_counter()
-        t = self.t
-        legs = {name: p.leg_reference(t) for name, p in self.c.providers.items()}
+        t = self.k * self.dt  # self.t
+        legs = {}
+        for name, provider in self._providers:
+            legs[name] = provider.leg_reference(t)
         gait = legs[self.c.gait_plan]
-        q_kin = self.sim.q  # a new array
+        q_kin = self.sim.q  # a new array, handed to the state (not written after)
         q_kin[self.c.controlled_q] = self.q_ref
-        state = KinematicState(self.robot, q_kin, gait.support_foot, self._data)
+        state = KinematicState(self.robot, q_kin, gait.support_foot, self._data, copy=False)
 
         self._sense(t, state)
         self._observe_grasps(t, state)

@@ -22,8 +22,8 @@ position and the vertical task). The CoM Jacobian is in world axes.
 from __future__ import annotations
 
 import weakref
-from collections.abc import Callable
-from typing import Any, Generic, Literal, TypeVar
+from collections.abc import Callable, Collection
+from typing import Any, Generic, Literal, NamedTuple, TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -88,17 +88,23 @@ class KinematicState:
         q: np.ndarray,
         support_foot: SupportFoot,
         data: pin.Data | None = None,
+        *,
+        copy: bool = True,
     ) -> None:
-        feet = robot.profile.feet
-        if support_foot not in feet:
+        facts = _LAST[0] if _LAST else None
+        if facts is None or facts.robot() is not robot:
+            facts = _facts(robot)
+        if support_foot not in facts.feet:
             raise ProfileError(
                 f"support foot {support_foot!r} is not a foot of {robot.profile.name!r}; "
-                f"feet: {', '.join(feet)}"
+                f"feet: {', '.join(facts.feet)}"
             )
-        q = np.array(q, dtype=float)
-        if q.shape != (robot.nq,):
+        # copy=False: the caller hands over a float array it will not write (made for the state)
+        if copy or type(q) is not np.ndarray or q.dtype != np.float64:
+            q = np.array(q, dtype=float)
+        if q.shape != facts.shape:
             raise ProfileError(
-                f"q has shape {q.shape}; robot {robot.profile.name!r} has nq = {robot.nq}"
+                f"q has shape {q.shape}; robot {robot.profile.name!r} has nq = {facts.shape[0]}"
             )
         q.setflags(write=False)
         self.robot = robot
@@ -109,8 +115,8 @@ class KinematicState:
         pin.updateFramePlacements(robot.model, self.data)
         self._jac: dict[tuple[str, str], np.ndarray] = {}
         self._placements: dict[str, pin.SE3] = {}  # data.oMf's entries (references), by name
-        self._frame_ids = _FRAMES.setdefault(robot, {})
-        self._indices = _cache(robot)
+        self._frame_ids = facts.frame_ids
+        self._indices = facts.indices
 
     # -- indices ---------------------------------------------------------------------------------
     @_once
@@ -224,6 +230,33 @@ _FRAMES: weakref.WeakKeyDictionary[RobotModel, dict[str, int]] = weakref.WeakKey
 
 def _cache(robot: RobotModel) -> dict[str, np.ndarray]:
     return _CACHES.setdefault(robot, {})
+
+
+class _Facts(NamedTuple):
+    """What every state of one robot reads before computing: its memos, q's shape, its feet."""
+
+    robot: weakref.ref[RobotModel]
+    shape: tuple[int]  # (nq,)
+    feet: Collection[str]
+    frame_ids: dict[str, int]  # _FRAMES[robot]
+    indices: dict[str, np.ndarray]  # _CACHES[robot]
+
+
+_LAST: list[_Facts] = []  # the facts of the robot last built a state (a loop has one robot)
+
+
+def _facts(robot: RobotModel) -> _Facts:
+    """The robot's :class:`_Facts`, kept as the last robot's (two weak-dictionary look-ups and
+    a Pinocchio attribute read per state otherwise)."""
+    facts = _Facts(
+        weakref.ref(robot),
+        (robot.nq,),
+        robot.profile.feet,
+        _FRAMES.setdefault(robot, {}),
+        _cache(robot),
+    )
+    _LAST[:] = [facts]
+    return facts
 
 
 def frame_index(robot: RobotModel, frame: str) -> int:

@@ -67,3 +67,28 @@ def test_bad_inputs(robot):
         KinematicState(robot, robot.q_reference, "middle")  # type: ignore[arg-type]
     with pytest.raises(ProfileError, match="nq = 39"):
         KinematicState(robot, np.zeros(3), "left")
+
+
+def test_copy_false_takes_the_callers_float_array_and_copies_anything_else(robot):
+    q = robot.q_reference.copy()
+    s = KinematicState(robot, q, "left", copy=False)
+    assert s.q is q and not q.flags.writeable  # handed over: read-only from now on
+    as_list = robot.q_reference.tolist()
+    s = KinematicState(robot, as_list, "left", copy=False)
+    assert isinstance(s.q, np.ndarray) and s.q.tolist() == as_list
+    q32 = robot.q_reference.astype(np.float32)
+    assert KinematicState(robot, q32, "left", copy=False).q.dtype == np.float64
+    q = robot.q_reference.copy()
+    assert KinematicState(robot, q, "left").q is not q and q.flags.writeable
+
+
+def test_states_of_two_robots_in_turn_read_their_own_feet_and_shapes(robot):
+    """The last robot's facts are kept: another robot's state must not read them."""
+    profile = replace(robot.profile, feet={"left": robot.profile.feet["left"]})
+    other = RobotModel(profile, robot.model, robot.q_reference)
+    KinematicState(robot, robot.q_reference, "right")
+    with pytest.raises(ProfileError, match="'right' is not a foot"):
+        KinematicState(other, robot.q_reference, "right")
+    KinematicState(robot, robot.q_reference, "right")  # and back
+    with pytest.raises(ProfileError, match="nq = 39"):
+        KinematicState(other, np.zeros(38), "left")
