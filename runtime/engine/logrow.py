@@ -126,8 +126,9 @@ class LogRow:
             row[names.world] = sim.object_position(names.object)
             row[names.estimate] = p
             for channel, M in zip(names.in_grippers, grips, strict=True):
-                # ObjectEstimate.position_in's Rᵀ(p − o), its arrays already arrays
-                row[channel] = M.rotation.T @ (p - M.translation)
+                # ObjectEstimate.position_in's Rᵀ(p − o), its arrays already arrays (ndarray.dot:
+                # the BLAS product of @, the same bits, without matmul's dispatch)
+                row[channel] = M.rotation.T.dot(p - M.translation)
             for (pixel, projected), (cam_rotation, cam_position, pinhole) in zip(
                 names.pixels, frames, strict=True
             ):
@@ -146,7 +147,7 @@ def _projected(
     (3, 3), ``position`` (3,) now; ``pinhole`` (f, cx, cy, width, height) px, the model of
     :mod:`runtime.perception.pinhole`); NaN when behind it or far outside the image."""
     f, cx, cy, w, h = pinhole
-    X, Y, Z = (rotation.T @ (p - position)).tolist()
+    X, Y, Z = rotation.T.dot(p - position).tolist()  # Rᵀ(p − c), as @ computes it
     if Z <= 1e-3:
         return NAN2
     u, v = cx + f * X / Z, cy + f * Y / Z

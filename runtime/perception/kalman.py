@@ -162,7 +162,8 @@ class ConstantVelocityModel:
             Q.setflags(write=False)
             matrices = self._matrices[dt] = (F, Q)
         F, Q = matrices
-        return GaussianState(s.t + dt, F @ s.x, F @ s.P @ F.T + Q)
+        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch
+        return GaussianState(s.t + dt, F.dot(s.x), F.dot(s.P).dot(F.T) + Q)
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)

@@ -117,6 +117,13 @@ def _intrinsics_and_inverse(spec: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
     return K, K_inv
 
 
+@cache
+def _f_cx_cy(spec: CameraSpec) -> tuple[float, float, float]:
+    """K's f, cx, cy (px) as Python floats (K[0, 0], K[0, 2], K[1, 2])."""
+    K = _intrinsics_and_inverse(spec)[0]
+    return float(K[0, 0]), float(K[0, 2]), float(K[1, 2])
+
+
 @dataclass(frozen=True)
 class CameraView:
     """One camera at one capture instant: its spec, its optical-frame pose in the world, its image.
@@ -134,6 +141,7 @@ class CameraView:
     K: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     K_inv: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     P: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 4) K [Rᵀ | −Rᵀc]
+    _f_cx_cy: tuple[float, float, float] = field(init=False, repr=False, compare=False)  # K's
 
     def __post_init__(self) -> None:
         R = np.asarray(self.rotation, dtype=float)
@@ -157,10 +165,11 @@ class CameraView:
         K, K_inv = _intrinsics_and_inverse(self.spec)
         extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
         extrinsics[:, :3] = R.T
-        extrinsics[:, 3] = -R.T @ p
+        extrinsics[:, 3] = -R.T.dot(p)  # ndarray.dot: @'s BLAS products, the same bits
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "K_inv", K_inv)
-        object.__setattr__(self, "P", K @ extrinsics)
+        object.__setattr__(self, "P", K.dot(extrinsics))
+        object.__setattr__(self, "_f_cx_cy", _f_cx_cy(self.spec))
 
     @property
     def focal_px(self) -> float:
@@ -168,7 +177,7 @@ class CameraView:
 
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
         """The world point ``p_world`` (3,) in the optical frame (3,): Rᵀ(p − c)."""
-        return self.rotation.T @ (np.asarray(p_world, dtype=float) - self.position)
+        return self.rotation.T.dot(np.asarray(p_world, dtype=float) - self.position)
 
     def projection_matrix(self) -> np.ndarray:
         """P (3, 4) = K [Rᵀ | −Rᵀc]: homogeneous world point -> homogeneous pixel."""
@@ -202,13 +211,13 @@ class CameraView:
     ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`project` (2,) and :meth:`project_jacobian` (2, 3) at once (Z > r assumed)."""
         Rt = self.rotation.T
-        X, Y, Z = (Rt @ (p_world - self.position)).tolist()  # Python floats: the same products
+        X, Y, Z = Rt.dot(p_world - self.position).tolist()  # Python floats: the same products
         r2 = radius * radius
         D = Z * Z - r2
-        f, _, cx, _, _, cy = self.K[:2].ravel().tolist()
+        f, cx, cy = self._f_cx_cy
         a, c = f * Z / D, -f * (Z * Z + r2) / (D * D)
         uv = np.array([cx + a * X, cy + a * Y])
-        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]) @ Rt
+        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]).dot(Rt)
         return uv, J
 
     def visibility(self, p_world: np.ndarray, radius: float, margin_px: float = 1.0) -> str:

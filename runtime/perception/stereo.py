@@ -104,13 +104,15 @@ def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarra
 
 def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.ndarray) -> float:
     """Symmetric epipolar distance (px) between pixel ``uv_a`` in ``a`` and ``uv_b`` in ``b``."""
-    R_ba = b.rotation.T @ a.rotation  # a's optical frame -> b's
-    t_ba = b.rotation.T @ (a.position - b.position)
+    # ndarray.dot: the BLAS products of @ in the same order (the same bits), without matmul's
+    # dispatch
+    R_ba = b.rotation.T.dot(a.rotation)  # a's optical frame -> b's
+    t_ba = b.rotation.T.dot(a.position - b.position)
     tx = np.array([[0.0, -t_ba[2], t_ba[1]], [t_ba[2], 0.0, -t_ba[0]], [-t_ba[1], t_ba[0], 0.0]])
-    F = b.K_inv.T @ tx @ R_ba @ a.K_inv  # (3, 3)
+    F = b.K_inv.T.dot(tx).dot(R_ba).dot(a.K_inv)  # (3, 3)
     xa, xb = np.array((uv_a[0], uv_a[1], 1.0)), np.array((uv_b[0], uv_b[1], 1.0))
-    line_b, line_a = F @ xa, F.T @ xb
-    e = float(xb @ F @ xa)
+    line_b, line_a = F.dot(xa), F.T.dot(xb)
+    e = float(xb.dot(F).dot(xa))
     return 0.5 * abs(e) * (1.0 / math.hypot(*line_b[:2]) + 1.0 / math.hypot(*line_a[:2]))
 
 
@@ -154,7 +156,7 @@ def triangulate(
     z = np.concatenate(pixels)  # (2n,)
     for _ in range(config.iterations):
         h, J = _stack(views, X, radius)  # (2n,), (2n, 3)
-        step = np.linalg.solve(J.T @ J, J.T @ (z - h))
+        step = np.linalg.solve(J.T @ J, J.T.dot(z - h))  # (JᵀJ keeps @: dot would take syrk)
         X = X + step
         if float(step @ step) < 1e-16:  # converged to 10 nm
             break

@@ -143,3 +143,26 @@ def test_views_of_a_camera_share_read_only_intrinsics_and_keep_p_exact():
     assert a.K is b.K and not a.K.flags.writeable and not a.K_inv.flags.writeable
     expected = intrinsics(SPEC) @ np.hstack([R.T, (-R.T @ c)[:, None]])
     assert a.P.tobytes() == expected.tobytes()
+
+
+def test_projection_with_jacobian_is_the_matmul_formula_bit_for_bit():
+    """The view's products (ndarray.dot) give what the @ formulas give, to the last bit."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        R = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+        c = rng.normal(size=3)
+        view = _view(R, c)
+        p = c + R @ np.array([*rng.uniform(-0.3, 0.3, 2), rng.uniform(0.5, 3.0)])
+        radius = rng.uniform(0.0, 0.1)
+        X, Y, Z = (R.T @ (p - c)).tolist()
+        assert view.to_camera(p).tobytes() == (R.T @ (p - c)).tobytes()
+        K = intrinsics(SPEC)
+        f, cx, cy = K[0, 0], K[0, 2], K[1, 2]
+        r2 = radius * radius
+        D = Z * Z - r2
+        a, b = f * Z / D, -f * (Z * Z + r2) / (D * D)
+        uv, J = view.project_with_jacobian(p, radius)
+        assert uv.tobytes() == np.array([cx + a * X, cy + a * Y]).tobytes()
+        assert J.tobytes() == (np.array([[a, 0.0, b * X], [0.0, a, b * Y]]) @ R.T).tobytes()
