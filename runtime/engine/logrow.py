@@ -81,6 +81,7 @@ class LogRow:
         }
         self.plan_pinholes = [(cam, self.pinholes[cam]) for cam in engine.plan.cameras]
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
+        self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
 
     def build(
         self,
@@ -107,7 +108,7 @@ class LogRow:
             "zmp_ref": engine.c.zmp_reference(t),
             "base": np.concatenate([position, quaternion.coeffs()]),  # x, y, z, w
             "support": SUPPORT_CODES[gait.support],
-            "active": np.array([name in stack for name in self.task_names]),
+            "active": self._active(stack),
             "velocity_scale": result.velocity_scale,
             "solve_ms": solve_ms,
             "tick_ms": tick_ms,
@@ -135,6 +136,22 @@ class LogRow:
                 row[pixel] = pixels.get(pixel, NAN2)
                 row[projected] = _projected(pinhole, cam_rotation, cam_position, p)
         return row
+
+    def _active(self, stack: tuple[str, ...]) -> np.ndarray:
+        """Whether each declared task is in ``stack`` (bool (n_tasks,), read-only: the log copies
+        it), made once per stack: a stack changes a few times in a mission."""
+        active = self._active_of.get(stack)
+        if active is None:
+            if len(self._active_of) >= 1024:
+                self._active_of.clear()
+            active = np.array([name in stack for name in self.task_names])
+            active = self._active_of[stack] = _read_only(active)
+        return active
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
 
 
 def _projected(
