@@ -78,10 +78,15 @@ def sphere_image_radius(p_cam: np.ndarray, radius: float) -> float:
     (tan(θ+α) − tan(θ−α))/2 (= tan α on the axis). Infinite when θ + α ≥ 90°.
     """
     d = float(np.linalg.norm(p_cam))
+    return _image_radius(d, float(p_cam[0]), float(p_cam[1]), float(p_cam[2]), radius)
+
+
+def _image_radius(d: float, X: float, Y: float, Z: float, radius: float) -> float:
+    """:func:`sphere_image_radius` of the point (X, Y, Z) at distance d = ‖(X, Y, Z)‖ (m)."""
     if d <= radius:
         return math.inf
     alpha = math.asin(radius / d)
-    theta = math.atan2(math.hypot(float(p_cam[0]), float(p_cam[1])), float(p_cam[2]))
+    theta = math.atan2(math.hypot(X, Y), Z)
     if theta + alpha >= 0.5 * math.pi:
         return math.inf
     return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))
@@ -235,14 +240,20 @@ class CameraView:
         """:meth:`visibility`, with what it computed on the way: the pixel (2,) of the image's
         centre (:meth:`project`; NaN when "behind") and the image's radial half-extent ρ (px,
         f·:func:`sphere_image_radius`; NaN unless "partial" or "visible")."""
+        # the arithmetic of to_camera, sphere_image_center, pixel_of_normalized and
+        # sphere_image_radius, the same operations in the same order, on Python floats
         pc = self.to_camera(p_world)
-        if pc[2] <= radius + 0.01:
+        xc, yc, zc = pc.tolist()  # (X, Y, Z), m
+        if zc <= radius + 0.01:
             return "behind", np.full(2, np.nan), math.nan
-        uv = self.pixel_of_normalized(sphere_image_center(pc, radius))
+        s = zc / (zc * zc - radius * radius)
+        f, cx, cy = self._f_cx_cy
+        u, v = f * (xc * s) + cx, f * (yc * s) + cy
         w, h = self.spec.width, self.spec.height
-        if not (0.0 <= uv[0] < w and 0.0 <= uv[1] < h):
-            return "outside", uv, math.nan
-        rho_image = self.focal_px * sphere_image_radius(pc, radius)
+        if not (0.0 <= u < w and 0.0 <= v < h):
+            return "outside", np.array([u, v]), math.nan
+        # ‖pc‖ as np.linalg.norm takes it: √(pc·pc)
+        rho_image = f * _image_radius(math.sqrt(pc.dot(pc)), xc, yc, zc, radius)
         rho = rho_image + margin_px
-        inside = rho <= uv[0] <= w - rho and rho <= uv[1] <= h - rho
-        return ("visible" if inside else "partial"), uv, rho_image
+        inside = rho <= u <= w - rho and rho <= v <= h - rho
+        return ("visible" if inside else "partial"), np.array([u, v]), rho_image

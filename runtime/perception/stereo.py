@@ -216,6 +216,8 @@ def _size_ratio(
         for v, rho in zip(views, radii_px, strict=True)
         if math.isfinite(rho) and rho > 0.0
     ]
+    if len(ratios) == 2:  # a stereo pair: np.mean's (a + b) / 2, without its array
+        return (ratios[0] + ratios[1]) / 2
     return float(np.mean(ratios)) if ratios else math.nan
 
 

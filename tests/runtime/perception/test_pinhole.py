@@ -1,6 +1,7 @@
 """The pinhole convention shared with the simulation, and the image of a sphere."""
 
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -166,3 +167,27 @@ def test_projection_with_jacobian_is_the_matmul_formula_bit_for_bit():
         uv, J = view.project_with_jacobian(p, radius)
         assert uv.tobytes() == np.array([cx + a * X, cy + a * Y]).tobytes()
         assert J.tobytes() == (np.array([[a, 0.0, b * X], [0.0, a, b * Y]]) @ R.T).tobytes()
+
+
+def test_sighting_is_the_composition_of_the_projection_functions_bit_for_bit():
+    rng = np.random.default_rng(12)
+    view = _view()
+    seen = set()
+    for _ in range(2000):
+        p = np.array([*rng.uniform(-1.5, 1.5, 2), rng.uniform(-0.2, 3.0)])
+        radius = rng.uniform(0.0, 0.2)
+        status, uv, rho = view.sighting(p, radius)
+        seen.add(status)
+        pc = view.to_camera(p)
+        if pc[2] <= radius + 0.01:
+            assert status == "behind" and np.isnan(uv).all() and math.isnan(rho)
+            continue
+        expected_uv = view.pixel_of_normalized(sphere_image_center(pc, radius))
+        assert uv.tobytes() == expected_uv.tobytes()
+        if status == "outside":
+            assert math.isnan(rho)
+        else:
+            expected_rho = view.focal_px * sphere_image_radius(pc, radius)
+            assert struct.pack("<d", rho) == struct.pack("<d", expected_rho)
+            assert status == view.visibility(p, radius)
+    assert seen == {"behind", "outside", "partial", "visible"}

@@ -140,3 +140,22 @@ def test_rendered_pairs_triangulate_within_a_centimetre(red_scene):
     assert np.median(errors) < 0.005
     assert np.percentile(errors, 90) < 0.01
     assert errors.max() < 0.02
+
+
+def test_size_ratio_of_a_pair_is_numpys_mean():
+    from runtime.perception.stereo import _size_ratio
+
+    views = stereo_pair()
+    pair = (views["left"], views["right"])
+    rng = np.random.default_rng(8)
+    for _ in range(200):
+        X = pair[0].position + pair[0].rotation @ np.array([*rng.uniform(-0.3, 0.3, 2), 1.5])
+        radii = rng.uniform(2.0, 40.0, 2).tolist()
+        ratios = [
+            0.04 * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / np.linalg.norm(v.to_camera(X))
+            for v, rho in zip(pair, radii, strict=True)
+        ]
+        assert _size_ratio(pair, X, 0.04, radii) == float(np.mean(ratios))
+    assert math.isnan(_size_ratio(pair, X, 0.04, [math.nan, math.nan]))
+    one = _size_ratio(pair, X, 0.04, [radii[0], math.nan])
+    assert one == float(np.mean([ratios[0]]))
