@@ -92,24 +92,26 @@ def _image_radius(d: float, X: float, Y: float, Z: float, radius: float) -> floa
     return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))
 
 
-_ROTATION_TOLERANCE = 1e-6 + 1e-5 * np.eye(3)  # np.allclose(RᵀR, I, atol=1e-6)'s bounds
+_OFF_TOLERANCE = 1e-6  # np.allclose(RᵀR, I, atol=1e-6)'s bounds: |(RᵀR)ᵢⱼ − δᵢⱼ| ≤ 1e-6 + 1e-5·δᵢⱼ
+_DIAGONAL_TOLERANCE = 1e-6 + 1e-5
 
 
 def _is_rotation(R: np.ndarray) -> bool:
-    """Whether R (3, 3) is orthonormal to 1e-6 (``np.allclose(RᵀR, I, atol=1e-6)``) with
-    det R > 0, in a few numpy calls (a CameraView is made for every camera frame)."""
-    if not bool((np.abs(R.T @ R - _IDENTITY) <= _ROTATION_TOLERANCE).all()):
+    """Whether R (3, 3) is orthonormal to 1e-6 (``np.allclose(RᵀR, I, atol=1e-6)``: its columns
+    x, y, z of unit length and orthogonal within those bounds) with det R = x·(y × z) > 0, on
+    Python floats (a CameraView is made for every camera frame; NaN fails every test)."""
+    (a, b, c), (d, e, f), (g, h, i) = R.tolist()  # columns x = (a, d, g), y = (b, e, h), z
+    unit = _DIAGONAL_TOLERANCE
+    if not (
+        abs(a * a + d * d + g * g - 1.0) <= unit
+        and abs(b * b + e * e + h * h - 1.0) <= unit
+        and abs(c * c + f * f + i * i - 1.0) <= unit
+        and abs(a * b + d * e + g * h) <= _OFF_TOLERANCE
+        and abs(a * c + d * f + g * i) <= _OFF_TOLERANCE
+        and abs(b * c + e * f + h * i) <= _OFF_TOLERANCE
+    ):
         return False
-    return float(R[:, 0] @ np.array(_cross3(R[:, 1], R[:, 2]))) >= 0.0  # det R = x·(y × z)
-
-
-def _cross3(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
-    a0, a1, a2 = a.tolist()
-    b0, b1, b2 = b.tolist()
-    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-
-
-_IDENTITY = np.eye(3)
+    return a * (e * i - h * f) + d * (h * c - b * i) + g * (b * f - e * c) >= 0.0
 
 
 @cache

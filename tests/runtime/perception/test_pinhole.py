@@ -191,3 +191,20 @@ def test_sighting_is_the_composition_of_the_projection_functions_bit_for_bit():
             assert struct.pack("<d", rho) == struct.pack("<d", expected_rho)
             assert status == view.visibility(p, radius)
     assert seen == {"behind", "outside", "partial", "visible"}
+
+
+def test_rotation_check_is_numpys_allclose_and_determinant():
+    """The float check decides as np.allclose(RᵀR, I, atol=1e-6) and det R ≥ 0 do."""
+    from scipy.spatial.transform import Rotation
+
+    from runtime.perception.pinhole import _is_rotation
+
+    rng = np.random.default_rng(13)
+    for k in range(3000):
+        R = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+        R = R + rng.normal(size=(3, 3)) * 10.0 ** rng.uniform(-9, -4)  # around the bounds
+        if k % 3 == 0:
+            R[:, 0] = -R[:, 0]  # a reflection
+        expected = np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) >= 0.0
+        assert _is_rotation(R) == expected
+    assert not _is_rotation(np.full((3, 3), np.nan))
