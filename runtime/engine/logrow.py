@@ -96,7 +96,10 @@ class LogRow:
         engine = self.engine
         sim = engine.sim
         rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
+        base = np.empty(7)  # position, then the quaternion x, y, z, w
+        base[:3] = position
         quaternion = pin.Quaternion(rotation)  # alive while its coefficients (a view) are read
+        base[3:] = quaternion.coeffs()
         stack = tuple(engine.stack)
         row: dict = {
             "t": t,
@@ -106,7 +109,7 @@ class LogRow:
             "com": sim.com(),
             "zmp": sim.zmp(),
             "zmp_ref": engine.c.zmp_reference(t),
-            "base": np.concatenate([position, quaternion.coeffs()]),  # x, y, z, w
+            "base": base,
             "support": SUPPORT_CODES[gait.support],
             "active": self._active(stack),
             "velocity_scale": result.velocity_scale,
