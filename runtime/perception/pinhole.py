@@ -78,33 +78,40 @@ def sphere_image_radius(p_cam: np.ndarray, radius: float) -> float:
     (tan(θ+α) − tan(θ−α))/2 (= tan α on the axis). Infinite when θ + α ≥ 90°.
     """
     d = float(np.linalg.norm(p_cam))
+    return _image_radius(d, float(p_cam[0]), float(p_cam[1]), float(p_cam[2]), radius)
+
+
+def _image_radius(d: float, X: float, Y: float, Z: float, radius: float) -> float:
+    """:func:`sphere_image_radius` of the point (X, Y, Z) at distance d = ‖(X, Y, Z)‖ (m)."""
     if d <= radius:
         return math.inf
     alpha = math.asin(radius / d)
-    theta = math.atan2(math.hypot(float(p_cam[0]), float(p_cam[1])), float(p_cam[2]))
+    theta = math.atan2(math.hypot(X, Y), Z)
     if theta + alpha >= 0.5 * math.pi:
         return math.inf
     return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))
 
 
-_ROTATION_TOLERANCE = 1e-6 + 1e-5 * np.eye(3)  # np.allclose(RᵀR, I, atol=1e-6)'s bounds
+_OFF_TOLERANCE = 1e-6  # np.allclose(RᵀR, I, atol=1e-6)'s bounds: |(RᵀR)ᵢⱼ − δᵢⱼ| ≤ 1e-6 + 1e-5·δᵢⱼ
+_DIAGONAL_TOLERANCE = 1e-6 + 1e-5
 
 
 def _is_rotation(R: np.ndarray) -> bool:
-    """Whether R (3, 3) is orthonormal to 1e-6 (``np.allclose(RᵀR, I, atol=1e-6)``) with
-    det R > 0, in a few numpy calls (a CameraView is made for every camera frame)."""
-    if not bool((np.abs(R.T @ R - _IDENTITY) <= _ROTATION_TOLERANCE).all()):
+    """Whether R (3, 3) is orthonormal to 1e-6 (``np.allclose(RᵀR, I, atol=1e-6)``: its columns
+    x, y, z of unit length and orthogonal within those bounds) with det R = x·(y × z) > 0, on
+    Python floats (a CameraView is made for every camera frame; NaN fails every test)."""
+    (a, b, c), (d, e, f), (g, h, i) = R.tolist()  # columns x = (a, d, g), y = (b, e, h), z
+    unit = _DIAGONAL_TOLERANCE
+    if not (
+        abs(a * a + d * d + g * g - 1.0) <= unit
+        and abs(b * b + e * e + h * h - 1.0) <= unit
+        and abs(c * c + f * f + i * i - 1.0) <= unit
+        and abs(a * b + d * e + g * h) <= _OFF_TOLERANCE
+        and abs(a * c + d * f + g * i) <= _OFF_TOLERANCE
+        and abs(b * c + e * f + h * i) <= _OFF_TOLERANCE
+    ):
         return False
-    return float(R[:, 0] @ np.array(_cross3(R[:, 1], R[:, 2]))) >= 0.0  # det R = x·(y × z)
-
-
-def _cross3(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
-    a0, a1, a2 = a.tolist()
-    b0, b1, b2 = b.tolist()
-    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-
-
-_IDENTITY = np.eye(3)
+    return a * (e * i - h * f) + d * (h * c - b * i) + g * (b * f - e * c) >= 0.0
 
 
 @cache
@@ -115,6 +122,13 @@ def _intrinsics_and_inverse(spec: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
     K.setflags(write=False)
     K_inv.setflags(write=False)
     return K, K_inv
+
+
+@cache
+def _f_cx_cy(spec: CameraSpec) -> tuple[float, float, float]:
+    """K's f, cx, cy (px) as Python floats (K[0, 0], K[0, 2], K[1, 2])."""
+    K = _intrinsics_and_inverse(spec)[0]
+    return float(K[0, 0]), float(K[0, 2]), float(K[1, 2])
 
 
 @dataclass(frozen=True)
@@ -134,6 +148,7 @@ class CameraView:
     K: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     K_inv: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     P: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 4) K [Rᵀ | −Rᵀc]
+    _f_cx_cy: tuple[float, float, float] = field(init=False, repr=False, compare=False)  # K's
 
     def __post_init__(self) -> None:
         R = np.asarray(self.rotation, dtype=float)
@@ -157,10 +172,11 @@ class CameraView:
         K, K_inv = _intrinsics_and_inverse(self.spec)
         extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
         extrinsics[:, :3] = R.T
-        extrinsics[:, 3] = -R.T @ p
+        extrinsics[:, 3] = -R.T.dot(p)  # ndarray.dot: @'s BLAS products, the same bits
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "K_inv", K_inv)
-        object.__setattr__(self, "P", K @ extrinsics)
+        object.__setattr__(self, "P", K.dot(extrinsics))
+        object.__setattr__(self, "_f_cx_cy", _f_cx_cy(self.spec))
 
     @property
     def focal_px(self) -> float:
@@ -168,7 +184,7 @@ class CameraView:
 
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
         """The world point ``p_world`` (3,) in the optical frame (3,): Rᵀ(p − c)."""
-        return self.rotation.T @ (np.asarray(p_world, dtype=float) - self.position)
+        return self.rotation.T.dot(np.asarray(p_world, dtype=float) - self.position)
 
     def projection_matrix(self) -> np.ndarray:
         """P (3, 4) = K [Rᵀ | −Rᵀc]: homogeneous world point -> homogeneous pixel."""
@@ -202,13 +218,13 @@ class CameraView:
     ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`project` (2,) and :meth:`project_jacobian` (2, 3) at once (Z > r assumed)."""
         Rt = self.rotation.T
-        X, Y, Z = (Rt @ (p_world - self.position)).tolist()  # Python floats: the same products
+        X, Y, Z = Rt.dot(p_world - self.position).tolist()  # Python floats: the same products
         r2 = radius * radius
         D = Z * Z - r2
-        f, _, cx, _, _, cy = self.K[:2].ravel().tolist()
+        f, cx, cy = self._f_cx_cy
         a, c = f * Z / D, -f * (Z * Z + r2) / (D * D)
         uv = np.array([cx + a * X, cy + a * Y])
-        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]) @ Rt
+        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]).dot(Rt)
         return uv, J
 
     def visibility(self, p_world: np.ndarray, radius: float, margin_px: float = 1.0) -> str:
@@ -226,14 +242,20 @@ class CameraView:
         """:meth:`visibility`, with what it computed on the way: the pixel (2,) of the image's
         centre (:meth:`project`; NaN when "behind") and the image's radial half-extent ρ (px,
         f·:func:`sphere_image_radius`; NaN unless "partial" or "visible")."""
+        # the arithmetic of to_camera, sphere_image_center, pixel_of_normalized and
+        # sphere_image_radius, the same operations in the same order, on Python floats
         pc = self.to_camera(p_world)
-        if pc[2] <= radius + 0.01:
+        xc, yc, zc = pc.tolist()  # (X, Y, Z), m
+        if zc <= radius + 0.01:
             return "behind", np.full(2, np.nan), math.nan
-        uv = self.pixel_of_normalized(sphere_image_center(pc, radius))
+        s = zc / (zc * zc - radius * radius)
+        f, cx, cy = self._f_cx_cy
+        u, v = f * (xc * s) + cx, f * (yc * s) + cy
         w, h = self.spec.width, self.spec.height
-        if not (0.0 <= uv[0] < w and 0.0 <= uv[1] < h):
-            return "outside", uv, math.nan
-        rho_image = self.focal_px * sphere_image_radius(pc, radius)
+        if not (0.0 <= u < w and 0.0 <= v < h):
+            return "outside", np.array([u, v]), math.nan
+        # ‖pc‖ as np.linalg.norm takes it: √(pc·pc)
+        rho_image = f * _image_radius(math.sqrt(pc.dot(pc)), xc, yc, zc, radius)
         rho = rho_image + margin_px
-        inside = rho <= uv[0] <= w - rho and rho <= uv[1] <= h - rho
-        return ("visible" if inside else "partial"), uv, rho_image
+        inside = rho <= u <= w - rho and rho <= v <= h - rho
+        return ("visible" if inside else "partial"), np.array([u, v]), rho_image

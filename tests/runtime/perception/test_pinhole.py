@@ -1,6 +1,7 @@
 """The pinhole convention shared with the simulation, and the image of a sphere."""
 
 import math
+import struct
 
 import numpy as np
 import pytest
@@ -143,3 +144,67 @@ def test_views_of_a_camera_share_read_only_intrinsics_and_keep_p_exact():
     assert a.K is b.K and not a.K.flags.writeable and not a.K_inv.flags.writeable
     expected = intrinsics(SPEC) @ np.hstack([R.T, (-R.T @ c)[:, None]])
     assert a.P.tobytes() == expected.tobytes()
+
+
+def test_projection_with_jacobian_is_the_matmul_formula_bit_for_bit():
+    """The view's products (ndarray.dot) give what the @ formulas give, to the last bit."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        R = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+        c = rng.normal(size=3)
+        view = _view(R, c)
+        p = c + R @ np.array([*rng.uniform(-0.3, 0.3, 2), rng.uniform(0.5, 3.0)])
+        radius = rng.uniform(0.0, 0.1)
+        X, Y, Z = (R.T @ (p - c)).tolist()
+        assert view.to_camera(p).tobytes() == (R.T @ (p - c)).tobytes()
+        K = intrinsics(SPEC)
+        f, cx, cy = K[0, 0], K[0, 2], K[1, 2]
+        r2 = radius * radius
+        D = Z * Z - r2
+        a, b = f * Z / D, -f * (Z * Z + r2) / (D * D)
+        uv, J = view.project_with_jacobian(p, radius)
+        assert uv.tobytes() == np.array([cx + a * X, cy + a * Y]).tobytes()
+        assert J.tobytes() == (np.array([[a, 0.0, b * X], [0.0, a, b * Y]]) @ R.T).tobytes()
+
+
+def test_sighting_is_the_composition_of_the_projection_functions_bit_for_bit():
+    rng = np.random.default_rng(12)
+    view = _view()
+    seen = set()
+    for _ in range(2000):
+        p = np.array([*rng.uniform(-1.5, 1.5, 2), rng.uniform(-0.2, 3.0)])
+        radius = rng.uniform(0.0, 0.2)
+        status, uv, rho = view.sighting(p, radius)
+        seen.add(status)
+        pc = view.to_camera(p)
+        if pc[2] <= radius + 0.01:
+            assert status == "behind" and np.isnan(uv).all() and math.isnan(rho)
+            continue
+        expected_uv = view.pixel_of_normalized(sphere_image_center(pc, radius))
+        assert uv.tobytes() == expected_uv.tobytes()
+        if status == "outside":
+            assert math.isnan(rho)
+        else:
+            expected_rho = view.focal_px * sphere_image_radius(pc, radius)
+            assert struct.pack("<d", rho) == struct.pack("<d", expected_rho)
+            assert status == view.visibility(p, radius)
+    assert seen == {"behind", "outside", "partial", "visible"}
+
+
+def test_rotation_check_is_numpys_allclose_and_determinant():
+    """The float check decides as np.allclose(RᵀR, I, atol=1e-6) and det R ≥ 0 do."""
+    from scipy.spatial.transform import Rotation
+
+    from runtime.perception.pinhole import _is_rotation
+
+    rng = np.random.default_rng(13)
+    for k in range(3000):
+        R = Rotation.from_rotvec(rng.normal(size=3)).as_matrix()
+        R = R + rng.normal(size=(3, 3)) * 10.0 ** rng.uniform(-9, -4)  # around the bounds
+        if k % 3 == 0:
+            R[:, 0] = -R[:, 0]  # a reflection
+        expected = np.allclose(R.T @ R, np.eye(3), atol=1e-6) and np.linalg.det(R) >= 0.0
+        assert _is_rotation(R) == expected
+    assert not _is_rotation(np.full((3, 3), np.nan))
