@@ -22,7 +22,9 @@ of the tick wrapped in a timer, and prints:
 CPU time (the process's, the software renderer's threads included) is the measure because the
 machine is shared: wall time includes the waits for a core. The baselines are measured before and
 after the missions, in rounds; their median CPU times are the unit. Timers cost about 1 µs per
-wrapped call, so a run is ~1-2 % slower than bare.
+wrapped call, some 35 calls per tick: on a 1 ms kinematic tick that is a fifth of it, so each
+``mode/perception`` is also run bare (no timer) and its real-time factor printed last, as
+``sotlang run`` would get it.
 """
 
 from __future__ import annotations
@@ -255,6 +257,21 @@ def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
     )
 
 
+def bare_factor(mission: Path, label: str, args: argparse.Namespace) -> float:
+    """The real-time factor of the run without any timer (what ``sotlang run`` reports)."""
+    mode, perception, *rest = label.split("/")
+    plan = compile_mission(sotlang.load(mission))
+    with tempfile.TemporaryDirectory() as out:
+        options = RunOptions(
+            out=Path(out),
+            mode=mode,
+            perception=perception,
+            video=rest == ["video"],
+            max_time=args.max_time,
+        )
+        return float(run_mission(plan, options)["real_time_factor"])
+
+
 def baselines(rounds: int) -> dict[str, list[float]]:
     """CPU seconds per call of bench_solvers' baselines: numpy eq. (1), and Jacobians + it."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -359,6 +376,7 @@ def main() -> None:
 
     samples = baselines(args.rounds)
     results = [run_once(args.mission, label, args) for label in args.runs]
+    bare = [bare_factor(args.mission, label, args) for label in args.runs]
     after = baselines(args.rounds)
     base_solve = statistics.median(samples["solve"] + after["solve"])
     base_tick = statistics.median(samples["tick"] + after["tick"])
@@ -370,7 +388,9 @@ def main() -> None:
     for result in results:
         report(result, base_tick, base_solve)
     factors = ", ".join(f"{r.label} {r.summary['real_time_factor']:.2f}×" for r in results)
-    print(f"\nreal-time factors: {factors}")
+    print(f"\nreal-time factors, timed runs: {factors}")
+    factors = ", ".join(f"{r.label} {f:.2f}×" for r, f in zip(results, bare, strict=True))
+    print(f"real-time factors, bare runs (no timers): {factors}")
 
 
 if __name__ == "__main__":
