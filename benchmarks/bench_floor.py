@@ -6,8 +6,9 @@
 Runs ``MISSION`` (default: the showcase) three times in one process, with no video, key frames
 or plots:
 
-1. **counted**: every module-level function of Pinocchio, every ``mujoco.mj_*`` function and the
-   ``numpy.linalg`` solvers are wrapped; during :meth:`Engine.tick` (the control loop, not the
+1. **counted**: every module-level function of Pinocchio, every ``mujoco.mj_*`` function, the
+   ``numpy.linalg`` solvers and the LAPACK drivers called as ``scipy.linalg.lapack.<name>``
+   are wrapped; during :meth:`Engine.tick` (the control loop, not the
    setup) each call is counted and the arguments of its first few calls are kept;
 2. **profiled**: ``sys.setprofile`` counts the Python function calls and the C calls the loop
    makes;
@@ -40,6 +41,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import pinocchio as pin
+from scipy.linalg import lapack
 
 import sotlang
 from runtime.engine import RunOptions, run_mission
@@ -48,6 +50,7 @@ from sotlang.compiler import compile_mission
 
 SHOWCASE = Path(__file__).resolve().parents[1] / "missions" / "grasp_while_walking.sot"
 LINALG = ("solve", "svd", "inv", "pinv", "lstsq", "eigh", "eigvalsh", "cholesky", "qr", "norm")
+LAPACK = ("dgesdd", "dgesvd", "dgesv", "dposv", "dpotrf", "dgeqrf")  # as ``lapack.<name>`` only
 SAMPLES = 3  # arguments kept per function (its first calls in the loop)
 
 
@@ -71,6 +74,8 @@ class NativeCounter:
                 yield mujoco, name, f"mujoco.{name}"
         for name in LINALG:
             yield np.linalg, name, f"np.linalg.{name}"
+        for name in LAPACK:
+            yield lapack, name, f"scipy lapack.{name}"
 
     def install(self) -> None:
         for owner, attr, label in self.entry_points():
