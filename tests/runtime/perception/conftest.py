@@ -1,11 +1,9 @@
 """Fixtures of the perception tests; the rendered world is in ``perception_scene.py``."""
 
-import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # for ``import perception_scene``
 
 import pytest

@@ -8,10 +8,6 @@ frame turned by π about X: R_optical = R_mujoco · diag(1, −1, −1).
 from __future__ import annotations
 
 import math
-import os
-
-os.environ.setdefault("MUJOCO_GL", "egl")
-
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -22,6 +18,7 @@ from scipy.spatial.transform import Rotation
 from runtime.colors import NAMED_COLORS
 from runtime.perception.pinhole import CameraView
 from runtime.robots.profile import CameraSpec, load_profile
+from runtime.sim.render import ROBOT_STYLE, OffscreenRenderer
 
 FLIP = np.diag([1.0, -1.0, -1.0])  # MuJoCo camera frame <-> optical frame
 # The profile pitches the cameras down on Talos's head (roll −90° − pitch about the head's x).
@@ -99,7 +96,9 @@ class StereoScene:
             g.contype = g.conaffinity = 0
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
-        self.renderer = mujoco.Renderer(self.model, 240, 320)
+        # the runtime's renderer and the robot cameras' style: its backend is chosen when it is
+        # made (mujoco.Renderer's is bound by ``import mujoco``, too early under pytest -n 0)
+        self.renderer = OffscreenRenderer(self.model, size=(320, 240))
         self.set_head(np.array([0.0, 0.0, 1.3]), np.eye(3))
 
     def _mocap(self, body: str) -> int:
@@ -128,10 +127,8 @@ class StereoScene:
         for name, spec in self.specs.items():
             cam = self.model.camera(name).id
             rotation = self.data.cam_xmat[cam].reshape(3, 3) @ FLIP
-            self.renderer.update_scene(self.data, camera=name)
-            views[name] = CameraView(
-                name, spec, rotation, self.data.cam_xpos[cam].copy(), self.renderer.render()
-            )
+            image = self.renderer.render(self.data, cam, spec.width, spec.height, ROBOT_STYLE)
+            views[name] = CameraView(name, spec, rotation, self.data.cam_xpos[cam].copy(), image)
         return views
 
     def close(self) -> None:
