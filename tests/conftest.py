@@ -1,6 +1,7 @@
-"""The test session's set-up: choose the off-screen OpenGL backend (EGL, else OSMesa) before any
-test module imports MuJoCo, whose ``mujoco.Renderer`` binds the backend named by ``MUJOCO_GL``
-when it is first imported (the perception tests render with it directly)."""
+"""The test session's set-up: choose the off-screen OpenGL backend (EGL, else OSMesa) once and
+write it to ``MUJOCO_GL``, which the xdist workers and the subprocesses of the tests inherit. The
+tests render through :mod:`runtime.sim.render`, which makes its contexts with that backend
+explicitly (``mujoco.Renderer`` would bind whatever ``MUJOCO_GL`` said at ``import mujoco``)."""
 
 import contextlib
 
