@@ -222,24 +222,24 @@ class RunResult:
     loop_process_cpu: float
 
 
-def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
+def _options(out: str, label: str, args: argparse.Namespace) -> RunOptions:
+    """The run options of a ``mode/perception[/video]`` label."""
     mode, perception, *rest = label.split("/")
+    video = rest == ["video"]
+    return RunOptions(
+        out=Path(out), mode=mode, perception=perception, video=video, max_time=args.max_time
+    )
+
+
+def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
     timer = StageTimer()
     undo = [timer.wrap(*t) for t in _targets() + _setup_targets()]
     try:
         t0 = time.perf_counter()
         plan = compile_mission(sotlang.load(mission))
         compile_s = time.perf_counter() - t0
-        with tempfile.TemporaryDirectory() as out:
-            options = RunOptions(
-                out=Path(out),
-                mode=mode,
-                perception=perception,
-                video=rest == ["video"],
-                max_time=args.max_time,
-            )
-            with timer.stage("run_mission: other"):
-                summary = run_mission(plan, options)
+        with tempfile.TemporaryDirectory() as out, timer.stage("run_mission: other"):
+            summary = run_mission(plan, _options(out, label, args))
     finally:
         for u in reversed(undo):
             u()
@@ -259,17 +259,9 @@ def run_once(mission: Path, label: str, args: argparse.Namespace) -> RunResult:
 
 def bare_factor(mission: Path, label: str, args: argparse.Namespace) -> float:
     """The real-time factor of the run without any timer (what ``sotlang run`` reports)."""
-    mode, perception, *rest = label.split("/")
     plan = compile_mission(sotlang.load(mission))
     with tempfile.TemporaryDirectory() as out:
-        options = RunOptions(
-            out=Path(out),
-            mode=mode,
-            perception=perception,
-            video=rest == ["video"],
-            max_time=args.max_time,
-        )
-        return float(run_mission(plan, options)["real_time_factor"])
+        return float(run_mission(plan, _options(out, label, args))["real_time_factor"])
 
 
 def baselines(rounds: int) -> dict[str, list[float]]:
