@@ -45,6 +45,9 @@ HELD_OUTCOMES = ("stereo", "monocular", "gated", "before_grasp", "no_pose")
 
 Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the gripper, world
 
+_EYE3 = np.eye(3)
+_EYE3.setflags(write=False)
+
 
 @dataclass(frozen=True)
 class HeldConfig:
@@ -106,18 +109,23 @@ class HeldObject:
 
     # --- the estimate ------------------------------------------------------------------------
     def at(self, t: float) -> GaussianState:
-        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity."""
-        R, o = self._poses[-1]
-        P_g = self._grown(t)
+        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity.
+
+        New arrays every call (a tick's estimate owns them); the products are ``ndarray.dot``,
+        the BLAS products of ``@`` in the same order (the same bits), without its dispatch."""
+        poses = self._poses
+        R, o = poses[-1]
+        p_g = self.p_g
         x = np.zeros(6)
-        x[:3] = o + R @ self.p_g
-        if len(self._poses) > 1:
-            Rp, op = self._poses[-2]
-            dt = self._times[-1] - self._times[-2]
+        x[:3] = o + R.dot(p_g)
+        if len(poses) > 1:
+            times = self._times
+            dt = times[-1] - times[-2]
             if dt > 0.0:
-                x[3:] = (x[:3] - (op + Rp @ self.p_g)) / dt
+                Rp, op = poses[-2]
+                x[3:] = (x[:3] - (op + Rp.dot(p_g))) / dt
         P = np.zeros((6, 6))
-        P[:3, :3] = R @ P_g @ R.T
+        P[:3, :3] = R.dot(self._grown(t)).dot(R.T)
         return GaussianState(t, x, P)
 
     def world_state(self, t: float, velocity_sigma: float) -> GaussianState:
@@ -128,7 +136,8 @@ class HeldObject:
         return GaussianState(t, np.concatenate([s.x[:3], np.zeros(3)]), P)
 
     def _grown(self, t: float) -> np.ndarray:
-        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * np.eye(3)
+        """P_g + s·(t − t_g)·I (3, 3): the covariance grown by the slip since its time."""
+        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * _EYE3
 
     # --- measurements ------------------------------------------------------------------------
     def point(self, t: float, z: np.ndarray, R: np.ndarray) -> str:
