@@ -349,8 +349,8 @@ class Simulation:
 
     def fell(self) -> bool:
         """Whether the base is lower or more tilted than :class:`FallLimits` allow."""
-        pose = self.world.base_pose()
-        return has_fallen(pose.translation, pose.rotation, self.fall_limits)
+        R, p = self.world.base_frame()  # the numbers of base_pose(), without a pin.SE3
+        return has_fallen(p, R, self.fall_limits)
 
     def truth(self) -> GroundTruth:
         """A snapshot of the ground truth now."""
