@@ -79,6 +79,11 @@ class EngineWorld:
         self._errors = {}
         self._distances = {}
 
+    @property
+    def known_errors(self) -> Mapping[str, np.ndarray]:
+        """Task errors already computed this tick (by rules): the controller reuses them."""
+        return self._errors
+
     def remember_errors(self, errors: Mapping[str, np.ndarray]) -> None:
         """Errors the controller computed this tick (so rules need not recompute them)."""
         self._errors.update(errors)

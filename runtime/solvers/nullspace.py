@@ -234,16 +234,23 @@ def nullspace_decompose(
     rcond: float = RCOND,
     n: int | None = None,
     cache: FactorCache | None = None,
+    trusted: bool = False,
 ) -> NullspaceSolution:
     """Eq. (1) with each level's contribution and the last null space (see NullspaceSolution).
 
     ``n`` is needed only when ``levels`` is empty (then q̇ = 0 and the null space is everything).
     ``cache`` (a :class:`FactorCache` kept by the caller from tick to tick) reuses the SVDs of
-    leading levels that did not change; the result is the same, bit for bit.
+    leading levels that did not change; the result is the same, bit for bit. ``trusted`` (with
+    ``n``) skips :func:`check_levels` for a caller that builds its levels as float arrays
+    J (m, n), v (m,) itself (the controller, every tick); finiteness is checked at the end
+    either way.
     """
     if damping < 0:
         raise SolverError(f"damping must be ≥ 0, got {damping}")
-    checked, n = check_levels(levels, n, finite=False)
+    if trusted and n is not None:
+        checked = levels
+    else:
+        checked, n = check_levels(levels, n, finite=False)
     qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, True, cache)
     basis = np.eye(n) if Z is None else Z
     stacked = np.array(parts) if parts else np.zeros((0, n))

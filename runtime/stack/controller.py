@@ -154,44 +154,52 @@ class StackController:
         self.last_qdot = np.zeros(self._nc)  # q̇(τ⁻) of the next switch; the robot starts at rest
         self.last_switch: Switch | None = None
         self._last_key: tuple[tuple[str, ...], tuple[float, ...]] | None = None
+        self._known: tuple[str, ...] | None = None  # the last stack whose names were checked
+        self._gains_set = False  # a gain was set since the last switch check
 
     def set_gain(self, task: str, gain: float) -> None:
         """`set gain task = λ` (1/s); the change is smoothed like a change of stack."""
         if task not in self.tasks:
             raise StackError(f"no task {task!r}; tasks: {', '.join(self.tasks)}")
         self.gains[task] = float(gain)
+        self._gains_set = True
 
     def step(self, stack: Stack, state: KinematicState, world: TaskWorld) -> TickResult:
         """q̇ (nc,) for this tick (time ``world.time``), and the details of its making."""
         names = tuple(stack)
-        if not self.tasks.keys() >= set(names):
-            missing = [n for n in names if n not in self.tasks]
-            raise StackError(
-                f"stack names unknown tasks {', '.join(missing)}; tasks: {', '.join(self.tasks)}"
-            )
+        if names != self._known:  # the stack changes seldom: its names are checked once
+            if not self.tasks.keys() >= set(names):
+                missing = [n for n in names if n not in self.tasks]
+                raise StackError(
+                    f"stack names unknown tasks {', '.join(missing)}; "
+                    f"tasks: {', '.join(self.tasks)}"
+                )
+            self._known = names
         t = float(world.time)
+        config = self.config
         errors, levels = self._levels(names, state, world)
         g = self._gradient(state)
-        hqp = self.config.solver == "hqp"
+        hqp = config.solver == "hqp"
         if hqp:
-            decomposition = _Decomposition(levels, self.config.damping, self._nc, g)
-            lower, upper = velocity_bounds(state.q[self._q_index], self.limits, self.config.dt)
+            decomposition = _Decomposition(levels, config.damping, self._nc, g)
+            lower, upper = velocity_bounds(state.q[self._q_index], self.limits, config.dt)
             null_level = [] if g is None else [(np.eye(self._nc), -g)]
-            qdot_n = hqp_solve(
-                [*levels, *null_level], lower, upper, self.config.qp_solver, n=self._nc
-            )
+            qdot_n = hqp_solve([*levels, *null_level], lower, upper, config.qp_solver, n=self._nc)
         else:
-            sol = nullspace_decompose(levels, self.config.damping, n=self._nc, cache=self._factors)
-            decomposition = _Decomposition(levels, self.config.damping, self._nc, g, sol)
+            # the levels are the tasks' float arrays J (m, nc), ė* (m,): not checked again
+            sol = nullspace_decompose(
+                levels, config.damping, n=self._nc, cache=self._factors, trusted=True
+            )
+            decomposition = _Decomposition(levels, config.damping, self._nc, g, sol)
             qdot_n = sol.qdot + decomposition.limit_term
 
         switch = self._switch(t, names, errors, levels, qdot_n)
-        d = continuity_term(self.last_switch, t, self.config.smooth_rate)
+        d = continuity_term(self.last_switch, t, config.smooth_rate)
         qdot = qdot_n if d is None else qdot_n + d
         alpha = 1.0
         if hqp and d is not None:
             qdot = np.clip(qdot, lower, upper)
-        elif not hqp and self.config.velocity_limits:
+        elif not hqp and config.velocity_limits:
             parts = decomposition.solution.parts
             top = parts[0] if len(parts) else self._zeros
             qdot, alpha = saturate_below_top(qdot, top, self.limits.velocity)
@@ -212,11 +220,20 @@ class StackController:
         """Each task's error e_i and its level (J_i, ė*_i), in stack order."""
         errors: dict[str, np.ndarray] = {}
         levels: list[Level] = []
+        tasks, gains = self.tasks, self.gains
+        # errors a rule already read this tick (the engine's world), the same function of the
+        # same state: each task's e is computed once per tick
+        known: Mapping[str, np.ndarray] = getattr(world, "known_errors", None) or {}
         for name in names:
-            task = self.tasks[name]
-            e, J = task.evaluate(state, world)
+            task = tasks[name]
+            e_known = known.get(name)
+            J_known = None if e_known is None else task.jacobian_at(state, world, e_known)
+            if e_known is None or J_known is None:
+                e, J = task.evaluate(state, world)
+            else:
+                e, J = e_known, J_known
             errors[name] = e
-            levels.append((J, task.reference(state, world, self.gains[name], e)))
+            levels.append((J, task.reference(state, world, gains[name], e)))
         return errors, levels
 
     def _switch(
@@ -228,8 +245,12 @@ class StackController:
         qdot_n: np.ndarray,
     ) -> Switch | None:
         """Record a switch at τ = t if the stack or its gains changed since the last tick."""
+        last = self._last_key
+        if last is not None and names == last[0] and not self._gains_set:
+            return None  # the usual tick: same stack, no gain set (so the same gains)
+        self._gains_set = False
         key = (names, tuple(self.gains[n] for n in names))
-        if key == self._last_key:
+        if key == last:
             return None
         switch = Switch(
             t,

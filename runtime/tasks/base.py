@@ -76,6 +76,17 @@ class Task(ABC):
         """(e (m,), J (m, nc)); kinds that share work between the two override this."""
         return self.error(state, world), self.jacobian(state, world)
 
+    def jacobian_at(
+        self, state: KinematicState, world: TaskWorld, error: np.ndarray
+    ) -> np.ndarray | None:
+        """J (m, nc) when e = :meth:`error` (m,) is already known for this state and world (a
+        rule read it this tick), or None when the kind's :meth:`evaluate` makes its own e (its
+        bits may differ from :meth:`error`'s): then call :meth:`evaluate`. Kinds whose J is
+        built from e override this to skip computing e again."""
+        if type(self).evaluate is Task.evaluate:  # evaluate's e is error(): J alone will do
+            return self.jacobian(state, world)
+        return None
+
     def reference(
         self, state: KinematicState, world: TaskWorld, gain: float, error: np.ndarray
     ) -> np.ndarray:
@@ -91,7 +102,7 @@ class Task(ABC):
         return self
 
 
-_METHODS = frozenset({"dim", "error", "jacobian", "evaluate", "reference", "frozen"})
+_METHODS = frozenset({"dim", "error", "jacobian", "evaluate", "jacobian_at", "reference", "frozen"})
 
 TASK_KINDS: dict[str, type[Task]] = {}
 """Language name -> task class (``posture``, ``position``, ``walk``, ...)."""

@@ -87,7 +87,11 @@ class Position(Task):
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         e = self.error(state, world)
+        return e, self.jacobian_at(state, world, e)
+
+    def jacobian_at(self, state: KinematicState, world: TaskWorld, error: np.ndarray) -> np.ndarray:
+        """J (3, nc) from e: in the gripper frame J = J_v + [e]ₓ J_ω (local), else J_v (world)."""
         if self.in_gripper_frame:
             J6 = state.jacobian(self._frame, "local")  # (6, nc)
-            return e, J6[:3] + pin.skew(e) @ J6[3:]
-        return e, state.jacobian(self._frame, "world")[:3]
+            return J6[:3] + pin.skew(error) @ J6[3:]
+        return state.jacobian(self._frame, "world")[:3]
