@@ -145,7 +145,12 @@ class JointLimits:
         self, columns: np.ndarray | None
     ) -> tuple[np.ndarray, tuple[float, ...], tuple[float, ...]]:
         """Indices (k,) and thresholds (lo, hi) (k each, Python floats) of the watched joints,
-        kept per set of columns (the limits are frozen: they cannot go stale)."""
+        kept per set of columns (the limits are frozen: they cannot go stale). A read-only
+        ``columns`` array (:func:`~runtime.robots.state.group_columns`'s) is found by identity,
+        without building its key."""
+        last = self._watch_last
+        if last and last[0] is columns:
+            return last[1]
         idx = np.arange(len(self.names)) if columns is None else np.asarray(columns)
         key = (idx.dtype.str, idx.tobytes())
         cached = self._watch.get(key)
@@ -154,7 +159,14 @@ class JointLimits:
             idx = idx.copy()
             idx.setflags(write=False)
             cached = self._watch[key] = (idx, tuple(lo.tolist()), tuple(hi.tolist()))
+        if isinstance(columns, np.ndarray) and not columns.flags.writeable and columns.base is None:
+            last[:] = (columns, cached)  # it cannot change: the next call with it is a hit
         return cached
+
+    @cached_property
+    def _watch_last(self) -> list:
+        """[columns, watched] of the last read-only ``columns`` :meth:`_watched` was given."""
+        return []
 
     @cached_property
     def _watch(

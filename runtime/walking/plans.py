@@ -156,8 +156,10 @@ class WalkPlan:
         """Time (s) at which the ZMP is back midway between the feet after the last step."""
         return self.hold + self.n_steps * self.period + self.t_double
 
-    @property
+    @cached_property
     def duration(self) -> float:
+        """Time (s) at which the plan is over: the walk's end, then ``settle`` (kept: the plan
+        is frozen, and a rule asks ``finished`` every tick)."""
         return self.t_walk_end + self.settle
 
     def finished(self, t: float) -> bool:
