@@ -55,7 +55,7 @@ class NullspaceSolution:
     def project(self, g: np.ndarray) -> np.ndarray:
         """P_n g (n,): a joint-space vector projected into the last null space."""
         Z = self.null_basis
-        return Z @ (Z.T @ g)
+        return Z @ (Z.T @ g)  # not ndarray.dot: on these views it rounds otherwise (test)
 
 
 def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -126,7 +126,7 @@ def _factor(A: np.ndarray, Z: np.ndarray | None, rcond: float, d2: float) -> _Fa
     U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
     if info:
         U, s, Vt = _svd(A)
-    W = Vt.T if Z is None else Z @ Vt.T  # (n, k)
+    W = Vt.T if Z is None else Z.dot(Vt.T)  # (n, k)
     sv = s.tolist()  # a Python loop beats numpy's call overhead on a dozen values
     if not math.isfinite(sum(sv)):
         raise SolverError("non-finite singular values")  # _checked_solve names the level
@@ -150,6 +150,8 @@ def _solve(
     cache: FactorCache | None = None,
 ) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
     # Written for few numpy calls per level: at this size each call costs more than its flops.
+    # The products are ndarray.dot: the BLAS calls @ makes for these shapes and layouts (the
+    # same bits: tests/runtime/solvers/test_nullspace.py), without matmul's dispatch.
     qdot = np.zeros(n)
     parts: list[np.ndarray] = []
     ranks: list[int] = []
@@ -167,19 +169,19 @@ def _solve(
             continue
         factors = cache.lookup(i, J) if reuse and cache is not None else None
         if factors is None:
-            factors = _factor(J if Z is None else J @ Z, Z, rcond, d2)  # A (m, k)
+            factors = _factor(J if Z is None else J.dot(Z), Z, rcond, d2)  # A (m, k)
             if reuse and cache is not None:
                 cache.store(i, J, factors)
                 reuse = False
         r, U, scale, damped, W, null = factors
         if r:
-            residual = v if Z is None else v - J @ qdot  # (m,); q̇ = 0 before the first level
-            c = residual @ U  # (r,)
+            residual = v if Z is None else v - J.dot(qdot)  # (m,); q̇ = 0 before level one
+            c = residual.dot(U)  # (r,)
             if damped:
                 c *= scale
             else:
                 c /= scale
-            dq = W @ c  # (n,)
+            dq = W.dot(c)  # (n,)
             qdot += dq
         else:
             dq = np.zeros(n)

@@ -203,3 +203,41 @@ def test_factor_cache_follows_a_change_of_damping_or_rcond():
     for damping, rcond in [(1e-3, 1e-10), (0.5, 1e-10), (0.0, 1e-10), (0.0, 2.0), (1e-3, 1e-10)]:
         cached = nullspace_decompose(levels, damping, rcond=rcond, cache=cache)
         assert _bits(cached) == _bits(nullspace_decompose(levels, damping, rcond=rcond))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_trusted_levels_give_the_checked_solution_bit_for_bit(seed):
+    levels = random_stack(seed, 30, [12, 2, 2, 2, 3, 7], deficient=seed % 2 == 1)
+    checked = nullspace_decompose(levels, 1e-3)
+    trusted = nullspace_decompose(levels, 1e-3, n=30, trusted=True)
+    assert trusted.qdot.tobytes() == checked.qdot.tobytes()
+    assert trusted.parts.tobytes() == checked.parts.tobytes()
+    assert trusted.null_basis.tobytes() == checked.null_basis.tobytes()
+
+
+def test_ndarray_dot_is_matmul_for_the_solvers_shapes_and_layouts():
+    """_solve's products use ndarray.dot: for its operands (J (m, n) C-ordered, the null bases
+    Z (n, k), views of LAPACK's F-ordered Vᵀ products, U_r and W_r views) it must round as @
+    does, bit for bit, or the solution would change with the rewrite."""
+    from scipy.linalg import lapack
+
+    rng = np.random.default_rng(11)
+    n = 30
+    for _ in range(200):
+        Z, k, qdot = None, n, rng.normal(size=n)
+        for m in (12, 2, 2, 2, 3, 7):
+            J = rng.normal(size=(m, n))
+            A = J if Z is None else J @ Z
+            if Z is not None:
+                assert A.tobytes() == J.dot(Z).tobytes()
+                assert (J @ qdot).tobytes() == J.dot(qdot).tobytes()
+            U, _, Vt, _ = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
+            W = Vt.T if Z is None else Z @ Vt.T
+            if Z is not None:
+                assert W.tobytes() == Z.dot(Vt.T).tobytes()
+            r = min(m, k)
+            residual = rng.normal(size=m)
+            c = residual @ U[:, :r]
+            assert c.tobytes() == residual.dot(U[:, :r]).tobytes()
+            assert (W[:, :r] @ c).tobytes() == W[:, :r].dot(c).tobytes()
+            Z, k = W[:, r:], k - r
