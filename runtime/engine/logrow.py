@@ -17,6 +17,7 @@ import pinocchio as pin
 
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
+from runtime.sim.cameras import optical_frame
 from runtime.stack.controller import TickResult
 from runtime.walking.reference import LegReference
 
@@ -79,7 +80,13 @@ class LogRow:
             cam: (spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height)
             for cam, spec in profile.cameras.items()
         }
-        self.plan_pinholes = [(cam, self.pinholes[cam]) for cam in engine.plan.cameras]
+        # (MuJoCo camera id, pinhole) of the plan's cameras: their optical frames read directly,
+        # as sim.camera_frame does once it has checked the name (checked here, once)
+        for cam in engine.plan.cameras:
+            engine.sim.camera_frame(cam)  # raises on a camera the robot does not have
+        self.plan_pinholes = [
+            (engine.sim.world.cameras[cam], self.pinholes[cam]) for cam in engine.plan.cameras
+        ]
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
 
@@ -121,7 +128,8 @@ class LogRow:
             e = errors.get(name)
             row[channel] = e if e is not None else no_error
         # per camera: (its optical frame's rotation (3, 3) and position (3,) now, its pinhole)
-        frames = [(*sim.camera_frame(cam), pinhole) for cam, pinhole in self.plan_pinholes]
+        data = sim.world.data
+        frames = [(*optical_frame(data, cam), pinhole) for cam, pinhole in self.plan_pinholes]
         grips = [state.placement(frame) for _, frame in self.grip_frames]
         pixels = engine.pixels
         estimates = engine.world.estimates

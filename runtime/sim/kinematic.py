@@ -184,15 +184,19 @@ class KinematicMode:
     def zmp(self) -> np.ndarray:
         """The ZMP (3,) the commanded motion needs (see the module docstring)."""
         model = self.world.robot.model
-        wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)[:6]  # base frame
+        wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)  # (nv,): [:6] base
         base = pin.XYZQUATToSE3(self.q[:7])
         R = base.rotation  # (3, 3), read once: every read is a new array
-        f = R @ wrench[:3]
-        n = (R @ wrench[3:] + _cross(base.translation, f)).tolist()
-        fz = float(f[2])
+        # f = R f_b, n = R n_b + p × f: the rotations with ndarray.dot (@'s BLAS product, the
+        # same bits), the cross product and the sum on floats as _cross and numpy make them
+        f0, f1, fz = R.dot(wrench[:3]).tolist()
         if fz <= 1e-6:
             return np.full(3, np.nan)
-        return np.array([-n[1] / fz, n[0] / fz, 0.0])
+        m0, m1, _ = R.dot(wrench[3:6]).tolist()
+        p0, p1, p2 = base.translation.tolist()
+        n0 = m0 + (p1 * fz - p2 * f1)
+        n1 = m1 + (p2 * f0 - p0 * fz)
+        return np.array([-n1 / fz, n0 / fz, 0.0])
 
 
 class FingerCoupling:

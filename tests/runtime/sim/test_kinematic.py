@@ -184,3 +184,20 @@ def test_sole_pose_is_the_frames_forward_kinematics_one(sim):
             expected = data.oMf[mode.sole_frames[side]]
             got = mode._sole_pose(q, side)
             assert got.homogeneous.tobytes() == expected.homogeneous.tobytes()
+
+
+def test_the_zmp_is_the_matmul_formula_bit_for_bit(sim):
+    """zmp() with ndarray.dot and float arithmetic: the numbers of R f_b, R n_b + p × f."""
+    import pinocchio as pin
+
+    q = half_sitting(sim)
+    sim.step(q)
+    q[sim.controlled.index("arm_right_1_joint")] += 0.02
+    sim.step(q)
+    mode = sim.mode
+    wrench = pin.rnea(sim.robot.model, mode.pin_data, mode.q, mode.v, mode.a)[:6]
+    base = pin.XYZQUATToSE3(mode.q[:7])
+    f = base.rotation @ wrench[:3]
+    n = base.rotation @ wrench[3:] + np.cross(base.translation, f)
+    expected = np.array([-n[1] / f[2], n[0] / f[2], 0.0])
+    assert sim.zmp().tobytes() == expected.tobytes()
