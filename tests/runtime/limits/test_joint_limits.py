@@ -14,6 +14,7 @@ from runtime.limits import (
     velocity_bounds,
 )
 from runtime.robots.model import load_robot
+from runtime.robots.state import group_columns
 
 
 @pytest.fixture(scope="module")
@@ -179,3 +180,20 @@ def test_prediction_is_the_numpy_prediction_bit_for_bit(limits, seed, horizon, g
     assert np.array_equal(pred.predicted, predicted)  # exact: the same multiply and add
     assert pred.thresholds == thresholds
     assert limits.approaching(q, qdot, horizon, idx if group else None) is bool(joints)
+
+
+def test_a_read_only_column_array_is_found_again_and_a_new_one_is_not_confused(robot, limits):
+    """group_columns' read-only arrays are looked up by identity: the same answers as by value,
+    and a writeable array with other values after it is not mistaken for it."""
+    q = robot.q_reference[robot.group_q("controlled")].copy()
+    qdot = np.zeros(30)
+    neck = group_columns(robot, "neck")
+    assert not neck.flags.writeable
+    q[int(neck[0])] = limits.thresholds[1][int(neck[0])] + 0.01
+    first = limits.predict(q, qdot, 0.1, neck)
+    assert first.joints == (limits.names[int(neck[0])],)
+    assert limits.predict(q, qdot, 0.1, neck) == first
+    legs = np.array([0, 1])  # writeable, inside their thresholds
+    assert not limits.predict(q, qdot, 0.1, legs)
+    assert limits.predict(q, qdot, 0.1, neck) == first
+    assert not limits.predict(q, qdot, 0.1, group_columns(robot, "legs"))

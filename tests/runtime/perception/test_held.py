@@ -130,3 +130,19 @@ def test_a_hand_over_starts_from_the_held_estimate():
     p.hold("ball", "left_gripper", 0.2, other)
     assert p.held() == {"ball": "left_gripper"}
     assert np.linalg.norm(p.estimate("ball").position - _world(0.2)) < 1e-9
+
+
+def test_the_estimate_is_the_matmul_formula_bit_for_bit():
+    """at() is written with ndarray.dot: the numbers of o + R p_g, R P_g Rᵀ with @, exactly."""
+    held = _held(np.array([0.01, -0.02, 0.005]))
+    for k in range(1, 50):
+        t = 0.005 * k
+        held.carry(t, _hand(t))
+        s = held.at(t + 0.002)
+        (Rp, op), (R, o) = held._poses[-2], held._poses[-1]
+        x = o + R @ held.p_g
+        v = (x - (op + Rp @ held.p_g)) / (held._times[-1] - held._times[-2])
+        grown = held.P_g + held.config.slip_density * max(t + 0.002 - held._t, 0.0) * np.eye(3)
+        assert s.x[:3].tobytes() == x.tobytes() and s.x[3:].tobytes() == v.tobytes()
+        assert s.P[:3, :3].tobytes() == (R @ grown @ R.T).tobytes()
+        assert not s.P[3:].any() and not s.P[:, 3:].any()

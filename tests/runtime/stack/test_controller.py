@@ -88,3 +88,42 @@ def test_repeated_ticks_with_constant_levels_match_a_fresh_controller(robot, sce
     fresh.step(Stack(PAPER_STACK), state, world)
     first = fresh.step(Stack(PAPER_STACK), state, world)
     assert again.qdot.tobytes() == first.qdot.tobytes()
+
+
+class _RuleWorld:
+    """A world whose rules already read some errors this tick (as the engine's does)."""
+
+    def __init__(self, world, known):
+        self._world = world
+        self.known_errors = known
+
+    def __getattr__(self, name):
+        return getattr(self._world, name)
+
+
+def test_errors_a_rule_read_are_reused_and_the_step_is_the_same(robot, scene):
+    state, world = scene
+    tasks = paper_tasks(robot)
+    stack = Stack(PAPER_STACK)
+    plain = StackController(robot, tasks, PAPER_GAINS).step(stack, state, world)
+    known = {name: tasks[name].error(state, world) for name in ("e_3D", "e_vert", "e_chest")}
+    reused = StackController(robot, tasks, PAPER_GAINS).step(stack, state, _RuleWorld(world, known))
+    assert reused.qdot.tobytes() == plain.qdot.tobytes()
+    assert reused.errors["e_3D"] is known["e_3D"]  # a kind that builds J from e: e reused
+    assert reused.errors["e_chest"] is known["e_chest"]  # the default evaluate: error()'s e
+    assert reused.errors["e_vert"] is not known["e_vert"]  # its evaluate makes its own e
+    for name in stack:
+        assert reused.errors[name].tobytes() == plain.errors[name].tobytes()
+
+
+def test_a_gain_set_to_its_value_is_no_switch_and_another_is(robot, scene):
+    state, world = scene
+    ctrl = StackController(robot, paper_tasks(robot), PAPER_GAINS)
+    stack = Stack(PAPER_STACK)
+    assert ctrl.step(stack, state, world).switch is not None  # the first stack
+    assert ctrl.step(stack, state, world).switch is None
+    ctrl.set_gain("e_3D", PAPER_GAINS["e_3D"])
+    assert ctrl.step(stack, state, world).switch is None
+    ctrl.set_gain("e_3D", 2.0 * PAPER_GAINS["e_3D"])
+    assert ctrl.step(stack, state, world).switch is not None
+    assert ctrl.step(stack, state, world).switch is None

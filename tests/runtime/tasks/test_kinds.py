@@ -5,6 +5,7 @@ import pytest
 
 from runtime.robots.state import KinematicState
 from runtime.tasks import TASK_KINDS, StaticWorld, TaskError, make_task
+from runtime.tasks.base import Task
 from runtime.tasks.vertical import Vertical
 from runtime.walking import LegReference
 
@@ -189,3 +190,34 @@ def test_a_kind_whose_parameter_shadows_a_task_method_is_refused():
         class Bad(Task):
             kind = "bad"
             reference: float = 0.0
+
+
+@pytest.mark.parametrize("kind", sorted(TASK_KINDS))
+def test_jacobian_at_a_known_error_is_evaluates_jacobian_or_none(robot, state, kind, world_around):
+    """J from e = error(): evaluate's J bit for bit, or None for a kind whose evaluate makes its
+    own e (the controller then calls evaluate)."""
+    task = _SAMPLE_TASKS[kind](robot)
+    world = world_around(state)
+    e = task.error(state, world)
+    J = task.jacobian_at(state, world, e)
+    e_eval, J_eval = task.evaluate(state, world)
+    if J is None:
+        assert type(task).evaluate is not Task.evaluate
+        return
+    assert J.tobytes() == J_eval.tobytes() and e.tobytes() == e_eval.tobytes()
+
+
+_SAMPLE_TASKS = {
+    "center": lambda robot: make_task("center", robot, object="ball", camera="left"),
+    "com": lambda robot: make_task("com", robot),
+    "gripper_axis": lambda robot: make_task(
+        "gripper_axis", robot, gripper="right_gripper", object="cube"
+    ),
+    "orientation": lambda robot: make_task(
+        "orientation", robot, frame="right_gripper", target=(0.0, 0.0, 0.0)
+    ),
+    "position": lambda robot: make_task("position", robot, frame="right_gripper", target="cube"),
+    "posture": lambda robot: make_task("posture", robot, group="torso", target=0.0),
+    "vertical": lambda robot: make_task("vertical", robot, gripper="right_gripper"),
+    "walk": lambda robot: make_task("walk", robot, plan="path"),
+}
