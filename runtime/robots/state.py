@@ -171,7 +171,7 @@ class KinematicState:
         Js = self._full_jacobian(sole, "local")  # (6, nv)
         base_in_world = self.data.oMi[1]  # the free flyer is joint 1
         sole_to_base = (base_in_world.inverse() * self.placement(sole)).action  # (6, 6)
-        return -sole_to_base @ Js[:, self.controlled_v]
+        return (-sole_to_base).dot(Js[:, self.controlled_v])
 
     @_once
     def _velocity_map(self) -> np.ndarray:
@@ -192,7 +192,7 @@ class KinematicState:
 
     def support_fixed(self, J_full: np.ndarray) -> np.ndarray:
         """Eliminate the base from any Jacobian (m, nv) -> (m, nc): ``J_c + J_b K``."""
-        return J_full @ self._velocity_map
+        return J_full.dot(self._velocity_map)
 
     @_once
     def _com(self) -> tuple[np.ndarray, np.ndarray]:

@@ -82,12 +82,12 @@ class Center(Task):
         x, y = X / Zc, Y / Zc
         J_cam = state.jacobian(self.camera, "local")  # (6, nc)
         if Zc == Z:  # in view: the point interaction matrix of eq. (14)-(17)
-            return np.array([x, y]), point_interaction_matrix(x, y, Z) @ J_cam
+            return np.array([x, y]), point_interaction_matrix(x, y, Z).dot(J_cam)
         # clamped: s = (X, Y)/Zc(p), Zc = ζ‖p‖ (or the floor), ṗ = −v + [p]× ω
         dZ = OFF_AXIS_DEPTH * p / np.linalg.norm(p) if Zc > MIN_DEPTH else np.zeros(3)
         ds_dp = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]) / Zc - np.outer([x, y], dZ) / Zc
         point_velocity = np.hstack([-np.eye(3), _skew(p)])  # (3, 6)
-        return np.array([x, y]), ds_dp @ point_velocity @ J_cam
+        return np.array([x, y]), ds_dp.dot(point_velocity).dot(J_cam)
 
 
 def _clamped_depth(X: float, Y: float, Z: float) -> float:

@@ -49,4 +49,4 @@ class GripperAxis(Task):
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         X, Y, Z = object_in_frame(state, self._frame, world.object_position(self.object)).tolist()
         L = np.array([[-1.0, 0.0, 0.0, 0.0, -Z, Y], [0.0, -1.0, 0.0, Z, 0.0, -X]])  # (2, 6)
-        return np.array([X, Y]), L @ state.jacobian(self._frame, "local")
+        return np.array([X, Y]), L.dot(state.jacobian(self._frame, "local"))

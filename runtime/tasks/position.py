@@ -37,7 +37,7 @@ __all__ = ["Position", "object_in_frame"]
 def object_in_frame(state: KinematicState, frame: str, p_world: np.ndarray) -> np.ndarray:
     """ᶠp_o (3,): a world point expressed in a frame, ``Rᵀ(p_o − p_f)``, m."""
     M = state.placement(frame)
-    return M.rotation.T @ (np.asarray(p_world, dtype=float) - M.translation)
+    return M.rotation.T.dot(np.asarray(p_world, dtype=float) - M.translation)
 
 
 @register
@@ -93,5 +93,5 @@ class Position(Task):
         """J (3, nc) from e: in the gripper frame J = J_v + [e]ₓ J_ω (local), else J_v (world)."""
         if self.in_gripper_frame:
             J6 = state.jacobian(self._frame, "local")  # (6, nc)
-            return J6[:3] + pin.skew(error) @ J6[3:]
+            return J6[:3] + pin.skew(error).dot(J6[3:])
         return state.jacobian(self._frame, "world")[:3]

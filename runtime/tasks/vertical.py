@@ -49,7 +49,7 @@ _FADE = 0.5  # sin 30°: below this ‖z_rh × a‖ the task fades out
 
 def vertical_reference(y_rh: np.ndarray, z_rh: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """y_ref (3,): unit normal of the plane (axis, z_rh), with the sign nearest to y_rh."""
-    n = pin.skew(z_rh) @ axis  # z_rh × a (np.cross is slow on 3-vectors)
+    n = pin.skew(z_rh).dot(axis)  # z_rh × a (np.cross is slow on 3-vectors)
     return _reference(y_rh, n, _norm(n))
 
 
@@ -58,7 +58,7 @@ def _reference(y_rh: np.ndarray, n: np.ndarray, norm: float) -> np.ndarray:
     if norm < _PARALLEL:
         return np.array(y_rh, dtype=float)
     n /= norm
-    return n if float(n @ y_rh) >= 0.0 else -n
+    return n if float(n.dot(y_rh)) >= 0.0 else -n
 
 
 def _norm(v: np.ndarray) -> float:
@@ -101,7 +101,7 @@ class Vertical(Task):
         )
 
     def _weight(self, R: np.ndarray) -> float:
-        return self._fade(_norm(pin.skew(R[:, 2]) @ self._axis))
+        return self._fade(_norm(pin.skew(R[:, 2]).dot(self._axis)))
 
     def _fade(self, norm: float) -> float:
         """w from ‖z_rh × a‖ (the fixed weight if the task has one)."""
@@ -119,7 +119,7 @@ class Vertical(Task):
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         R = state.placement(self._frame).rotation
-        n = pin.skew(R[:, 2]) @ self._axis  # z_rh × a, for both w and y_ref
+        n = pin.skew(R[:, 2]).dot(self._axis)  # z_rh × a, for both w and y_ref
         norm = _norm(n)
         w = self._fade(norm)
         y_ref = self._ref if self._ref is not None else _reference(R[:, 1], n, norm)

@@ -221,3 +221,29 @@ _SAMPLE_TASKS = {
     "vertical": lambda robot: make_task("vertical", robot, gripper="right_gripper"),
     "walk": lambda robot: make_task("walk", robot, plan="path"),
 }
+
+
+def test_ndarray_dot_rounds_as_matmul_for_the_tasks_products():
+    """The tasks and the state use ndarray.dot for their small products (less dispatch than @):
+    on these shapes and layouts it must give @'s bits, or the rewrite would change results."""
+    import pinocchio as pin
+
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        J6 = rng.normal(size=(6, 30))
+        L = rng.normal(size=(2, 6))
+        assert (L @ J6).tobytes() == L.dot(J6).tobytes()  # center, gripper_axis
+        D, V = rng.normal(size=(2, 3)), rng.normal(size=(3, 6))
+        assert (D @ V @ J6).tobytes() == D.dot(V).dot(J6).tobytes()  # center, clamped
+        S = pin.skew(rng.normal(size=3))
+        assert (S @ J6[3:]).tobytes() == S.dot(J6[3:]).tobytes()  # position, grip frame
+        R = pin.SE3.Random().rotation  # column-major, as placements give it
+        p, a = rng.normal(size=3), rng.normal(size=3)
+        assert (R.T @ p).tobytes() == R.T.dot(p).tobytes()  # object_in_frame
+        Sz = pin.skew(R[:, 2])
+        assert (Sz @ a).tobytes() == Sz.dot(a).tobytes()  # vertical: z_rh × a
+        assert float(a @ R[:, 1]) == float(a.dot(R[:, 1]))
+        Jf, T = rng.normal(size=(6, 38)), rng.normal(size=(38, 30))
+        assert (Jf @ T).tobytes() == Jf.dot(T).tobytes()  # support_fixed
+        A, B = np.asfortranarray(rng.normal(size=(6, 6))), rng.normal(size=(6, 30))
+        assert (-A @ B).tobytes() == (-A).dot(B).tobytes()  # base_map
