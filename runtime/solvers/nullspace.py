@@ -158,8 +158,10 @@ def _solve(
     Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
     k = n
     d2 = damping * damping
+    entries: list[tuple[tuple[tuple[int, ...], bytes], _Factors]] = []
     if cache is not None:
         cache.use(rcond, d2)
+        entries = cache._entries  # FactorCache.lookup and .store, inlined (called per level)
     reuse = cache is not None  # every level above this one came from the cache
     for i, (J, v) in enumerate(levels):
         if k == 0:  # no DoF left: this level (and every lower one) gets nothing
@@ -167,11 +169,16 @@ def _solve(
             if keep:
                 parts.append(np.zeros(n))
             continue
-        factors = cache.lookup(i, J) if reuse and cache is not None else None
+        factors = None
+        if reuse:
+            key = (J.shape, J.tobytes())  # _key(J)
+            if i < len(entries) and entries[i][0] == key:
+                factors = entries[i][1]
         if factors is None:
             factors = _factor(J if Z is None else J.dot(Z), Z, rcond, d2)  # A (m, k)
-            if reuse and cache is not None:
-                cache.store(i, J, factors)
+            if reuse:  # store: every entry below this one depended on the one replaced
+                del entries[i:]
+                entries.append((key, factors))
                 reuse = False
         r, U, scale, damped, W, null = factors
         if r:
@@ -205,7 +212,7 @@ def _checked_solve(
     something is not finite (a NaN may also make LAPACK fail on the way)."""
     try:
         out = _solve(levels, damping, rcond, n, keep, cache)
-        if np.isfinite(out[0].sum()):
+        if math.isfinite(out[0].sum()):
             return out
     except SolverError:
         pass
