@@ -25,6 +25,7 @@ derivative of the clamped error, through the point's velocity in the camera fram
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,7 +69,7 @@ class Center(Task):
         return object_in_frame(state, self.camera, world.object_position(self.object))  # (3,)
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        X, Y, Z = self._point(state, world)
+        X, Y, Z = self._point(state, world).tolist()  # floats: numpy's arithmetic, less cost
         Zc = _clamped_depth(X, Y, Z)
         return np.array([X / Zc, Y / Zc])
 
@@ -77,7 +78,7 @@ class Center(Task):
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         p = self._point(state, world)
-        X, Y, Z = p
+        X, Y, Z = p.tolist()  # Python floats: the same IEEE operations as on numpy's scalars
         Zc = _clamped_depth(X, Y, Z)
         x, y = X / Zc, Y / Zc
         J_cam = state.jacobian(self.camera, "local")  # (6, nc)
@@ -92,7 +93,7 @@ class Center(Task):
 
 def _clamped_depth(X: float, Y: float, Z: float) -> float:
     """Z_c = max(Z, ζ‖p‖, MIN_DEPTH) (m)."""
-    return max(Z, OFF_AXIS_DEPTH * float(np.sqrt(X * X + Y * Y + Z * Z)), MIN_DEPTH)
+    return max(Z, OFF_AXIS_DEPTH * math.sqrt(X * X + Y * Y + Z * Z), MIN_DEPTH)  # √ rounds once
 
 
 def _skew(p: np.ndarray) -> np.ndarray:

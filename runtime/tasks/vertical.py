@@ -123,6 +123,8 @@ class Vertical(Task):
         norm = _norm(n)
         w = self._fade(norm)
         y_ref = self._ref if self._ref is not None else _reference(R[:, 1], n, norm)
+        if w == 1.0:  # away from the singularity: 1·x is x, bit for bit (two products fewer)
+            return R[:, 1] - y_ref, self._jacobian(R, state)
         return w * (R[:, 1] - y_ref), w * self._jacobian(R, state)
 
     def _jacobian(self, R: np.ndarray, state: KinematicState) -> np.ndarray:
