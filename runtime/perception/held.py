@@ -76,6 +76,8 @@ class HeldObject:
         self._t = self.t0  # time of p_g, P_g
         self.counts = dict.fromkeys(HELD_OUTCOMES, 0)
         self.last_seen = -np.inf  # capture time of the last measurement used
+        # (pose, p_g, o + R p_g) of at()'s last position: the next tick's velocity needs it again
+        self._carried: tuple[Pose, np.ndarray, np.ndarray] | None = None
 
     @classmethod
     def grasped(
@@ -114,16 +116,23 @@ class HeldObject:
         New arrays every call (a tick's estimate owns them); the products are ``ndarray.dot``,
         the BLAS products of ``@`` in the same order (the same bits), without its dispatch."""
         poses = self._poses
-        R, o = poses[-1]
+        pose = poses[-1]
+        R, o = pose
         p_g = self.p_g
         x = np.zeros(6)
-        x[:3] = o + R.dot(p_g)
+        position = o + R.dot(p_g)  # (3,), kept for the next tick (nobody else holds it)
+        x[:3] = position
         if len(poses) > 1:
             times = self._times
             dt = times[-1] - times[-2]
             if dt > 0.0:
-                Rp, op = poses[-2]
-                x[3:] = (x[:3] - (op + Rp.dot(p_g))) / dt
+                last, carried = poses[-2], self._carried
+                if carried is not None and carried[0] is last and carried[1] is p_g:
+                    before = carried[2]  # the same sum of the same arrays, made last tick
+                else:
+                    before = last[1] + last[0].dot(p_g)
+                x[3:] = (position - before) / dt
+        self._carried = (pose, p_g, position)
         P = np.zeros((6, 6))
         P[:3, :3] = R.dot(self._grown(t)).dot(R.T)
         return GaussianState(t, x, P)

@@ -46,7 +46,8 @@ class Walk(Task):
     def _leg_reference(self, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         ref = world.leg_reference(self.plan)
         q, qd = np.asarray(ref.q, dtype=float), np.asarray(ref.qdot, dtype=float)
-        if q.shape != (self.dim,) or qd.shape != (self.dim,):
+        shape = self._J.shape[:1]  # (dim,), without the property twice per call
+        if q.shape != shape or qd.shape != shape:
             raise TaskError(
                 f"walk({self.plan}): leg reference has shapes q {q.shape}, qdot {qd.shape}; "
                 f"expected ({self.dim},) each, in the {LEGS_GROUP!r} group order"
