@@ -45,6 +45,9 @@ HELD_OUTCOMES = ("stereo", "monocular", "gated", "before_grasp", "no_pose")
 
 Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the gripper, world
 
+_EYE3 = np.eye(3)
+_EYE3.setflags(write=False)
+
 
 @dataclass(frozen=True)
 class HeldConfig:
@@ -73,6 +76,8 @@ class HeldObject:
         self._t = self.t0  # time of p_g, P_g
         self.counts = dict.fromkeys(HELD_OUTCOMES, 0)
         self.last_seen = -np.inf  # capture time of the last measurement used
+        # (pose, p_g, o + R p_g) of at()'s last position: the next tick's velocity needs it again
+        self._carried: tuple[Pose, np.ndarray, np.ndarray] | None = None
 
     @classmethod
     def grasped(
@@ -106,18 +111,30 @@ class HeldObject:
 
     # --- the estimate ------------------------------------------------------------------------
     def at(self, t: float) -> GaussianState:
-        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity."""
-        R, o = self._poses[-1]
-        P_g = self._grown(t)
+        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity.
+
+        New arrays every call (a tick's estimate owns them); the products are ``ndarray.dot``,
+        the BLAS products of ``@`` in the same order (the same bits), without its dispatch."""
+        poses = self._poses
+        pose = poses[-1]
+        R, o = pose
+        p_g = self.p_g
         x = np.zeros(6)
-        x[:3] = o + R @ self.p_g
-        if len(self._poses) > 1:
-            Rp, op = self._poses[-2]
-            dt = self._times[-1] - self._times[-2]
+        position = o + R.dot(p_g)  # (3,), kept for the next tick (nobody else holds it)
+        x[:3] = position
+        if len(poses) > 1:
+            times = self._times
+            dt = times[-1] - times[-2]
             if dt > 0.0:
-                x[3:] = (x[:3] - (op + Rp @ self.p_g)) / dt
+                last, carried = poses[-2], self._carried
+                if carried is not None and carried[0] is last and carried[1] is p_g:
+                    before = carried[2]  # the same sum of the same arrays, made last tick
+                else:
+                    before = last[1] + last[0].dot(p_g)
+                x[3:] = (position - before) / dt
+        self._carried = (pose, p_g, position)
         P = np.zeros((6, 6))
-        P[:3, :3] = R @ P_g @ R.T
+        P[:3, :3] = R.dot(self._grown(t)).dot(R.T)
         return GaussianState(t, x, P)
 
     def world_state(self, t: float, velocity_sigma: float) -> GaussianState:
@@ -128,7 +145,8 @@ class HeldObject:
         return GaussianState(t, np.concatenate([s.x[:3], np.zeros(3)]), P)
 
     def _grown(self, t: float) -> np.ndarray:
-        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * np.eye(3)
+        """P_g + s·(t − t_g)·I (3, 3): the covariance grown by the slip since its time."""
+        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * _EYE3
 
     # --- measurements ------------------------------------------------------------------------
     def point(self, t: float, z: np.ndarray, R: np.ndarray) -> str:

@@ -55,7 +55,7 @@ class NullspaceSolution:
     def project(self, g: np.ndarray) -> np.ndarray:
         """P_n g (n,): a joint-space vector projected into the last null space."""
         Z = self.null_basis
-        return Z @ (Z.T @ g)
+        return Z @ (Z.T @ g)  # not ndarray.dot: on these views it rounds otherwise (test)
 
 
 def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -126,7 +126,7 @@ def _factor(A: np.ndarray, Z: np.ndarray | None, rcond: float, d2: float) -> _Fa
     U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
     if info:
         U, s, Vt = _svd(A)
-    W = Vt.T if Z is None else Z @ Vt.T  # (n, k)
+    W = Vt.T if Z is None else Z.dot(Vt.T)  # (n, k)
     sv = s.tolist()  # a Python loop beats numpy's call overhead on a dozen values
     if not math.isfinite(sum(sv)):
         raise SolverError("non-finite singular values")  # _checked_solve names the level
@@ -150,14 +150,18 @@ def _solve(
     cache: FactorCache | None = None,
 ) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
     # Written for few numpy calls per level: at this size each call costs more than its flops.
+    # The products are ndarray.dot: the BLAS calls @ makes for these shapes and layouts (the
+    # same bits: tests/runtime/solvers/test_nullspace.py), without matmul's dispatch.
     qdot = np.zeros(n)
     parts: list[np.ndarray] = []
     ranks: list[int] = []
     Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
     k = n
     d2 = damping * damping
+    entries: list[tuple[tuple[tuple[int, ...], bytes], _Factors]] = []
     if cache is not None:
         cache.use(rcond, d2)
+        entries = cache._entries  # FactorCache.lookup and .store, inlined (called per level)
     reuse = cache is not None  # every level above this one came from the cache
     for i, (J, v) in enumerate(levels):
         if k == 0:  # no DoF left: this level (and every lower one) gets nothing
@@ -165,21 +169,26 @@ def _solve(
             if keep:
                 parts.append(np.zeros(n))
             continue
-        factors = cache.lookup(i, J) if reuse and cache is not None else None
+        factors = None
+        if reuse:
+            key = (J.shape, J.tobytes())  # _key(J)
+            if i < len(entries) and entries[i][0] == key:
+                factors = entries[i][1]
         if factors is None:
-            factors = _factor(J if Z is None else J @ Z, Z, rcond, d2)  # A (m, k)
-            if reuse and cache is not None:
-                cache.store(i, J, factors)
+            factors = _factor(J if Z is None else J.dot(Z), Z, rcond, d2)  # A (m, k)
+            if reuse:  # store: every entry below this one depended on the one replaced
+                del entries[i:]
+                entries.append((key, factors))
                 reuse = False
         r, U, scale, damped, W, null = factors
         if r:
-            residual = v if Z is None else v - J @ qdot  # (m,); q̇ = 0 before the first level
-            c = residual @ U  # (r,)
+            residual = v if Z is None else v - J.dot(qdot)  # (m,); q̇ = 0 before level one
+            c = residual.dot(U)  # (r,)
             if damped:
                 c *= scale
             else:
                 c /= scale
-            dq = W @ c  # (n,)
+            dq = W.dot(c)  # (n,)
             qdot += dq
         else:
             dq = np.zeros(n)
@@ -203,7 +212,7 @@ def _checked_solve(
     something is not finite (a NaN may also make LAPACK fail on the way)."""
     try:
         out = _solve(levels, damping, rcond, n, keep, cache)
-        if np.isfinite(out[0].sum()):
+        if math.isfinite(out[0].sum()):
             return out
     except SolverError:
         pass
@@ -234,16 +243,23 @@ def nullspace_decompose(
     rcond: float = RCOND,
     n: int | None = None,
     cache: FactorCache | None = None,
+    trusted: bool = False,
 ) -> NullspaceSolution:
     """Eq. (1) with each level's contribution and the last null space (see NullspaceSolution).
 
     ``n`` is needed only when ``levels`` is empty (then q̇ = 0 and the null space is everything).
     ``cache`` (a :class:`FactorCache` kept by the caller from tick to tick) reuses the SVDs of
-    leading levels that did not change; the result is the same, bit for bit.
+    leading levels that did not change; the result is the same, bit for bit. ``trusted`` (with
+    ``n``) skips :func:`check_levels` for a caller that builds its levels as float arrays
+    J (m, n), v (m,) itself (the controller, every tick); finiteness is checked at the end
+    either way.
     """
     if damping < 0:
         raise SolverError(f"damping must be ≥ 0, got {damping}")
-    checked, n = check_levels(levels, n, finite=False)
+    if trusted and n is not None:
+        checked = levels
+    else:
+        checked, n = check_levels(levels, n, finite=False)
     qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, True, cache)
     basis = np.eye(n) if Z is None else Z
     stacked = np.array(parts) if parts else np.zeros((0, n))

@@ -25,6 +25,7 @@ derivative of the clamped error, through the point's velocity in the camera fram
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,7 +69,7 @@ class Center(Task):
         return object_in_frame(state, self.camera, world.object_position(self.object))  # (3,)
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        X, Y, Z = self._point(state, world)
+        X, Y, Z = self._point(state, world).tolist()  # floats: numpy's arithmetic, less cost
         Zc = _clamped_depth(X, Y, Z)
         return np.array([X / Zc, Y / Zc])
 
@@ -77,22 +78,22 @@ class Center(Task):
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         p = self._point(state, world)
-        X, Y, Z = p
+        X, Y, Z = p.tolist()  # Python floats: the same IEEE operations as on numpy's scalars
         Zc = _clamped_depth(X, Y, Z)
         x, y = X / Zc, Y / Zc
         J_cam = state.jacobian(self.camera, "local")  # (6, nc)
         if Zc == Z:  # in view: the point interaction matrix of eq. (14)-(17)
-            return np.array([x, y]), point_interaction_matrix(x, y, Z) @ J_cam
+            return np.array([x, y]), point_interaction_matrix(x, y, Z).dot(J_cam)
         # clamped: s = (X, Y)/Zc(p), Zc = ζ‖p‖ (or the floor), ṗ = −v + [p]× ω
         dZ = OFF_AXIS_DEPTH * p / np.linalg.norm(p) if Zc > MIN_DEPTH else np.zeros(3)
         ds_dp = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]) / Zc - np.outer([x, y], dZ) / Zc
         point_velocity = np.hstack([-np.eye(3), _skew(p)])  # (3, 6)
-        return np.array([x, y]), ds_dp @ point_velocity @ J_cam
+        return np.array([x, y]), ds_dp.dot(point_velocity).dot(J_cam)
 
 
 def _clamped_depth(X: float, Y: float, Z: float) -> float:
     """Z_c = max(Z, ζ‖p‖, MIN_DEPTH) (m)."""
-    return max(Z, OFF_AXIS_DEPTH * float(np.sqrt(X * X + Y * Y + Z * Z)), MIN_DEPTH)
+    return max(Z, OFF_AXIS_DEPTH * math.sqrt(X * X + Y * Y + Z * Z), MIN_DEPTH)  # √ rounds once
 
 
 def _skew(p: np.ndarray) -> np.ndarray:

@@ -5,6 +5,7 @@ import pytest
 
 from runtime.robots.state import KinematicState
 from runtime.tasks import TASK_KINDS, StaticWorld, TaskError, make_task
+from runtime.tasks.base import Task
 from runtime.tasks.vertical import Vertical
 from runtime.walking import LegReference
 
@@ -189,3 +190,60 @@ def test_a_kind_whose_parameter_shadows_a_task_method_is_refused():
         class Bad(Task):
             kind = "bad"
             reference: float = 0.0
+
+
+@pytest.mark.parametrize("kind", sorted(TASK_KINDS))
+def test_jacobian_at_a_known_error_is_evaluates_jacobian_or_none(robot, state, kind, world_around):
+    """J from e = error(): evaluate's J bit for bit, or None for a kind whose evaluate makes its
+    own e (the controller then calls evaluate)."""
+    task = _SAMPLE_TASKS[kind](robot)
+    world = world_around(state)
+    e = task.error(state, world)
+    J = task.jacobian_at(state, world, e)
+    e_eval, J_eval = task.evaluate(state, world)
+    if J is None:
+        assert type(task).evaluate is not Task.evaluate
+        return
+    assert J.tobytes() == J_eval.tobytes() and e.tobytes() == e_eval.tobytes()
+
+
+_SAMPLE_TASKS = {
+    "center": lambda robot: make_task("center", robot, object="ball", camera="left"),
+    "com": lambda robot: make_task("com", robot),
+    "gripper_axis": lambda robot: make_task(
+        "gripper_axis", robot, gripper="right_gripper", object="cube"
+    ),
+    "orientation": lambda robot: make_task(
+        "orientation", robot, frame="right_gripper", target=(0.0, 0.0, 0.0)
+    ),
+    "position": lambda robot: make_task("position", robot, frame="right_gripper", target="cube"),
+    "posture": lambda robot: make_task("posture", robot, group="torso", target=0.0),
+    "vertical": lambda robot: make_task("vertical", robot, gripper="right_gripper"),
+    "walk": lambda robot: make_task("walk", robot, plan="path"),
+}
+
+
+def test_ndarray_dot_rounds_as_matmul_for_the_tasks_products():
+    """The tasks and the state use ndarray.dot for their small products (less dispatch than @):
+    on these shapes and layouts it must give @'s bits, or the rewrite would change results."""
+    import pinocchio as pin
+
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        J6 = rng.normal(size=(6, 30))
+        L = rng.normal(size=(2, 6))
+        assert (L @ J6).tobytes() == L.dot(J6).tobytes()  # center, gripper_axis
+        D, V = rng.normal(size=(2, 3)), rng.normal(size=(3, 6))
+        assert (D @ V @ J6).tobytes() == D.dot(V).dot(J6).tobytes()  # center, clamped
+        S = pin.skew(rng.normal(size=3))
+        assert (S @ J6[3:]).tobytes() == S.dot(J6[3:]).tobytes()  # position, grip frame
+        R = pin.SE3.Random().rotation  # column-major, as placements give it
+        p, a = rng.normal(size=3), rng.normal(size=3)
+        assert (R.T @ p).tobytes() == R.T.dot(p).tobytes()  # object_in_frame
+        Sz = pin.skew(R[:, 2])
+        assert (Sz @ a).tobytes() == Sz.dot(a).tobytes()  # vertical: z_rh × a
+        assert float(a @ R[:, 1]) == float(a.dot(R[:, 1]))
+        Jf, T = rng.normal(size=(6, 38)), rng.normal(size=(38, 30))
+        assert (Jf @ T).tobytes() == Jf.dot(T).tobytes()  # support_fixed
+        A, B = np.asfortranarray(rng.normal(size=(6, 6))), rng.normal(size=(6, 30))
+        assert (-A @ B).tobytes() == (-A).dot(B).tobytes()  # base_map
