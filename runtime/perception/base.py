@@ -42,10 +42,11 @@ import numpy as np
 from runtime.perception.detection import Detection
 from runtime.perception.errors import PerceptionError
 from runtime.perception.estimate import ObjectEstimate, ObjectSpec
-from runtime.perception.held import HELD_OUTCOMES, HeldConfig, HeldObject, Pose
+from runtime.perception.held import HeldConfig, HeldObject, Pose
 from runtime.perception.kalman import GaussianState
 from runtime.perception.noise import DelayLine, PerceptionNoise
 from runtime.perception.pinhole import CameraView
+from runtime.perception.stats import FrameCounts
 from runtime.perception.stereo import (
     StereoConfig,
     StereoPoint,
@@ -105,16 +106,13 @@ class Perception(ABC):
         }
         self._held: dict[str, HeldObject] = {}
         self.held_config = HeldConfig()
-        self._held_counts = {o.name: dict.fromkeys(HELD_OUTCOMES, 0) for o in objects}
         self._queue: DelayLine[_Frame | Future[_Frame]] = DelayLine()
         self._latest: dict[str, _Frame] = {}
         self._pixel_memo: dict[str, tuple[_Frame | None, dict[str, np.ndarray]]] = {}
         self._now = t0
         self._last_capture = -math.inf
         self._delivered: float | None = None
-        self._frames = self._dropped = 0
-        self._stereo_counts = {n: dict.fromkeys(("both", "one", "none"), 0) for n in names}
-        self._rejections: dict[str, dict[str, int]] = {n: {} for n in names}
+        self.counts = FrameCounts(names)  # for the summary
 
     # --- what a subclass provides ----------------------------------------------------------
     @abstractmethod
@@ -148,10 +146,10 @@ class Perception(ABC):
                 f"t = {max(self._last_capture, self._now)!r} s; time must not go backwards"
             )
         self._last_capture = t
-        self._frames += 1
         item: _Frame | Future[_Frame]
-        if self._rng.random() < self.noise.drop_rate:
-            self._dropped += 1
+        dropped = self._rng.random() < self.noise.drop_rate
+        self.counts.captured(dropped)
+        if dropped:
             item = _Frame(t, True)
         else:
             job = partial(self._process, t, views, truth, tuple(hidden), self._draw_noise())
@@ -171,8 +169,8 @@ class Perception(ABC):
             frame = item.result() if isinstance(item, Future) else item
             self._delivered = frame.t
             for name, track in self._tracks.items():
-                self._count(name, frame)
                 point = frame.points.get(name)
+                self.counts.delivered(name, frame.detections.get(name, ()), point)
                 held = self._held.get(name)
                 if held is not None:
                     self._deliver_held(name, held, frame, point)
@@ -218,7 +216,7 @@ class Perception(ABC):
             outcome = held.pixel(frame.t, view, uv, self.sigma_px, self.objects[name].radius)
         else:
             return
-        self._held_counts[name][outcome] += 1
+        self.counts.held(name, outcome)
 
     def pending(self) -> int:
         """Frames captured and not yet delivered to the filter."""
@@ -305,23 +303,15 @@ class Perception(ABC):
         """Counts for a run's summary, labelled with ``kind``."""
         return {
             "kind": self.kind,
-            "frames": self._frames,
-            "dropped": self._dropped,
+            "frames": self.counts.frames,
+            "dropped": self.counts.dropped,
             "noise": {
                 "pixel_sigma_px": self.noise.pixel_sigma,
                 "drop_rate": self.noise.drop_rate,
                 "latency_s": self.noise.latency,
                 "seed": self.noise.seed,
             },
-            "objects": {
-                n: {
-                    "stereo": dict(self._stereo_counts[n]),
-                    "rejected": dict(self._rejections[n]),
-                    "track": self._tracks[n].counts(),
-                    "held": dict(self._held_counts[n]),
-                }
-                for n in self._tracks
-            },
+            "objects": self.counts.objects({n: t.counts() for n, t in self._tracks.items()}),
         }
 
     # --- the shared pipeline ---------------------------------------------------------------
@@ -391,18 +381,6 @@ class Perception(ABC):
             self.stereo_config,
             [d.radius_px for d in dets],
         )
-
-    def _count(self, name: str, frame: _Frame) -> None:
-        """The summary's counts of a delivered frame, made on delivery: a frame still in the
-        camera worker when the run ends counts in neither mode (the counts stay the same)."""
-        ok = [d.ok for d in frame.detections.get(name, ())]
-        if not ok:
-            return
-        self._stereo_counts[name]["both" if all(ok) else "one" if any(ok) else "none"] += 1
-        point = frame.points.get(name)
-        if point is not None and not point.ok:
-            rej = self._rejections[name]
-            rej[point.status] = rej.get(point.status, 0) + 1
 
 
 def _monocular(
