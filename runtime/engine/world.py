@@ -113,17 +113,10 @@ class EngineWorld:
         return self.state.placement(name).translation  # a view of the pose: read at once
 
     def distance(self, a: str, b: str) -> float:
-        """‖a − b‖ (m), kept for the tick (two rules often watch the same pair); the points as
-        :meth:`_point` reads them and the norm as :func:`_norm` takes it, inlined."""
+        """‖a − b‖ (m), kept for the tick (two rules often watch the same pair)."""
         d = self._distances.get((a, b))
         if d is None:
-            estimates = self.estimates
-            est = estimates.get(a)
-            pa = est.position if est is not None else self._point(a)
-            est = estimates.get(b)
-            pb = est.position if est is not None else self._point(b)
-            x = pa - pb
-            d = self._distances[a, b] = math.sqrt(x.dot(x))
+            d = self._distances[a, b] = _norm(self._point(a) - self._point(b))
         return d
 
     def error(self, task: str) -> np.ndarray:

@@ -20,7 +20,6 @@ current stack (a :class:`~runtime.stack.stack.Stack` value), state and world.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Literal
@@ -35,7 +34,7 @@ from runtime.robots.state import KinematicState, group_q
 from runtime.solvers.hqp import hqp_solve
 from runtime.solvers.levels import Level
 from runtime.solvers.nullspace import FactorCache, NullspaceSolution, nullspace_decompose
-from runtime.stack.continuity import Switch
+from runtime.stack.continuity import Switch, continuity_term
 from runtime.stack.stack import Stack, StackError
 from runtime.tasks.base import Task
 from runtime.tasks.world import TaskWorld
@@ -195,9 +194,7 @@ class StackController:
             qdot_n = sol.qdot + decomposition.limit_term
 
         switch = self._switch(t, names, errors, levels, qdot_n)
-        last, mu = self.last_switch, config.smooth_rate
-        # continuity_term(last, t, μ) inlined: e^{−μ(t−τ)} δ, None without a switch or μ
-        d = None if last is None or not mu else math.exp(-mu * max(0.0, t - last.time)) * last.jump
+        d = continuity_term(self.last_switch, t, config.smooth_rate)
         qdot = qdot_n if d is None else qdot_n + d
         alpha = 1.0
         if hqp and d is not None:
