@@ -158,10 +158,8 @@ def _solve(
     Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
     k = n
     d2 = damping * damping
-    entries: list[tuple[tuple[tuple[int, ...], bytes], _Factors]] = []
     if cache is not None:
         cache.use(rcond, d2)
-        entries = cache._entries  # FactorCache.lookup and .store, inlined (called per level)
     reuse = cache is not None  # every level above this one came from the cache
     for i, (J, v) in enumerate(levels):
         if k == 0:  # no DoF left: this level (and every lower one) gets nothing
@@ -169,16 +167,11 @@ def _solve(
             if keep:
                 parts.append(np.zeros(n))
             continue
-        factors = None
-        if reuse:
-            key = (J.shape, J.tobytes())  # _key(J)
-            if i < len(entries) and entries[i][0] == key:
-                factors = entries[i][1]
+        factors = cache.lookup(i, J) if reuse and cache is not None else None
         if factors is None:
             factors = _factor(J if Z is None else J.dot(Z), Z, rcond, d2)  # A (m, k)
-            if reuse:  # store: every entry below this one depended on the one replaced
-                del entries[i:]
-                entries.append((key, factors))
+            if reuse and cache is not None:
+                cache.store(i, J, factors)
                 reuse = False
         r, U, scale, damped, W, null = factors
         if r:
