@@ -42,7 +42,8 @@ class HandPath:
 
     def position(self, t: float) -> np.ndarray:
         """Hand position (3,) at time ``t`` (s), world frame (m)."""
-        return self.origin + (self.amplitude * np.sin(self.rate * t + self.phase)).sum(axis=0)
+        # np.add.reduce over the terms: what ndarray.sum(axis=0) calls, without its wrapper
+        return self.origin + np.add.reduce(self.amplitude * np.sin(self.rate * t + self.phase), 0)
 
     def velocity(self, t: float) -> np.ndarray:
         """Hand velocity (3,) at time ``t`` (s), m/s."""

@@ -32,6 +32,9 @@ from runtime.sim.world import World
 
 __all__ = ["KinematicMode"]
 
+_BASE_AT_ORIGIN = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])  # position, quaternion (x, y, z, w)
+_BASE_AT_ORIGIN.setflags(write=False)
+
 
 class KinematicMode:
     """Joint references applied directly; the support foot stays fixed."""
@@ -101,11 +104,10 @@ class KinematicMode:
         self, actuated: np.ndarray, rates: np.ndarray | None, duration: float, t0: float
     ) -> float:
         q = self.q.copy()
-        targets = actuated.copy()
-        for gripper, (_, _, q_stop) in self.attached.items():
-            targets[self.gripper_slot[gripper]] = q_stop
-        q[self.actuated_q] = targets
-        q[:3], q[3:7] = 0.0, [0.0, 0.0, 0.0, 1.0]
+        q[self.actuated_q] = actuated
+        for gripper, (_, _, q_stop) in self.attached.items():  # a grasp stops its gripper
+            q[self.actuated_q[self.gripper_slot[gripper]]] = q_stop
+        q[:7] = _BASE_AT_ORIGIN
         sole_in_base = self._sole_pose(q, self.support_foot)
         base = self.support_pose * sole_in_base.inverse()
         q[:7] = pin.SE3ToXYZQUAT(base)

@@ -131,6 +131,7 @@ class Simulation:
             for o in objects
         }
         self.controlled = profile.joint_groups["controlled"]
+        self._controlled_shape = (len(self.controlled),)
         self._controlled_dofs = np.array(
             [self.world.model.joint(j).dofadr[0] for j in self.controlled], dtype=int
         )
@@ -236,9 +237,9 @@ class Simulation:
         self, x: np.ndarray, label: str, full_idx: np.ndarray, full: int | None = None
     ) -> np.ndarray:
         x = np.asarray(x, dtype=float)
-        full = self.robot.nq if full is None else full
-        if x.shape == (len(self.controlled),):
+        if x.shape == self._controlled_shape:
             return x.copy()
+        full = self.robot.nq if full is None else full
         if x.shape == (full,):
             return x[full_idx]
         raise SimulationError(

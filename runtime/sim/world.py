@@ -96,8 +96,11 @@ class World:
         return np.concatenate([R.T @ qvel[b : b + 3], qvel[b + 3 : b + 6], qvel[jm.qvel_of_v]])
 
     def set_q(self, q: np.ndarray) -> None:
-        """Write the robot configuration ``q`` (nq,) into ``qpos``."""
-        self.joint_map.to_mujoco_qpos(q, self.data.qpos)
+        """Write the robot configuration ``q`` (nq,) into ``qpos``.
+
+        ``joint_map.to_mujoco_qpos`` as one scatter through the gather of :meth:`q` (the same
+        copies: ``qpos[q_of_qpos[i]] = q[i]``)."""
+        self.data.qpos[self.q_of_qpos] = q
 
     def base_rotation(self) -> np.ndarray:
         """Base orientation (3, 3) from ``qpos``."""

@@ -46,3 +46,12 @@ def test_still_hand_does_not_move():
     path = hand_path(START, StillSpec(), 7, "ball")
     np.testing.assert_array_equal(path.position(10.0), START)
     np.testing.assert_array_equal(path.velocity(10.0), np.zeros(3))
+
+
+def test_position_is_the_formula_bit_for_bit():
+    """x(t) = origin + Σ_k a_k ⊙ sin(ω_k t + φ_k), summed as ndarray.sum(axis=0) sums it."""
+    path = hand_path(np.array([1.4, -0.35, 1.0]), DriftSpec(0.02, 0.05), 7, "ball")
+    for t in np.linspace(0.0, 60.0, 997):
+        terms = path.amplitude * np.sin(path.rate * t + path.phase)  # (K, 3)
+        expected = path.origin + terms.sum(axis=0)
+        assert path.position(float(t)).tobytes() == expected.tobytes()

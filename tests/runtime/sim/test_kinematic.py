@@ -165,6 +165,19 @@ def test_world_q_is_the_joint_maps_conversion(sim):
         assert q.tobytes() != world.q().tobytes()
 
 
+def test_world_set_q_writes_what_the_joint_map_writes(sim):
+    rng = np.random.default_rng(6)
+    world = sim.world
+    for _ in range(20):
+        start = rng.normal(size=world.data.qpos.shape)
+        q = rng.normal(size=sim.robot.nq)
+        expected = start.copy()
+        world.joint_map.to_mujoco_qpos(q, expected)
+        world.data.qpos[:] = start
+        world.set_q(q)
+        assert world.data.qpos.tobytes() == expected.tobytes()
+
+
 def test_base_frame_is_the_base_pose(sim):
     sim.step(half_sitting(sim))
     rotation, position = sim.world.base_frame()
