@@ -28,6 +28,7 @@ class DynamicMode:
     """MuJoCo physics at ``world.model.opt.timestep``."""
 
     name = "dynamic"
+    feeds_forward = True  # the servos take the references' rates (Simulation.step's velocities)
 
     def __init__(
         self,

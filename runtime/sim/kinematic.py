@@ -40,6 +40,7 @@ class KinematicMode:
     """Joint references applied directly; the support foot stays fixed."""
 
     name = "kinematic"
+    feeds_forward = False  # references applied as they are: Simulation.step builds no rates
 
     def __init__(self, world: World, hands: Mapping[str, HandPath], actuated_q: np.ndarray) -> None:
         self.world = world

@@ -206,7 +206,9 @@ class Simulation:
             rates = self._controlled(velocities, "velocities", self.controlled_v, self.robot.nv)
         for name, command in (grippers or {}).items():
             self.open(name) if command == "open" else self.close(name)
-        previous = np.array([d.reference for d in self.grippers.values()])
+        if not self.mode.feeds_forward:  # the kinematic mode applies references, not rates
+            rates = None
+        previous = None if rates is None else [d.reference for d in self.grippers.values()]
         gripper_refs = np.array([d.advance(duration) for d in self.grippers.values()])
         if support is None:
             support = self._measured_support()
@@ -216,7 +218,7 @@ class Simulation:
             controlled = self.stabilizer.correct(self, controlled)
         actuated = np.concatenate([controlled, gripper_refs])
         if rates is not None:
-            rates = np.concatenate([rates, (gripper_refs - previous) / duration])
+            rates = np.concatenate([rates, (gripper_refs - np.array(previous)) / duration])
         if isinstance(self.mode, KinematicMode):
             self.mode.anchor(self.support_foot)
         self.t += self.mode.advance(actuated, rates, duration, self.t)
