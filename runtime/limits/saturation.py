@@ -26,12 +26,16 @@ def saturate_below_top(
 ) -> tuple[np.ndarray, float]:
     """(q̇ (n,), α): ``qdot`` with its part below ``top`` scaled by α to respect ``vmax`` (n,)."""
     qdot, top, vmax = np.asarray(qdot, float), np.asarray(top, float), np.asarray(vmax, float)
-    if (np.abs(qdot) <= vmax).all():  # the usual case, in two numpy calls
+    if np.logical_and.reduce(np.abs(qdot) <= vmax):  # the usual case (what ndarray.all calls)
         return qdot, 1.0
     d = qdot - top
+    moving = np.flatnonzero(np.abs(d) > 1e-12)
     alpha = 1.0
-    for j in np.flatnonzero(np.abs(d) > 1e-12):
-        room = vmax[j] - np.sign(d[j]) * top[j]  # how far the top part leaves before the limit
-        alpha = min(alpha, max(0.0, room / abs(d[j])))
+    if moving.size:
+        dj = d[moving]
+        # per joint j: room_j = vmax_j − sign(d_j)·top_j, how far the top part leaves before the
+        # limit; α_j = max(0, room_j/|d_j|) (0 for NaN, as Python's max(0.0, ·) gives it)
+        ratio = (vmax[moving] - np.sign(dj) * top[moving]) / np.abs(dj)
+        alpha = min(alpha, float(np.where(ratio > 0.0, ratio, 0.0).min()))
     out = np.clip(top + alpha * d, -vmax, vmax)
     return out, alpha
