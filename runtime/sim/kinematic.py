@@ -145,10 +145,11 @@ class KinematicMode:
 
     def _grasping(self) -> bool:
         """Whether a gripper is closing on nothing yet (what :meth:`_attach_on_contact` tests)."""
-        return any(
-            self.closing.get(gripper, False) and gripper not in self.attached
-            for gripper in self.world.jaws
-        )
+        closing, attached = self.closing, self.attached  # a loop: any() of a generator costs 2 µs
+        for gripper in self.world.jaws:
+            if closing.get(gripper, False) and gripper not in attached:
+                return True
+        return False
 
     def _attach_on_contact(self) -> None:
         w = self.world
