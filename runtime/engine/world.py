@@ -132,8 +132,8 @@ class EngineWorld:
         return _norm(self.error(task))
 
     def approaching_limit(self, group: str, within: float) -> bool:
-        """:func:`~runtime.limits.joint_limits.is_approaching_limit`: the limits' ``approaching``
-        on the group's columns, those looked up once per group."""
+        """Whether q + q̇·T of a joint of ``group`` passes its threshold (the limits'
+        ``approaching`` on the group's columns, looked up once per group)."""
         columns = self._columns.get(group)
         if columns is None:
             columns = self._columns[group] = group_columns(self.robot, group)

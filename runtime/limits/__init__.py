@@ -6,7 +6,6 @@ from runtime.limits.joint_limits import (
     LimitPrediction,
     approaching_limit,
     controlled_limits,
-    is_approaching_limit,
 )
 from runtime.limits.saturation import saturate_below_top
 from runtime.limits.velocity_bounds import velocity_bounds
@@ -17,7 +16,6 @@ __all__ = [
     "LimitPrediction",
     "approaching_limit",
     "controlled_limits",
-    "is_approaching_limit",
     "saturate_below_top",
     "velocity_bounds",
 ]

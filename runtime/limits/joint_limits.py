@@ -28,7 +28,6 @@ __all__ = [
     "LimitPrediction",
     "approaching_limit",
     "controlled_limits",
-    "is_approaching_limit",
 ]
 
 
@@ -204,15 +203,3 @@ def approaching_limit(
     """``approaching_limit(group, within: T)`` of the language: q + q̇·T of any joint of
     ``group`` beyond its activation threshold (q, q̇ over the controlled joints, (nc,))."""
     return limits.predict(q, qdot, within, group_columns(robot, group))
-
-
-def is_approaching_limit(
-    robot: RobotModel,
-    limits: JointLimits,
-    q: np.ndarray,
-    qdot: np.ndarray,
-    group: str,
-    within: float,
-) -> bool:
-    """``bool(approaching_limit(...))``, without building the prediction."""
-    return limits.approaching(q, qdot, within, group_columns(robot, group))

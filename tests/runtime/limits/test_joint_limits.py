@@ -10,7 +10,6 @@ from runtime.limits import (
     JointLimits,
     approaching_limit,
     controlled_limits,
-    is_approaching_limit,
     velocity_bounds,
 )
 from runtime.robots.model import load_robot
@@ -93,8 +92,9 @@ def test_prediction_of_a_group(robot, limits):
     assert pred.thresholds[0] == pytest.approx(hi)
     assert pred.predicted[0] == pytest.approx(hi + 0.1)
     assert not approaching_limit(robot, limits, q, qdot, "torso", within=0.2)
-    assert is_approaching_limit(robot, limits, q, qdot, "neck", within=0.2)
-    assert not is_approaching_limit(robot, limits, q, qdot, "neck", within=0.05)
+    neck_columns = group_columns(robot, "neck")
+    assert limits.approaching(q, qdot, 0.2, neck_columns)
+    assert not limits.approaching(q, qdot, 0.05, neck_columns)
 
 
 def test_a_joint_beyond_its_threshold_is_approaching_even_moving_back(robot, limits):
