@@ -223,7 +223,7 @@ class StackController:
         tasks, gains = self.tasks, self.gains
         # errors a rule already read this tick (the engine's world), the same function of the
         # same state: each task's e is computed once per tick
-        known: Mapping[str, np.ndarray] = getattr(world, "known_errors", None) or {}
+        known = world.known_errors
         for name in names:
             task = tasks[name]
             e_known = known.get(name)

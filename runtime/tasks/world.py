@@ -39,6 +39,12 @@ class TaskWorld(Protocol):
         """The walking plan's leg references q_leg*, q̇_leg* at the current time."""
         ...
 
+    @property
+    def known_errors(self) -> Mapping[str, np.ndarray]:
+        """Task errors e (m,) already computed this tick for this state (a rule read them),
+        by task name; the controller reuses them instead of computing them again."""
+        ...
+
 
 @dataclass(frozen=True)
 class StaticWorld:
@@ -47,6 +53,7 @@ class StaticWorld:
     objects: Mapping[str, np.ndarray] = field(default_factory=dict)  # name -> (3,) m, world
     legs: Mapping[str, LegReference] = field(default_factory=dict)  # plan -> reference
     time: float = 0.0  # s
+    known_errors: Mapping[str, np.ndarray] = field(default_factory=dict)  # none, by default
 
     def object_position(self, name: str) -> np.ndarray:
         try:
