@@ -25,7 +25,9 @@ Measurements captured while held refine p_g with the gripper's pose at their cap
   to the hand, the depth along its line of sight becomes observable too.
 
 Each is gated (χ²₃, χ²₂ at 99.9 %); a gated one is only counted. Measurements captured before
-the grasp began are not used for it (``before_grasp``). On release the world track restarts from
+the grasp began are not used for it (``before_grasp``), nor those with no gripper pose kept for
+their capture time (``no_pose``), nor an image point when the held estimate is not in front of
+that camera (``behind``). On release the world track restarts from
 the held estimate (:meth:`HeldObject.world_state`).
 """
 
@@ -41,7 +43,7 @@ from runtime.perception.pinhole import CameraView
 
 __all__ = ["HELD_OUTCOMES", "HeldConfig", "HeldObject", "Pose"]
 
-HELD_OUTCOMES = ("stereo", "monocular", "gated", "before_grasp", "no_pose")
+HELD_OUTCOMES = ("stereo", "monocular", "gated", "before_grasp", "no_pose", "behind")
 
 Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the gripper, world
 
@@ -166,7 +168,7 @@ class HeldObject:
         Rg, o = pose
         p = o + Rg @ self.p_g
         if not view.to_camera(p)[2] > r + 0.01:
-            return self._count("no_pose")
+            return self._count("behind")  # the held estimate is not in front of that camera
         h, J = view.project_with_jacobian(p, r)  # (2,), (2, 3) with respect to p (world)
         H = J @ Rg  # (2, 3) with respect to p_g
         return self._update(t, uv - h, H, sigma_px**2 * np.eye(2), self.config.gate_d2_pixel)

@@ -85,8 +85,11 @@ def test_outliers_and_frames_before_the_grasp_are_only_counted():
     assert held.pixel(-0.05, left, left.project(_world(0.0), RADIUS), 1.0, RADIUS) == (
         "before_grasp"
     )
+    back = stereo_pair(head_rotation=Rotation.from_euler("z", math.pi).as_matrix())["left"]
+    assert held.pixel(0.1, back, np.array([160.0, 120.0]), 1.0, RADIUS) == "behind"
     assert np.array_equal(held.p_g, before)
     assert held.counts["gated"] == 1 and held.counts["before_grasp"] == 1
+    assert held.counts["behind"] == 1
     assert held.last_seen == -math.inf
 
 
