@@ -15,6 +15,10 @@ a singular level stays finite. With ``damping`` δ > 0, the kept directions use 
 σ/(σ² + δ²) (damped least squares); the null space is still the exact complement of the kept
 directions, so lower levels never disturb higher ones.
 
+The recursion runs compiled, in :mod:`runtime.solvers.eq1_kernel` (one call for the whole
+stack: at this size each numpy call would cost more than its arithmetic); this module checks
+and stacks the levels and names what went wrong.
+
 A :class:`FactorCache` kept from one call to the next skips the SVDs (and the ranks and damped
 inverses made from them) of leading levels that did not change (constant Jacobians such as the
 walk's and the postures', on an unchanged null space): the factors are those the SVD gave for
@@ -26,11 +30,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import lapack
 
+from runtime.solvers.eq1_kernel import eq1
 from runtime.solvers.levels import Level, SolverError, check_levels
 
 __all__ = ["FactorCache", "NullspaceSolution", "nullspace_decompose", "nullspace_solve"]
@@ -59,6 +63,8 @@ class NullspaceSolution:
 
 
 def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Full SVD A = U S Vᵀ by LAPACK's divide and conquer, the QR iteration if it fails (the
+    hierarchy of QPs' ranks and null spaces)."""
     U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
     if info != 0:  # divide-and-conquer did not converge: fall back to the QR-iteration SVD
         U, s, Vt, info = lapack.dgesvd(A, compute_uv=1, full_matrices=1)
@@ -72,73 +78,76 @@ class FactorCache:
 
     A level whose Jacobian is constant (a posture, the walk's selection matrix) projected on a
     null space that is itself unchanged gives the same Aᵢ = JᵢZᵢ₋₁, hence the same factors, tick
-    after tick. Entry i holds Jᵢ and its :class:`_Factors` and is valid only while J₀ … Jᵢ all
-    equal the ones stored (compared bit for bit every call, so it never goes stale) and the
-    solve's ``rcond`` and damping are those the factors were made with: the first level that
-    differs is factored afresh and ends the reuse for that call. The arrays handed out are
-    read-only. One cache serves one caller (a controller), not several stacks at once.
+    after tick. Entry i holds Jᵢ and its factors and is valid only while J₀ … Jᵢ all equal the
+    ones stored (compared bit for bit every call, in :func:`~runtime.solvers.eq1_kernel.eq1`,
+    so it never goes stale) and the solve's ``rcond`` and damping are those the factors were
+    made with: the first level that differs is factored afresh and ends the reuse for that call.
+    One cache serves one caller (a controller), not several stacks at once. Its arrays grow to
+    the largest stack it has seen.
     """
 
     def __init__(self) -> None:
-        self._entries: list[tuple[tuple[tuple[int, ...], bytes], _Factors]] = []
         self._settings: tuple[float, float] | None = None  # (rcond, δ²) of the entries
+        self._shape = (0, 0, 0)  # (levels, rows of the largest, n) the arrays hold
+        self.count = np.zeros(1, np.int64)  # leading levels stored
+        self.stacked = _Stacked()  # the levels of each call, stacked in buffers kept here
+        self._allocate(0, 0, 0)
 
-    def use(self, rcond: float, d2: float) -> None:
-        """Start a solve with these settings (the entries are dropped if they were others)."""
+    def _allocate(self, levels: int, rows: int, n: int) -> None:
+        self._shape = (levels, rows, n)
+        self.count[0] = 0
+        self.J = np.zeros((levels, rows, n))  # (L, m_max, n)
+        self.m = np.zeros(levels, np.int64)
+        self.rank = np.zeros(levels, np.int64)
+        self.k = np.zeros(levels, np.int64)
+        self.U = np.zeros((levels, rows, rows))  # (L, m_max, m_max)
+        self.scale = np.zeros((levels, rows))  # (L, m_max)
+        self.W = np.zeros((levels, n, n))  # (L, n, n)
+
+    def use(self, rcond: float, d2: float, levels: int, rows: int, n: int) -> None:
+        """Start a solve with these settings and sizes (the entries are dropped if the
+        settings changed; the arrays grow, emptied, if the stack does not fit)."""
         if self._settings != (rcond, d2):
-            self._entries.clear()
+            self.count[0] = 0
             self._settings = (rcond, d2)
+        L, M, N = self._shape
+        if levels > L or rows > M or n != N:
+            self._allocate(max(levels, L), max(rows, M), n)
 
-    def lookup(self, i: int, J: np.ndarray) -> _Factors | None:
-        """The stored factors of level i if J is bit for bit its stored Jacobian, else None."""
-        if i >= len(self._entries):
-            return None
-        key, factors = self._entries[i]
-        return factors if key == _key(J) else None
-
-    def store(self, i: int, J: np.ndarray, factors: _Factors) -> None:
-        """Level i's factors (every entry below it is dropped: they depend on this one)."""
-        del self._entries[i:]
-        self._entries.append((_key(J), factors))
+    def arrays(self) -> tuple[np.ndarray, ...]:
+        """What the kernel reads and updates, in its argument order."""
+        return self.count, self.J, self.m, self.rank, self.k, self.U, self.scale, self.W
 
 
-class _Factors(NamedTuple):
-    """What a level needs of the SVD A = U S Vᵀ (A (m, k)) of its projected Jacobian, with
-    r = #{σ > tol} kept directions (read-only views of LAPACK's arrays)."""
+class _Stacked:
+    """The levels' rows stacked for the kernel: J (M, n), v (M,), offsets (L + 1,), in
+    buffers kept from call to call (they grow to the largest stack seen)."""
 
-    rank: int  # r
-    U: np.ndarray  # (m, r) U_r
-    scale: np.ndarray  # (r,): σ/(σ² + δ²) when damped (multiplies), else σ (divides)
-    damped: bool
-    W: np.ndarray  # (n, r) Z V_r: the kept directions in joint space
-    null: np.ndarray  # (n, k - r) Z V_{r:}: the null space left
+    def __init__(self) -> None:
+        self.J = np.zeros((0, 0))
+        self.v = np.zeros(0)
+
+    def fill(
+        self, levels: Sequence[Level], n: int
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """J (M, n), v (M,) and offsets (L + 1,) of ``levels``, and the rows of the largest."""
+        offsets, rows, widest = [0], 0, 0
+        for J, _ in levels:
+            m = J.shape[0]
+            rows += m
+            offsets.append(rows)
+            widest = max(widest, m)
+        if rows > self.J.shape[0] or self.J.shape[1] != n:
+            self.J = np.zeros((max(rows, 2 * self.J.shape[0]), n))
+            self.v = np.zeros(self.J.shape[0])
+        J_all, v_all = self.J[:rows], self.v[:rows]
+        if levels:
+            np.concatenate([J for J, _ in levels], out=J_all)
+            np.concatenate([v for _, v in levels], out=v_all)
+        return J_all, v_all, np.array(offsets), widest
 
 
-def _key(J: np.ndarray) -> tuple[tuple[int, ...], bytes]:
-    """J's shape and bytes: equal keys, bitwise-equal float64 matrices (0.3 µs for 12×30)."""
-    return J.shape, J.tobytes()
-
-
-def _factor(A: np.ndarray, Z: np.ndarray | None, rcond: float, d2: float) -> _Factors:
-    """The factors of A (m, k) on the null basis Z (n, k) (None: the identity, V itself).
-
-    σ ≤ tol = rcond·max(1, σ₁) are truncated; SolverError if a σ is not finite."""
-    U, s, Vt, info = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
-    if info:
-        U, s, Vt = _svd(A)
-    W = Vt.T if Z is None else Z.dot(Vt.T)  # (n, k)
-    sv = s.tolist()  # a Python loop beats numpy's call overhead on a dozen values
-    if not math.isfinite(sum(sv)):
-        raise SolverError("non-finite singular values")  # _checked_solve names the level
-    tol = rcond * max(1.0, sv[0]) if sv else 0.0
-    r = 0
-    while r < len(sv) and sv[r] > tol:  # s is sorted, largest first
-        r += 1
-    # the damped inverse σ/(σ² + δ²) (a multiplier), or σ itself (a divisor)
-    scale = np.array([x / (x * x + d2) for x in sv[:r]]) if d2 else s[:r].copy()
-    for a in (U, scale, W):
-        a.setflags(write=False)
-    return _Factors(r, U[:, :r], scale, bool(d2), W[:, :r], W[:, r:])
+_NO_CACHE = FactorCache()  # never used (use_cache False): the kernel's arguments
 
 
 def _solve(
@@ -146,51 +155,15 @@ def _solve(
     damping: float,
     rcond: float,
     n: int,
-    keep: bool,
     cache: FactorCache | None = None,
-) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
-    # Written for few numpy calls per level: at this size each call costs more than its flops.
-    # The products are ndarray.dot: the BLAS calls @ makes for these shapes and layouts (the
-    # same bits: tests/runtime/solvers/test_nullspace.py), without matmul's dispatch.
-    qdot = np.zeros(n)
-    parts: list[np.ndarray] = []
-    ranks: list[int] = []
-    Z: np.ndarray | None = None  # None stands for the identity (nothing projected yet)
-    k = n
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    stacked = cache.stacked if cache is not None else _Stacked()
+    J_all, v_all, offsets, widest = stacked.fill(levels, n)
     d2 = damping * damping
     if cache is not None:
-        cache.use(rcond, d2)
-    reuse = cache is not None  # every level above this one came from the cache
-    for i, (J, v) in enumerate(levels):
-        if k == 0:  # no DoF left: this level (and every lower one) gets nothing
-            ranks.append(0)
-            if keep:
-                parts.append(np.zeros(n))
-            continue
-        factors = cache.lookup(i, J) if reuse and cache is not None else None
-        if factors is None:
-            factors = _factor(J if Z is None else J.dot(Z), Z, rcond, d2)  # A (m, k)
-            if reuse and cache is not None:
-                cache.store(i, J, factors)
-                reuse = False
-        r, U, scale, damped, W, null = factors
-        if r:
-            residual = v if Z is None else v - J.dot(qdot)  # (m,); q̇ = 0 before level one
-            c = residual.dot(U)  # (r,)
-            if damped:
-                c *= scale
-            else:
-                c /= scale
-            dq = W.dot(c)  # (n,)
-            qdot += dq
-        else:
-            dq = np.zeros(n)
-        if keep:
-            parts.append(dq)
-        ranks.append(r)
-        Z = null  # (n, k - r)
-        k -= r
-    return qdot, parts, ranks, Z
+        cache.use(rcond, d2, len(levels), widest, n)
+    store = cache if cache is not None else _NO_CACHE
+    return eq1(J_all, v_all, offsets, d2, rcond, cache is not None, *store.arrays())
 
 
 def _checked_solve(
@@ -198,20 +171,22 @@ def _checked_solve(
     damping: float,
     rcond: float,
     n: int,
-    keep: bool,
     cache: FactorCache | None = None,
-) -> tuple[np.ndarray, list[np.ndarray], list[int], np.ndarray | None]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """_solve, checking finiteness once at the end (cheap) and naming the culprit level only if
-    something is not finite (a NaN may also make LAPACK fail on the way)."""
+    something is not finite (LAPACK refuses a NaN on the way) or the SVD failed."""
+    failure = None
     try:
-        out = _solve(levels, damping, rcond, n, keep, cache)
+        out = _solve(levels, damping, rcond, n, cache)
         if math.isfinite(out[0].sum()):
             return out
-    except SolverError:
-        pass
+    except np.linalg.LinAlgError as exc:  # a NaN or an infinity, or an SVD that did not converge
+        failure = exc
     for i, (J, v) in enumerate(levels):
         if not (np.isfinite(J).all() and np.isfinite(v).all()):
             raise SolverError(f"level {i}: J or v has a NaN or an infinity")
+    if failure is not None:
+        raise SolverError(f"eq. (1): the SVD of a projected Jacobian failed ({failure})")
     raise SolverError("eq. (1) produced a non-finite q̇; raise `damping` or `rcond`")
 
 
@@ -226,7 +201,7 @@ def nullspace_solve(
     if damping < 0:
         raise SolverError(f"damping must be ≥ 0, got {damping}")
     checked, n = check_levels(levels, finite=False)
-    return _checked_solve(checked, damping, rcond, n, keep=False)[0]
+    return _checked_solve(checked, damping, rcond, n)[0]
 
 
 def nullspace_decompose(
@@ -253,7 +228,5 @@ def nullspace_decompose(
         checked = levels
     else:
         checked, n = check_levels(levels, n, finite=False)
-    qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, True, cache)
-    basis = np.eye(n) if Z is None else Z
-    stacked = np.array(parts) if parts else np.zeros((0, n))
-    return NullspaceSolution(qdot, stacked, tuple(ranks), basis)
+    qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, cache)
+    return NullspaceSolution(qdot, parts, tuple(ranks.tolist()), Z)

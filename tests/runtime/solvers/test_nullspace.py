@@ -187,11 +187,17 @@ def test_factor_cache_gives_the_same_solution_bit_for_bit():
     assert _bits(nullspace_decompose(levels, cache=cache)) == _bits(nullspace_decompose(levels))
 
 
-def test_factors_in_the_cache_cannot_be_written():
+def test_what_a_solve_returns_shares_nothing_with_the_cache():
+    """Writing into a solution (its null basis, its parts) leaves the cached factors intact:
+    the next solve is still the fresh one, bit for bit."""
     cache = FactorCache()
-    sol = nullspace_decompose([(np.eye(3)[:2], np.ones(2))], cache=cache)
-    with pytest.raises(ValueError, match="read-only"):
-        sol.null_basis[0, 0] = 1.0
+    levels = [(np.eye(3)[:1], np.ones(1)), (np.eye(3)[1:2], np.ones(1))]
+    for _ in range(3):
+        sol = nullspace_decompose(levels, cache=cache)
+        sol.null_basis[:] = 7.0
+        sol.parts[:] = 7.0
+        sol.qdot[:] = 7.0
+    assert _bits(nullspace_decompose(levels, cache=cache)) == _bits(nullspace_decompose(levels))
 
 
 def test_factor_cache_follows_a_change_of_damping_or_rcond():
@@ -215,29 +221,29 @@ def test_trusted_levels_give_the_checked_solution_bit_for_bit(seed):
     assert trusted.null_basis.tobytes() == checked.null_basis.tobytes()
 
 
-def test_ndarray_dot_is_matmul_for_the_solvers_shapes_and_layouts():
-    """_solve's products use ndarray.dot: for its operands (J (m, n) C-ordered, the null bases
-    Z (n, k), views of LAPACK's F-ordered Vᵀ products, U_r and W_r views) it must round as @
-    does, bit for bit, or the solution would change with the rewrite."""
-    from scipy.linalg import lapack
+def test_the_cache_compares_bits_not_values():
+    """−0.0 == 0.0 as floats, but a level stored with one is not reused for the other: the
+    solve with the cache stays the fresh one bit for bit whatever the signs of zeros."""
+    rng = np.random.default_rng(8)
+    J = np.hstack([np.eye(3), np.zeros((3, 3))])
+    negative = J.copy()
+    negative[0, 4] = -0.0
+    lower = (rng.normal(size=(2, 6)), rng.normal(size=2))
+    cache = FactorCache()
+    for top in (J, negative, J, negative):
+        levels = [(top, np.ones(3)), lower]
+        assert _bits(nullspace_decompose(levels, 1e-3, cache=cache)) == _bits(
+            nullspace_decompose(levels, 1e-3)
+        )
 
-    rng = np.random.default_rng(11)
-    n = 30
-    for _ in range(200):
-        Z, k, qdot = None, n, rng.normal(size=n)
-        for m in (12, 2, 2, 2, 3, 7):
-            J = rng.normal(size=(m, n))
-            A = J if Z is None else J @ Z
-            if Z is not None:
-                assert A.tobytes() == J.dot(Z).tobytes()
-                assert (J @ qdot).tobytes() == J.dot(qdot).tobytes()
-            U, _, Vt, _ = lapack.dgesdd(A, compute_uv=1, full_matrices=1)
-            W = Vt.T if Z is None else Z @ Vt.T
-            if Z is not None:
-                assert W.tobytes() == Z.dot(Vt.T).tobytes()
-            r = min(m, k)
-            residual = rng.normal(size=m)
-            c = residual @ U[:, :r]
-            assert c.tobytes() == residual.dot(U[:, :r]).tobytes()
-            assert (W[:, :r] @ c).tobytes() == W[:, :r].dot(c).tobytes()
-            Z, k = W[:, r:], k - r
+
+def test_a_stack_that_grows_and_shrinks_reuses_one_cache():
+    """The cache's arrays grow with the stack (more levels, wider levels) and still serve a
+    smaller one: each solve equals the fresh one."""
+    rng = np.random.default_rng(9)
+    cache = FactorCache()
+    for sizes in ([2], [2, 3], [6, 1, 1, 4], [2], [12, 2, 2, 7], [1]):
+        levels = [(rng.normal(size=(m, 20)), rng.normal(size=m)) for m in sizes]
+        assert _bits(nullspace_decompose(levels, 1e-3, cache=cache)) == _bits(
+            nullspace_decompose(levels, 1e-3)
+        )
