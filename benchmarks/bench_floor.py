@@ -7,8 +7,8 @@ Runs ``MISSION`` (default: the showcase) three times in one process, with no vid
 or plots:
 
 1. **counted**: every module-level function of Pinocchio, every ``mujoco.mj_*`` function, the
-   ``numpy.linalg`` solvers and the LAPACK drivers called as ``scipy.linalg.lapack.<name>``
-   are wrapped; during :meth:`Engine.tick` (the control loop, not the
+   ``numpy.linalg`` solvers, the LAPACK drivers called as ``scipy.linalg.lapack.<name>`` and
+   the project's own compiled (numba) kernels (``COMPILED``) are wrapped; during :meth:`Engine.tick` (the control loop, not the
    setup) each call is counted and the arguments of its first few calls are kept;
 2. **profiled**: ``sys.setprofile`` counts the Python function calls and the C calls the loop
    makes;
@@ -46,12 +46,14 @@ from scipy.linalg import lapack
 import sotlang
 from runtime.engine import RunOptions, run_mission
 from runtime.engine.engine import Engine
+from runtime.solvers import nullspace
 from sotlang.compiler import compile_mission
 
 SHOWCASE = Path(__file__).resolve().parents[1] / "missions" / "grasp_while_walking.sot"
 LINALG = ("solve", "svd", "inv", "pinv", "lstsq", "eigh", "eigvalsh", "cholesky", "qr", "norm")
 LAPACK = ("dgesdd", "dgesvd", "dgesv", "dposv", "dpotrf", "dgeqrf")  # as ``lapack.<name>`` only
 SAMPLES = 3  # arguments kept per function (its first calls in the loop)
+COMPILED = ((nullspace, "eq1"),)  # (module that calls it, name): the project's numba kernels
 
 
 class NativeCounter:
@@ -76,6 +78,8 @@ class NativeCounter:
             yield np.linalg, name, f"np.linalg.{name}"
         for name in LAPACK:
             yield lapack, name, f"scipy lapack.{name}"
+        for module, name in COMPILED:  # the project's own compiled kernels (numba)
+            yield module, name, f"{module.__name__.rsplit('.', 1)[-1]}.{name} (numba)"
 
     def install(self) -> None:
         for owner, attr, label in self.entry_points():

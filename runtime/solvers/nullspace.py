@@ -37,7 +37,13 @@ from scipy.linalg import lapack
 from runtime.solvers.eq1_kernel import eq1
 from runtime.solvers.levels import Level, SolverError, check_levels
 
-__all__ = ["FactorCache", "NullspaceSolution", "nullspace_decompose", "nullspace_solve"]
+__all__ = [
+    "FactorCache",
+    "NullspaceSolution",
+    "nullspace_decompose",
+    "nullspace_solve",
+    "prepare_kernel",
+]
 
 RCOND = 1e-10
 
@@ -230,3 +236,9 @@ def nullspace_decompose(
         checked, n = check_levels(levels, n, finite=False)
     qdot, parts, ranks, Z = _checked_solve(checked, damping, rcond, n, cache)
     return NullspaceSolution(qdot, parts, tuple(ranks.tolist()), Z)
+
+
+def prepare_kernel(n: int = 1) -> None:
+    """Load (or compile, the first time on a machine) the compiled eq. (1) with a solve of one
+    level: a controller calls it when it is built, so that a run's first tick does not."""
+    nullspace_decompose([(np.ones((1, n)), np.ones(1))], n=n, cache=FactorCache())

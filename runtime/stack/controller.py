@@ -33,7 +33,12 @@ from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState, group_q
 from runtime.solvers.hqp import hqp_solve
 from runtime.solvers.levels import Level
-from runtime.solvers.nullspace import FactorCache, NullspaceSolution, nullspace_decompose
+from runtime.solvers.nullspace import (
+    FactorCache,
+    NullspaceSolution,
+    nullspace_decompose,
+    prepare_kernel,
+)
 from runtime.stack.continuity import Switch, continuity_term
 from runtime.stack.stack import Stack, StackError
 from runtime.tasks.base import Task
@@ -151,6 +156,7 @@ class StackController:
         self._zeros = np.zeros(self._nc)
         self._zeros.setflags(write=False)
         self._factors = FactorCache()  # SVDs of the unchanged leading levels, checked each tick
+        prepare_kernel(self._nc)  # eq. (1)'s compiled code loaded now, not at the first tick
         self.last_qdot = np.zeros(self._nc)  # q̇(τ⁻) of the next switch; the robot starts at rest
         self.last_switch: Switch | None = None
         self._last_key: tuple[tuple[str, ...], tuple[float, ...]] | None = None
