@@ -8,8 +8,9 @@ or plots:
 
 1. **counted**: every module-level function of Pinocchio, every ``mujoco.mj_*`` function, the
    ``numpy.linalg`` solvers, the LAPACK drivers called as ``scipy.linalg.lapack.<name>`` and
-   the project's own compiled (numba) kernels (``COMPILED``) are wrapped; during :meth:`Engine.tick` (the control loop, not the
-   setup) each call is counted and the arguments of its first few calls are kept;
+   the project's own compiled (numba) kernels (``COMPILED``) are wrapped; during
+   :meth:`Engine.tick` (the control loop, not the setup) each call is counted and the
+   arguments of its first few calls are kept;
 2. **profiled**: ``sys.setprofile`` counts the Python function calls and the C calls the loop
    makes;
 3. **plain**: the run as ``sotlang run`` makes it, for its real-time factor and the control
