@@ -142,7 +142,7 @@ class Engine:
         if self.viewer is not None:
             self.viewer.update(self.t + self.dt)
         tick_ms = 1e3 * (time.perf_counter() - start)
-        self.on_tick(self._log_row.build(t, state, result, gait, solve_ms, tick_ms))
+        self._log_row.build(t, state, result, gait, solve_ms, tick_ms, self.on_tick)
         self.k += 1
         self._judge(effects)
 

@@ -5,28 +5,48 @@ quaternion x, y, z, w), the support phase, which tasks are active and their erro
 inactive), each object's true and estimated position, its estimate in each gripper's frame, and
 per camera the measured image point (written at the tick its frame reached the filter) and the
 estimate projected in the real camera; the solver's and the tick's wall times.
+
+A tick gathers only the row's *raw* values (:meth:`LogRow.values`): ``base`` is derived from
+``q``, each ``pixel_estimate/<camera>/<object>`` from the cameras' MuJoCo frames and each
+``object/<name>/in/<gripper frame>`` from the gripper's placement (kept in private channels, not
+saved) and the estimate, over all rows at once when the log is read or
+saved (:mod:`runtime.engine.derived`, :meth:`TickLog.derive <runtime.io.ticklog.TickLog.derive>`).
+When the listener is a :class:`~runtime.engine.recorder.Recorder`'s ``tick``, the values go
+straight into its log's column buffers (no dict); any other listener gets the row as a dict.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from functools import partial
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pinocchio as pin
 
+from runtime.engine import derived
+from runtime.engine.recorder import Recorder
+from runtime.io.ticklog import TickLog
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
-from runtime.sim.cameras import optical_frame
 from runtime.stack.controller import TickResult
 from runtime.walking.reference import LegReference
 
 if TYPE_CHECKING:
     from runtime.engine.engine import Engine
 
-__all__ = ["NAN2", "LogRow"]
+__all__ = ["CAMERA_POSITIONS", "CAMERA_XMATS", "NAN2", "LogRow"]
 
 SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
+# private channels (not saved): the MuJoCo frames of all cameras, (n_cam, 9) and (n_cam, 3) m,
+# as data.cam_xmat and data.cam_xpos hold them; each logged gripper's placement (4, 4)
+CAMERA_XMATS = "private/cameras/xmat"
+CAMERA_POSITIONS = "private/cameras/position"
+
+
+def gripper_channel(gripper: str) -> str:
+    """The private channel of a gripper frame's placement (homogeneous (4, 4), m)."""
+    return f"private/gripper/{gripper}"
 
 
 def _nan(n: int) -> np.ndarray:
@@ -47,7 +67,8 @@ class _ObjectChannels:
     world: str
     estimate: str
     in_grippers: tuple[str, ...]  # in the order of LogRow.grip_frames
-    pixels: tuple[tuple[str, str], ...]  # (measured, projected estimate) per camera of the plan
+    pixels: tuple[str, ...]  # measured image point, per camera of the plan
+    projected: tuple[str, ...]  # estimate projected (derived), per camera of the plan
 
     @classmethod
     def of(cls, name: str, grippers: list[str], cameras: tuple[str, ...]) -> _ObjectChannels:
@@ -56,12 +77,14 @@ class _ObjectChannels:
             ch.object_world(name),
             ch.object_estimate(name),
             tuple(ch.object_in_frame(name, g) for g in grippers),
-            tuple((ch.pixel(cam, name), f"pixel_estimate/{cam}/{name}") for cam in cameras),
+            tuple(ch.pixel(cam, name) for cam in cameras),
+            tuple(f"pixel_estimate/{cam}/{name}" for cam in cameras),
         )
 
 
 class LogRow:
-    """Builds the row of each tick from an :class:`~runtime.engine.engine.Engine`'s state."""
+    """Gathers the row of each tick from an :class:`~runtime.engine.engine.Engine`'s state and
+    hands it to the engine's listener."""
 
     def __init__(self, engine: Engine) -> None:
         self.engine = engine
@@ -72,23 +95,56 @@ class LogRow:
         ]
         self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
         grippers = [g for g, _ in self.grip_frames]
+        cameras = engine.plan.cameras
         self.object_channels = [
-            _ObjectChannels.of(obj.name, grippers, engine.plan.cameras)
-            for obj in engine.plan.objects
+            _ObjectChannels.of(obj.name, grippers, cameras) for obj in engine.plan.objects
         ]
-        self.pinholes = {  # camera -> (f, cx, cy, width, height), px, for _projected
-            cam: (spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height)
+        for cam in cameras:
+            engine.sim.camera_frame(cam)  # raises on a camera the robot does not have
+        camera_ids = [engine.sim.world.cameras[cam] for cam in cameras]  # MuJoCo camera ids
+        data = engine.sim.world.data
+        self._cameras = (data.cam_xmat, data.cam_xpos)  # (n_cam, 9), (n_cam, 3): live views
+        pinholes = {
+            cam: derived.Pinhole(
+                spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height
+            )
             for cam, spec in profile.cameras.items()
         }
-        # (MuJoCo camera id, pinhole) of the plan's cameras: their optical frames read directly,
-        # as sim.camera_frame does once it has checked the name (checked here, once)
-        for cam in engine.plan.cameras:
-            engine.sim.camera_frame(cam)  # raises on a camera the robot does not have
-        self.plan_pinholes = [
-            (engine.sim.world.cameras[cam], self.pinholes[cam]) for cam in engine.plan.cameras
-        ]
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
+        self.private = (CAMERA_XMATS, CAMERA_POSITIONS, *(gripper_channel(g) for g in grippers))
+        self.names = self._raw_names()  # the order of values()
+        # derived channel -> (its inputs, the function of their rows)
+        self.derived: dict[str, tuple[tuple[str, ...], Callable[..., np.ndarray]]] = {
+            "base": (("q",), derived.base_from_q)
+        }
+        for names in self.object_channels:
+            for g, channel in zip(grippers, names.in_grippers, strict=True):
+                self.derived[channel] = ((gripper_channel(g), names.estimate), derived.in_frame)
+            for c, cam, channel in zip(camera_ids, cameras, names.projected, strict=True):
+                function = partial(_project_camera, pinholes[cam], c)
+                self.derived[channel] = ((CAMERA_XMATS, CAMERA_POSITIONS, names.estimate), function)
+        self.order = self._public_order()  # the channels of a row dict, in the order of before
+        self._listener: Callable[[dict], None] | None = None
+        self._log: TickLog | None = None  # the recorder's log the values go into, if any
+
+    def _raw_names(self) -> tuple[str, ...]:
+        names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "support", "active"]
+        names += ["velocity_scale", "solve_ms", "tick_ms"]
+        names += [channel for _, channel, _ in self.error_channels]
+        for o in self.object_channels:
+            names += [o.world, o.estimate, *o.pixels]
+        return (*names, *self.private)
+
+    def _public_order(self) -> tuple[str, ...]:
+        names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "base", "support", "active"]
+        names += ["velocity_scale", "solve_ms", "tick_ms"]
+        names += [channel for _, channel, _ in self.error_channels]
+        for o in self.object_channels:
+            names += [o.world, o.estimate, *o.in_grippers]
+            for pixel, projected in zip(o.pixels, o.projected, strict=True):
+                names += [pixel, projected]
+        return tuple(names)
 
     def build(
         self,
@@ -98,55 +154,83 @@ class LogRow:
         gait: LegReference,
         solve_ms: float,
         tick_ms: float,
-    ) -> dict:
-        """The row of the tick at ``t`` (s): channel name -> value."""
+        listener: Callable[[dict], None],
+    ) -> None:
+        """The row of the tick at ``t`` (s), handed to ``listener``: written in place into the
+        log when ``listener`` is a :class:`Recorder`'s ``tick`` (then checkpointed, as
+        ``Recorder.tick`` does), else as a dict (channel name -> value, :meth:`row`)."""
+        values = self.values(t, state, result, gait, solve_ms, tick_ms)
+        if listener is not self._listener:
+            self._listener = listener
+            self._log = self._log_of(listener, values)
+        log = self._log
+        if log is None:
+            listener(self.row(values))
+            return
+        log.append_values(values)
+        log.checkpoint()
+
+    def values(
+        self,
+        t: float,
+        state: KinematicState,
+        result: TickResult,
+        gait: LegReference,
+        solve_ms: float,
+        tick_ms: float,
+    ) -> list[Any]:
+        """The raw values of the tick at ``t`` (s), in the order of :attr:`names`."""
         engine = self.engine
         sim = engine.sim
-        rotation, position = sim.world.base_frame()  # sim.base_pose's numbers, no pin.SE3
-        base = np.empty(7)  # position, then the quaternion x, y, z, w
-        base[:3] = position
-        quaternion = pin.Quaternion(rotation)  # alive while its coefficients (a view) are read
-        base[3:] = quaternion.coeffs()
-        stack = tuple(engine.stack)
-        row: dict = {
-            "t": t,
-            "q": sim.q,
-            "q_ref": engine.q_ref,
-            "qdot": result.qdot,
-            "com": sim.com(),
-            "zmp": sim.zmp(),
-            "zmp_ref": engine.c.zmp_reference(t),
-            "base": base,
-            "support": SUPPORT_CODES[gait.support],
-            "active": self._active(stack),
-            "velocity_scale": result.velocity_scale,
-            "solve_ms": solve_ms,
-            "tick_ms": tick_ms,
-        }
+        values = [
+            t,
+            sim.q,
+            engine.q_ref,
+            result.qdot,
+            sim.com(),
+            sim.zmp(),
+            engine.c.zmp_reference(t),
+            SUPPORT_CODES[gait.support],
+            self._active(tuple(engine.stack)),
+            result.velocity_scale,
+            solve_ms,
+            tick_ms,
+        ]
         errors = result.errors
-        for name, channel, no_error in self.error_channels:
+        for name, _, no_error in self.error_channels:
             e = errors.get(name)
-            row[channel] = e if e is not None else no_error
-        # per camera: (its optical frame's rotation (3, 3) and position (3,) now, its pinhole)
-        data = sim.world.data
-        frames = [(*optical_frame(data, cam), pinhole) for cam, pinhole in self.plan_pinholes]
-        grips = [state.placement(frame) for _, frame in self.grip_frames]
+            values.append(e if e is not None else no_error)
         pixels = engine.pixels
         estimates = engine.world.estimates
         for names in self.object_channels:
-            p = estimates[names.object].position  # (3,) m, world
-            row[names.world] = sim.object_position(names.object)
-            row[names.estimate] = p
-            for channel, M in zip(names.in_grippers, grips, strict=True):
-                # ObjectEstimate.position_in's Rᵀ(p − o), its arrays already arrays (ndarray.dot:
-                # the BLAS product of @, the same bits, without matmul's dispatch)
-                row[channel] = M.rotation.T.dot(p - M.translation)
-            for (pixel, projected), (cam_rotation, cam_position, pinhole) in zip(
-                names.pixels, frames, strict=True
-            ):
-                row[pixel] = pixels.get(pixel, NAN2)
-                row[projected] = _projected(pinhole, cam_rotation, cam_position, p)
-        return row
+            values.append(sim.object_position(names.object))
+            values.append(estimates[names.object].position)  # (3,) m, world
+            for pixel in names.pixels:
+                values.append(pixels.get(pixel, NAN2))
+        values += self._cameras  # copied by the log (values are not kept)
+        for _, frame in self.grip_frames:
+            values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
+        return values
+
+    def row(self, values: list[Any]) -> dict[str, Any]:
+        """The row dict of :meth:`values` (public channels, the derived ones computed on it)."""
+        raw = dict(zip(self.names, values, strict=True))
+        for channel, (inputs, function) in self.derived.items():
+            raw[channel] = function(*(np.array(raw[i])[None] for i in inputs))[0]
+        return {name: raw[name] for name in self.order}
+
+    def _log_of(self, listener: Callable[[dict], None], values: list[Any]) -> TickLog | None:
+        """The log of the recorder whose ``tick`` ``listener`` is (its channels declared here
+        the first time), or None for any other listener or a log declared otherwise."""
+        recorder = getattr(listener, "__self__", None)
+        if not isinstance(recorder, Recorder) or listener != recorder.tick:
+            return None
+        log = recorder.log
+        if not log.channels:
+            log.declare(dict(zip(self.names, values, strict=True)), self.private)
+            for channel, (inputs, function) in self.derived.items():
+                log.derive(channel, inputs, function)
+        return log if log.channels == self.names else None
 
     def _active(self, stack: tuple[str, ...]) -> np.ndarray:
         """Whether each declared task is in ``stack`` (bool (n_tasks,), read-only: the log copies
@@ -165,18 +249,9 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return a
 
 
-def _projected(
-    pinhole: tuple[float, float, float, int, int],
-    rotation: np.ndarray,
-    position: np.ndarray,
-    p: np.ndarray,
+def _project_camera(
+    pinhole: derived.Pinhole, camera: int, xmats: np.ndarray, positions: np.ndarray, p: np.ndarray
 ) -> np.ndarray:
-    """An estimated centre p (3,) in the image of the real camera (optical frame ``rotation``
-    (3, 3), ``position`` (3,) now; ``pinhole`` (f, cx, cy, width, height) px, the model of
-    :mod:`runtime.perception.pinhole`); NaN when behind it or far outside the image."""
-    f, cx, cy, w, h = pinhole
-    X, Y, Z = rotation.T.dot(p - position).tolist()  # Rᵀ(p − c), as @ computes it
-    if Z <= 1e-3:
-        return NAN2
-    u, v = cx + f * X / Z, cy + f * Y / Z
-    return np.array([u, v]) if -w <= u <= 2 * w and -h <= v <= 2 * h else NAN2
+    """``pixel_estimate`` rows (N, 2) px of the MuJoCo camera number ``camera``, from the
+    private camera channels (N, n_cam, 9) and (N, n_cam, 3) and the estimates p (N, 3)."""
+    return derived.project(pinhole, xmats[:, camera], positions[:, camera], p)

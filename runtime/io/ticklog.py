@@ -1,8 +1,13 @@
 """The per-tick log of a run, saved as ``log.npz`` (DESIGN.md §5.3).
 
 Channels are named arrays with one row per tick (``t``, ``q``, ``error/e_3D``, ...). Rows are
-appended into preallocated buffers that grow by doubling, so appending does not allocate in the
-hot path. :meth:`TickLog.save` writes atomically (temporary file, then rename), and
+written into preallocated buffers that grow by doubling, so appending does not allocate in the
+hot path: either a row dict (:meth:`TickLog.append`), or, once the channels are declared
+(:meth:`TickLog.declare`), the row's values in the declared order (:meth:`TickLog.append_values`:
+no dict, no key check). *Private* channels are kept for derived channels but not saved; a
+*derived* channel (:meth:`TickLog.derive`) is a row-wise function of other channels, computed
+over the new rows at once when the log is read (:meth:`TickLog.arrays`), saved or checkpointed.
+:meth:`TickLog.save` writes atomically (temporary file, then rename), and
 :meth:`TickLog.checkpoint` saves at most every ``checkpoint_s`` seconds of wall time, so that a
 killed run still leaves a readable log of all but its last few seconds.
 """
@@ -11,6 +16,8 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable, Collection, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +27,14 @@ __all__ = ["TickLog"]
 _INITIAL_ROWS = 1024
 
 
+@dataclass(frozen=True)
+class _Derived:
+    """A derived channel: ``function(*inputs)`` maps the inputs' rows (N, ...) to its (N, ...)."""
+
+    inputs: tuple[str, ...]
+    function: Callable[..., np.ndarray]
+
+
 class TickLog:
     """Append-only columnar log. ``static`` entries (names, metadata) are saved as they are."""
 
@@ -27,37 +42,86 @@ class TickLog:
         self.path = path
         self.checkpoint_s = checkpoint_s
         self._buffers: dict[str, np.ndarray] = {}
+        self._order: list[np.ndarray] = []  # the buffers in the declared order
+        self._private: frozenset[str] = frozenset()
+        self._derived: dict[str, _Derived] = {}
+        self._derived_buffers: dict[str, np.ndarray] = {}
+        self._derived_rows = 0  # rows of the derived channels computed so far
         self._static: dict[str, np.ndarray] = {}
         self._rows = 0
+        self._capacity = 0
         self._last_save = time.monotonic()
 
     @property
     def rows(self) -> int:
         return self._rows
 
+    @property
+    def channels(self) -> tuple[str, ...]:
+        """The declared channels (private ones included), in their order; () before any."""
+        return tuple(self._buffers)
+
     def set_static(self, name: str, value: object) -> None:
         """A non-per-tick entry, e.g. ``task_names``."""
         self._static[name] = np.asarray(value)
 
+    def declare(self, example: Mapping[str, object], private: Collection[str] = ()) -> None:
+        """The channels (names, shapes and dtypes) from one ``example`` row, in its order; the
+        ``private`` ones are kept (for :meth:`derive`) but neither returned nor saved."""
+        if self._buffers:
+            raise ValueError(f"tick log channels already declared: {', '.join(self._buffers)}")
+        unknown = sorted(set(private) - set(example))
+        if unknown:
+            raise ValueError(f"private channels not in the row: {', '.join(unknown)}")
+        for name, value in example.items():
+            a = np.asarray(value)
+            self._buffers[name] = np.empty((_INITIAL_ROWS, *a.shape), dtype=_dtype(a))
+        self._order = list(self._buffers.values())
+        self._private = frozenset(private)
+        self._capacity = _INITIAL_ROWS
+
+    def derive(self, name: str, inputs: Sequence[str], function: Callable[..., np.ndarray]) -> None:
+        """A channel ``name`` = ``function(*[channel[rows] for channel in inputs])``, computed
+        row-wise over the new rows when the log is read (the inputs must be declared)."""
+        missing = [i for i in inputs if i not in self._buffers]
+        if missing or name in self._buffers or name in self._derived:
+            raise ValueError(
+                f"derived channel {name}: inputs {list(inputs)} must be declared channels "
+                f"(missing: {missing}) and its name new"
+            )
+        self._derived[name] = _Derived(tuple(inputs), function)
+        self._derived_rows = 0
+
     def append(self, row: dict[str, object]) -> None:
         """Add one tick. Every call must give the same channels (NaN for missing values)."""
         if not self._buffers:
-            for name, value in row.items():
-                a = np.asarray(value)
-                self._buffers[name] = np.empty((_INITIAL_ROWS, *a.shape), dtype=_dtype(a))
+            self.declare(row)
         elif row.keys() != self._buffers.keys():
             missing = sorted(set(self._buffers) ^ set(row))
             raise ValueError(f"tick log row changes its channels: {', '.join(missing)}")
-        if self._rows == len(next(iter(self._buffers.values()))):
+        if self._rows == self._capacity:
             self._grow()
         k = self._rows
         for name, value in row.items():
             self._buffers[name][k] = value
         self._rows += 1
 
+    def append_values(self, values: Sequence[object]) -> None:
+        """Add one tick: the value of every declared channel, in the declared order."""
+        k = self._rows
+        if k == self._capacity:
+            self._grow()
+        for buffer, value in zip(self._order, values, strict=True):
+            buffer[k] = value
+        self._rows = k + 1
+
     def arrays(self) -> dict[str, np.ndarray]:
-        """Every channel trimmed to the rows written, plus the static entries."""
-        out = {name: buf[: self._rows] for name, buf in self._buffers.items()}
+        """Every public and derived channel trimmed to the rows written, plus the static
+        entries."""
+        rows = self._rows
+        out = {n: b[:rows] for n, b in self._buffers.items() if n not in self._private}
+        self._update_derived()
+        out.update((name, b[:rows]) for name, b in self._derived_buffers.items())
         out.update(self._static)
         return out
 
@@ -78,11 +142,31 @@ class TickLog:
         self.save()
         return True
 
+    def _update_derived(self) -> None:
+        """Compute the derived channels over the rows written since the last time."""
+        start, stop = self._derived_rows, self._rows
+        if stop == start and len(self._derived_buffers) == len(self._derived):
+            return
+        for name, derived in self._derived.items():
+            inputs = [self._buffers[i][start:stop] for i in derived.inputs]
+            value = np.asarray(derived.function(*inputs))
+            buffer = self._derived_buffers.get(name)
+            if buffer is None or len(buffer) < stop:
+                bigger = np.empty((self._capacity, *value.shape[1:]), dtype=_dtype(value))
+                if buffer is not None:
+                    bigger[:start] = buffer[:start]
+                buffer = self._derived_buffers[name] = bigger
+            buffer[start:stop] = value
+        self._derived_rows = stop
+
     def _grow(self) -> None:
+        capacity = max(2 * self._capacity, _INITIAL_ROWS)
         for name, buf in self._buffers.items():
-            bigger = np.empty((2 * len(buf), *buf.shape[1:]), dtype=buf.dtype)
+            bigger = np.empty((capacity, *buf.shape[1:]), dtype=buf.dtype)
             bigger[: len(buf)] = buf
             self._buffers[name] = bigger
+        self._order = list(self._buffers.values())
+        self._capacity = capacity
 
 
 def _dtype(a: np.ndarray) -> np.dtype:

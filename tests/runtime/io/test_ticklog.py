@@ -38,3 +38,49 @@ def test_checkpoint_saves_only_after_its_period(tmp_path):
     log.checkpoint_s = 0.0
     assert log.checkpoint()
     assert np.load(tmp_path / "log.npz")["t"].tolist() == [0.0]
+
+
+def _declared(tmp_path):
+    log = TickLog(tmp_path / "log.npz")
+    log.declare({"t": 0.0, "x": np.zeros(2), "private/raw": np.zeros(3)}, private=["private/raw"])
+    log.derive("twice", ["private/raw", "t"], lambda raw, t: 2.0 * raw + t[:, None])
+    return log
+
+
+def test_values_in_declared_order_with_private_and_derived_channels(tmp_path):
+    log = _declared(tmp_path)
+    calls = []
+    log.derive("sum", ["x"], lambda x: calls.append(len(x)) or x.sum(axis=1))
+    for k in range(1500):  # across a growth of the buffers
+        log.append_values([0.1 * k, np.full(2, k), np.arange(3.0) + k])
+        if k == 700:
+            assert log.arrays()["sum"][-1] == 1400.0
+    a = log.arrays()
+    assert calls == [701, 799]  # each row derived once, the new rows together
+    assert "private/raw" not in a and log.channels == ("t", "x", "private/raw")
+    assert a["twice"].shape == (1500, 3)
+    assert a["twice"][1499].tolist() == [2 * 1499 + 149.9, 2 * 1500 + 149.9, 2 * 1501 + 149.9]
+    assert np.array_equal(a["sum"], 2.0 * np.arange(1500))
+    log.save()
+    saved = np.load(tmp_path / "log.npz")
+    assert sorted(saved.files) == ["sum", "t", "twice", "x"]
+    assert np.array_equal(saved["twice"], a["twice"])
+
+
+def test_derived_channels_of_an_empty_log_have_no_rows(tmp_path):
+    log = _declared(tmp_path)
+    assert log.arrays()["twice"].shape == (0, 3)
+
+
+def test_declaring_and_deriving_check_the_channels(tmp_path):
+    log = _declared(tmp_path)
+    with pytest.raises(ValueError, match="already declared"):
+        log.declare({"t": 0.0})
+    with pytest.raises(ValueError, match="missing: \\['nope'\\]"):
+        log.derive("y", ["t", "nope"], lambda t, nope: t)
+    with pytest.raises(ValueError, match="name new"):
+        log.derive("x", ["t"], lambda t: t)
+    with pytest.raises(ValueError, match="private channels not in the row: raw"):
+        TickLog(tmp_path / "other.npz").declare({"t": 0.0}, private=["raw"])
+    with pytest.raises(ValueError):
+        log.append_values([0.0, np.zeros(2)])  # a value short
