@@ -58,7 +58,7 @@ def runs(tmp_path_factory):
     return in_place, via_dicts, rows, checked
 
 
-def _per_tick(engine, row) -> bool:
+def _per_tick(engine: Engine, row: dict) -> bool:
     """The derived channels of a row as the tick computed them: ``base`` from the base pose,
     the estimate projected in the left camera (the listener runs before anything moves) and in
     the right gripper's frame of the tick's kinematic state (the engine's Pinocchio data)."""

@@ -49,8 +49,13 @@ def _declared(tmp_path):
 
 def test_values_in_declared_order_with_private_and_derived_channels(tmp_path):
     log = _declared(tmp_path)
-    calls = []
-    log.derive("sum", ["x"], lambda x: calls.append(len(x)) or x.sum(axis=1))
+    calls: list[int] = []
+
+    def total(x: np.ndarray) -> np.ndarray:
+        calls.append(len(x))
+        return x.sum(axis=1)
+
+    log.derive("sum", ["x"], total)
     for k in range(1500):  # across a growth of the buffers
         log.append_values([0.1 * k, np.full(2, k), np.arange(3.0) + k])
         if k == 700:
