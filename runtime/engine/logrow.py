@@ -230,6 +230,7 @@ class LogRow:
             log.declare(dict(zip(self.names, values, strict=True)), self.private)
             for channel, (inputs, function) in self.derived.items():
                 log.derive(channel, inputs, function)
+            log.arrange(self.order)  # the channels in the order of a row of before
         return log if log.channels == self.names else None
 
     def _active(self, stack: tuple[str, ...]) -> np.ndarray:

@@ -47,6 +47,7 @@ class TickLog:
         self._derived: dict[str, _Derived] = {}
         self._derived_buffers: dict[str, np.ndarray] = {}
         self._derived_rows = 0  # rows of the derived channels computed so far
+        self._arrangement: tuple[str, ...] = ()  # the channels arrays() gives first, in order
         self._static: dict[str, np.ndarray] = {}
         self._rows = 0
         self._capacity = 0
@@ -92,6 +93,10 @@ class TickLog:
         self._derived[name] = _Derived(tuple(inputs), function)
         self._derived_rows = 0
 
+    def arrange(self, names: Sequence[str]) -> None:
+        """Let :meth:`arrays` (and the saved file) give ``names`` first, in this order."""
+        self._arrangement = tuple(names)
+
     def append(self, row: dict[str, object]) -> None:
         """Add one tick. Every call must give the same channels (NaN for missing values)."""
         if not self._buffers:
@@ -122,6 +127,9 @@ class TickLog:
         out = {n: b[:rows] for n, b in self._buffers.items() if n not in self._private}
         self._update_derived()
         out.update((name, b[:rows]) for name, b in self._derived_buffers.items())
+        if self._arrangement:
+            first = {name: out.pop(name) for name in self._arrangement if name in out}
+            out = first | out
         out.update(self._static)
         return out
 

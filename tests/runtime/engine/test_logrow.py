@@ -100,7 +100,7 @@ def test_dict_rows_have_the_contract_channels(runs):
 def test_in_place_and_dict_logs_are_the_same_bit_for_bit(runs, tmp_path):
     in_place, via_dicts, rows, _ = runs
     a, b = in_place.log.arrays(), via_dicts.log.arrays()
-    assert set(a) == set(b) == set(rows[0])
+    assert list(a) == list(b) == list(rows[0])  # the same channels in the same order
     for name in a:
         if name not in TIMINGS:
             assert a[name].dtype == b[name].dtype, name

@@ -89,3 +89,12 @@ def test_declaring_and_deriving_check_the_channels(tmp_path):
         TickLog(tmp_path / "other.npz").declare({"t": 0.0}, private=["raw"])
     with pytest.raises(ValueError):
         log.append_values([0.0, np.zeros(2)])  # a value short
+
+
+def test_arrange_orders_the_channels_derived_ones_included(tmp_path):
+    log = _declared(tmp_path)
+    log.set_static("names", ["a"])
+    log.append_values([0.0, np.zeros(2), np.zeros(3)])
+    assert list(log.arrays()) == ["t", "x", "twice", "names"]
+    log.arrange(["twice", "t"])
+    assert list(log.arrays()) == ["twice", "t", "x", "names"]
