@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from runtime.perception import small_linalg
 from runtime.perception.kalman import GaussianState
 from runtime.perception.pinhole import CameraView
 
@@ -184,9 +185,9 @@ class HeldObject:
         noise R (k, k), gated at d² = νᵀS⁻¹ν > ``gate``."""
         P = self._grown(t)
         S = H @ P @ H.T + R
-        if float(nu @ np.linalg.solve(S, nu)) > gate:
+        if float(nu @ small_linalg.solve(S, nu)) > gate:
             return self._count("gated")
-        K = np.linalg.solve(S, H @ P).T  # (3, k); S symmetric
+        K = small_linalg.solve(S, H @ P).T  # (3, k); S symmetric
         IKH = np.eye(3) - K @ H
         P_new = IKH @ P @ IKH.T + K @ R @ K.T
         self.p_g = self.p_g + K @ nu

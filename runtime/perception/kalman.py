@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from runtime.perception import small_linalg
 from runtime.perception.errors import PerceptionError
 
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
@@ -173,14 +174,14 @@ class ConstantVelocityModel:
         """ν = z − p̂, S = P_pp + R, d² = νᵀS⁻¹ν."""
         nu = z - s.x[:3]
         S = s.P[:3, :3] + R
-        return Innovation(nu, S, float(nu @ np.linalg.solve(S, nu)))
+        return Innovation(nu, S, float(nu @ small_linalg.solve(S, nu)))
 
     @staticmethod
     def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:
         """Posterior after a position measurement z (3,) with covariance R (3, 3)."""
         nu = z - s.x[:3]
         S = s.P[:3, :3] + R
-        K = np.linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
+        K = small_linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
         IKH = np.eye(6)
         IKH[:, :3] -= K
         P = IKH @ s.P @ IKH.T + K @ R @ K.T

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from runtime.perception import small_linalg
 from runtime.perception.errors import PerceptionError
 from runtime.perception.pinhole import CameraView
 
@@ -96,7 +97,7 @@ def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarra
         A[2 * i] = uv[0] * P[2] - P[0]
         A[2 * i + 1] = uv[1] * P[2] - P[1]
     A /= np.sqrt(np.add.reduce(A * A, axis=1, keepdims=True))  # np.linalg.norm's row norms
-    X = np.linalg.svd(A)[2][-1]
+    X = small_linalg.svd(A)[2][-1]
     if abs(X[3]) < 1e-12:
         return np.full(3, np.nan)
     return X[:3] / X[3]
@@ -156,7 +157,7 @@ def triangulate(
     z = np.concatenate(pixels)  # (2n,)
     for _ in range(config.iterations):
         h, J = _stack(views, X, radius)  # (2n,), (2n, 3)
-        step = np.linalg.solve(J.T @ J, J.T.dot(z - h))  # (JᵀJ keeps @: dot would take syrk)
+        step = small_linalg.solve(J.T @ J, J.T.dot(z - h))  # (JᵀJ keeps @: dot would take syrk)
         X = X + step
         if float(step @ step) < 1e-16:  # converged to 10 nm
             break
@@ -188,10 +189,10 @@ def triangulation_covariance(
     """
     J = _stack(views, X, radius)[1]  # (2n, 3)
     JtJ = J.T @ J
-    eig = np.linalg.eigvalsh(JtJ)
+    eig = small_linalg.eigvalsh(JtJ)
     if not eig[0] > 1e-12 * eig[-1]:  # rays (nearly) parallel: depth unobservable
         return np.full((3, 3), np.nan)
-    cov = max(float(sigma_px), 1e-3) ** 2 * np.linalg.inv(JtJ)
+    cov = max(float(sigma_px), 1e-3) ** 2 * small_linalg.inv(JtJ)
     return 0.5 * (cov + cov.T)
 
 
