@@ -33,15 +33,16 @@ import math
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Collection, Mapping, Sequence
 from concurrent.futures import Executor, Future
-from dataclasses import dataclass, field
 from functools import partial
 from typing import Any, ClassVar
 
 import numpy as np
 
+from runtime.perception.deferred import construct
 from runtime.perception.detection import Detection
 from runtime.perception.errors import PerceptionError
 from runtime.perception.estimate import ObjectEstimate, ObjectSpec
+from runtime.perception.frame import Frame, monocular_points
 from runtime.perception.held import HeldConfig, HeldObject, Pose
 from runtime.perception.kalman import GaussianState
 from runtime.perception.noise import DelayLine, PerceptionNoise
@@ -58,18 +59,6 @@ from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
 __all__ = ["Perception", "Views"]
 
 Views = Mapping[str, CameraView] | Sequence[CameraView]
-
-
-@dataclass(frozen=True)
-class _Frame:
-    """One camera tick's result for all objects, waiting in the delay line."""
-
-    t: float
-    dropped: bool
-    detections: Mapping[str, tuple[Detection, ...]] = field(default_factory=dict)
-    points: Mapping[str, StereoPoint | None] = field(default_factory=dict)
-    # the object's image point in the only camera that saw it: (that view, pixel (2,))
-    monocular: Mapping[str, tuple[CameraView, np.ndarray]] = field(default_factory=dict)
 
 
 class Perception(ABC):
@@ -106,9 +95,9 @@ class Perception(ABC):
         }
         self._held: dict[str, HeldObject] = {}
         self.held_config = HeldConfig()
-        self._queue: DelayLine[_Frame | Future[_Frame]] = DelayLine()
-        self._latest: dict[str, _Frame] = {}
-        self._pixel_memo: dict[str, tuple[_Frame | None, dict[str, np.ndarray]]] = {}
+        self._queue: DelayLine[Frame | Future[Frame]] = DelayLine()
+        self._latest: dict[str, Frame] = {}
+        self._pixel_memo: dict[str, tuple[Frame | None, dict[str, np.ndarray]]] = {}
         self._now = t0
         self._last_capture = -math.inf
         self._delivered: float | None = None
@@ -146,11 +135,11 @@ class Perception(ABC):
                 f"t = {max(self._last_capture, self._now)!r} s; time must not go backwards"
             )
         self._last_capture = t
-        item: _Frame | Future[_Frame]
+        item: Frame | Future[Frame]
         dropped = self._rng.random() < self.noise.drop_rate
         self.counts.captured(dropped)
         if dropped:
-            item = _Frame(t, True)
+            item = Frame(t, True)
         else:
             job = partial(self._process, t, views, truth, tuple(hidden), self._draw_noise())
             item = executor.submit(job) if executor is not None else job()
@@ -207,7 +196,7 @@ class Perception(ABC):
         return {name: h.gripper for name, h in self._held.items()}
 
     def _deliver_held(
-        self, name: str, held: HeldObject, frame: _Frame, point: StereoPoint | None
+        self, name: str, held: HeldObject, frame: Frame, point: StereoPoint | None
     ) -> None:
         if point is not None and point.ok:
             outcome = held.point(frame.t, point.position, point.covariance)
@@ -236,7 +225,8 @@ class Perception(ABC):
         return track
 
     def estimate(self, name: str) -> ObjectEstimate:
-        """The estimate of object ``name`` at the current time."""
+        """The estimate of object ``name`` at the current time (a prediction's covariance is
+        computed when first read: :mod:`runtime.perception.deferred`)."""
         track = self._tracks.get(name)
         if track is None:
             track = self._track(name)  # raises: an unknown name
@@ -260,14 +250,19 @@ class Perception(ABC):
                 status = "lost"
             else:
                 status = "tracking" if seen else "coasting"
+        deferred = {}
         if state is None:
             position, velocity = np.full(3, np.nan), np.full(3, np.nan)
             covariance = np.full((6, 6), np.nan)
         elif own:  # the filter's own arrays: copies
             position, velocity, covariance = state.x[:3].copy(), state.x[3:].copy(), state.P.copy()
         else:  # a prediction made for this call: nobody else holds its arrays
-            position, velocity, covariance = state.x[:3], state.x[3:], state.P
-        return ObjectEstimate(
+            position, velocity, prediction = state.x[:3], state.x[3:], state
+            deferred["covariance"] = lambda: prediction.P  # when (if ever) it is read
+        fields = {} if deferred else {"covariance": covariance}
+        return construct(
+            ObjectEstimate,
+            deferred,
             kind=self.kind,
             name=name,
             t=now,
@@ -275,13 +270,13 @@ class Perception(ABC):
             seen=seen,
             position=position,
             velocity=velocity,
-            covariance=covariance,
             pixels=self._pixels(name, frame),
             frame_t=frame.t if frame is not None else math.nan,
             last_seen=last_seen,
+            **fields,
         )
 
-    def _pixels(self, name: str, frame: _Frame | None) -> dict[str, np.ndarray]:
+    def _pixels(self, name: str, frame: Frame | None) -> dict[str, np.ndarray]:
         """Camera -> the object's image point (2,) px in ``frame`` (NaN without a detection),
         read-only arrays made once per frame and object: every tick's estimate reads them."""
         kept = self._pixel_memo.get(name)
@@ -340,7 +335,7 @@ class Perception(ABC):
         truth: Mapping[str, np.ndarray] | None,
         hidden: tuple[str, ...],
         noise: np.ndarray | None,
-    ) -> _Frame:
+    ) -> Frame:
         """One frame from capture to stereo points: render (when ``views`` is a function),
         detect, hide, add ``noise``, triangulate."""
         ordered = self._ordered(views() if callable(views) else views)
@@ -357,7 +352,7 @@ class Perception(ABC):
                 for i, name in enumerate(self.objects)
             }
         points = {n: self._triangulate(n, ordered, d) for n, d in found.items()}
-        return _Frame(t, False, found, points, _monocular(ordered, found))
+        return Frame(t, False, found, points, monocular_points(ordered, found))
 
     def _measurement(self, name: str, t: float, point: StereoPoint) -> Measurement:
         views, radius, sigma = point.views, self.objects[name].radius, self.sigma_px
@@ -381,18 +376,6 @@ class Perception(ABC):
             self.stereo_config,
             [d.radius_px for d in dets],
         )
-
-
-def _monocular(
-    views: Sequence[CameraView], found: Mapping[str, tuple[Detection, ...]]
-) -> dict[str, tuple[CameraView, np.ndarray]]:
-    """The objects seen by exactly one camera, with that view and the image point there."""
-    out = {}
-    for name, dets in found.items():
-        seen = [i for i, d in enumerate(dets) if d.ok]
-        if len(seen) == 1:
-            out[name] = (views[seen[0]], dets[seen[0]].pixel)
-    return out
 
 
 def _array(v: tuple[float, float, float] | None) -> np.ndarray | None:

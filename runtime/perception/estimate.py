@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from runtime.colors import NAMED_COLORS, NamedColor
+from runtime.perception.deferred import deferrable
 from runtime.perception.errors import PerceptionError
 from runtime.perception.pinhole import CameraView
 
@@ -122,3 +123,6 @@ class ObjectEstimate:
         """Pixel (2,) of the estimated centre in ``view`` (pinhole); NaN if behind the camera."""
         xy = self.normalized_in(view)
         return view.pixel_of_normalized(xy) if np.all(np.isfinite(xy)) else xy
+
+
+deferrable(ObjectEstimate, "covariance")  # a prediction's, computed when first read

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runtime.perception import small_linalg
+from runtime.perception.deferred import construct
 from runtime.perception.kalman import GaussianState
 from runtime.perception.pinhole import CameraView
 
@@ -50,6 +51,8 @@ Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the 
 
 _EYE3 = np.eye(3)
 _EYE3.setflags(write=False)
+_ZERO3 = np.zeros(3)
+_ZERO3.setflags(write=False)
 
 
 @dataclass(frozen=True)
@@ -122,9 +125,8 @@ class HeldObject:
         pose = poses[-1]
         R, o = pose
         p_g = self.p_g
-        x = np.zeros(6)
         position = o + R.dot(p_g)  # (3,), kept for the next tick (nobody else holds it)
-        x[:3] = position
+        velocity = _ZERO3  # (3,) m/s: the finite difference of the position, when there is one
         if len(poses) > 1:
             times = self._times
             dt = times[-1] - times[-2]
@@ -134,11 +136,14 @@ class HeldObject:
                     before = carried[2]  # the same sum of the same arrays, made last tick
                 else:
                     before = last[1] + last[0].dot(p_g)
-                x[3:] = (position - before) / dt
+                velocity = (position - before) / dt
+        x = np.concatenate((position, velocity))  # (6,)
         self._carried = (pose, p_g, position)
-        P = np.zeros((6, 6))
-        P[:3, :3] = R.dot(self._grown(t)).dot(R.T)
-        return GaussianState(t, x, P)
+        # P when first read (runtime.perception.deferred), from what it is now: R is a kept
+        # pose and P_g is replaced by an update, never written
+        P_g, t_g, slip = self.P_g, self._t, self.config.slip_density
+        P = {"P": lambda: _world_covariance(R, P_g, t_g, slip, t)}
+        return construct(GaussianState, P, t=t, x=x)
 
     def world_state(self, t: float, velocity_sigma: float) -> GaussianState:
         """The estimate at ``t`` as a world filter's start (on release): velocity 0 ± σ_v."""
@@ -149,7 +154,7 @@ class HeldObject:
 
     def _grown(self, t: float) -> np.ndarray:
         """P_g + s·(t − t_g)·I (3, 3): the covariance grown by the slip since its time."""
-        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * _EYE3
+        return _grown(self.P_g, self._t, self.config.slip_density, t)
 
     # --- measurements ------------------------------------------------------------------------
     def point(self, t: float, z: np.ndarray, R: np.ndarray) -> str:
@@ -198,3 +203,19 @@ class HeldObject:
     def _count(self, outcome: str) -> str:
         self.counts[outcome] += 1
         return outcome
+
+
+def _grown(P_g: np.ndarray, t_g: float, slip: float, t: float) -> np.ndarray:
+    """P_g + s·(t − t_g)·I (3, 3): P_g (gripper frame, of time t_g, s) grown by the slip density
+    s (m²/s) until t (s)."""
+    return P_g + slip * max(t - t_g, 0.0) * _EYE3
+
+
+def _world_covariance(
+    R: np.ndarray, P_g: np.ndarray, t_g: float, slip: float, t: float
+) -> np.ndarray:
+    """The held estimate's world covariance (6, 6) at t: R P_g(t) Rᵀ on the position block,
+    0 elsewhere (the hand's velocity carries no uncertainty), R (3, 3) the gripper's rotation."""
+    P = np.zeros((6, 6))
+    P[:3, :3] = R.dot(_grown(P_g, t_g, slip, t)).dot(R.T)
+    return P

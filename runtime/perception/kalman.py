@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runtime.perception import small_linalg
+from runtime.perception.deferred import construct, deferrable
 from runtime.perception.errors import PerceptionError
 
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
@@ -81,6 +82,9 @@ class GaussianState:
     @property
     def velocity(self) -> np.ndarray:
         return self.x[3:]
+
+
+deferrable(GaussianState, "P")  # a prediction's P⁻ is computed when first read
 
 
 @dataclass(frozen=True)
@@ -149,7 +153,8 @@ class ConstantVelocityModel:
         return GaussianState(t, np.concatenate([z, np.zeros(3)]), P)
 
     def predict(self, s: GaussianState, dt: float) -> GaussianState:
-        """x⁻ = F x, P⁻ = F P Fᵀ + Q, at time t + dt (dt ≥ 0, s)."""
+        """x⁻ = F x, P⁻ = F P Fᵀ + Q, at time t + dt (dt ≥ 0, s); P⁻ is computed when first
+        read (the same bits; a control tick reading only the position never needs it)."""
         if dt < 0.0:
             raise PerceptionError(f"Kalman filter: cannot predict backwards (dt = {dt!r} s)")
         if dt == 0.0:
@@ -163,8 +168,11 @@ class ConstantVelocityModel:
             Q.setflags(write=False)
             matrices = self._matrices[dt] = (F, Q)
         F, Q = matrices
-        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch
-        return GaussianState(s.t + dt, F.dot(s.x), F.dot(s.P).dot(F.T) + Q)
+        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch;
+        # P⁻ when first read (runtime.perception.deferred): s.P, F and Q are never written
+        return construct(
+            GaussianState, {"P": lambda: F.dot(s.P).dot(F.T) + Q}, t=s.t + dt, x=F.dot(s.x)
+        )
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)

@@ -149,3 +149,17 @@ def test_the_estimate_is_the_matmul_formula_bit_for_bit():
         assert s.x[:3].tobytes() == x.tobytes() and s.x[3:].tobytes() == v.tobytes()
         assert s.P[:3, :3].tobytes() == (R @ grown @ R.T).tobytes()
         assert not s.P[3:].any() and not s.P[:, 3:].any()
+
+
+def test_a_covariance_read_late_is_the_one_of_its_time():
+    """at()'s covariance is computed when first read, from the operands of its own time: an
+    update in between (a new P_g, a later grasp time) does not change it."""
+    held = _held(np.array([0.02, 0.0, 0.0]))
+    held.carry(0.01, _hand(0.01))
+    s = held.at(0.01)
+    R, P_g, t_g = held._poses[-1][0], held.P_g, held._t
+    assert held.point(0.01, _world(0.01), 1e-6 * np.eye(3)) == "stereo"
+    assert not np.array_equal(held.P_g, P_g)
+    grown = P_g + held.config.slip_density * max(0.01 - t_g, 0.0) * np.eye(3)
+    assert s.P[:3, :3].tobytes() == (R @ grown @ R.T).tobytes()
+    assert "P" in vars(s)  # computed once, then kept

@@ -139,3 +139,14 @@ def test_predict_keeps_its_matrices_per_dt_and_gives_the_same_bits(tau):
     F, Q = model._matrices[0.005]
     assert not F.flags.writeable and not Q.flags.writeable
     assert model == ConstantVelocityModel(0.01, tau)  # the memo is not part of the value
+
+
+def test_a_prediction_computes_its_covariance_when_first_read():
+    """predict() leaves P⁻ = F P Fᵀ + Q for its first read (the same bits, then kept)."""
+    model = ConstantVelocityModel(0.01, 0.3)
+    s = GaussianState(0.0, np.arange(6.0), np.eye(6))
+    got = model.predict(s, 0.02)
+    assert "P" not in vars(got)  # not computed yet
+    F, Q = model.transition(0.02), model.process_noise(0.02)
+    assert got.P.tobytes() == (F @ s.P @ F.T + Q).tobytes()
+    assert got.P is got.P and "P" in vars(got)

@@ -1,0 +1,58 @@
+"""deferred: an attribute computed on first read, once, and the eager values left alone."""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from runtime.perception.deferred import PENDING, construct, defer, deferrable
+
+
+@dataclass(frozen=True)
+class _Pair:
+    a: float
+    b: np.ndarray
+
+
+deferrable(_Pair, "b")
+
+
+def test_an_eager_value_keeps_its_attribute():
+    b = np.arange(3.0)
+    pair = _Pair(1.0, b)
+    assert pair.b is b and pair.a == 1.0
+
+
+def test_a_deferred_attribute_is_computed_once_on_first_read():
+    calls = []
+
+    def make() -> np.ndarray:
+        calls.append(1)
+        return np.full(2, 7.0)
+
+    pair = construct(_Pair, {"b": make}, a=2.0)
+    assert calls == []
+    first = pair.b
+    assert calls == [1] and np.array_equal(first, [7.0, 7.0])
+    assert pair.b is first and calls == [1]
+    assert pair == _Pair(2.0, first)  # the dataclass's eq reads it like any field
+
+
+def test_defer_replaces_a_placeholder():
+    pair = defer(_Pair(3.0, PENDING), "b", lambda: np.ones(4))
+    assert np.array_equal(pair.b, np.ones(4))
+    with pytest.raises(ValueError):
+        PENDING[...] = 1.0  # the shared placeholder cannot be written
+
+
+def test_not_deferrable_and_missing_values_are_errors():
+    @dataclass(frozen=True)
+    class Plain:
+        c: float
+
+    with pytest.raises(TypeError, match="not deferrable"):
+        defer(Plain(1.0), "c", lambda: 2.0)
+    with pytest.raises(AttributeError, match="neither a value nor a deferred one"):
+        _ = construct(_Pair, {}, a=1.0).b
+    with pytest.raises(TypeError):
+        _Pair(1.0)  # type: ignore[call-arg]  # the field keeps no default
