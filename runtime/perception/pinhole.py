@@ -217,15 +217,25 @@ class CameraView:
         self, p_world: np.ndarray, radius: float = 0.0
     ) -> tuple[np.ndarray, np.ndarray]:
         """:meth:`project` (2,) and :meth:`project_jacobian` (2, 3) at once (Z > r assumed)."""
+        uv, J = np.empty(2), np.empty((2, 3))
+        self.project_with_jacobian_into(p_world, radius, uv, J)
+        return uv, J
+
+    def project_with_jacobian_into(
+        self, p_world: np.ndarray, radius: float, uv: np.ndarray, J: np.ndarray, row: int = 0
+    ) -> None:
+        """:meth:`project_with_jacobian` written into ``uv[row : row + 2]`` and the C-contiguous
+        ``J[row : row + 2]`` (several views stacked in one (2n,), (2n, 3) pair)."""
         Rt = self.rotation.T
         X, Y, Z = Rt.dot(p_world - self.position).tolist()  # Python floats: the same products
         r2 = radius * radius
         D = Z * Z - r2
         f, cx, cy = self._f_cx_cy
         a, c = f * Z / D, -f * (Z * Z + r2) / (D * D)
-        uv = np.array([cx + a * X, cy + a * Y])
-        J = np.array([[a, 0.0, c * X], [0.0, a, c * Y]]).dot(Rt)
-        return uv, J
+        uv[row] = cx + a * X
+        uv[row + 1] = cy + a * Y
+        # ∂(u, v)/∂p_cam (2, 3) times Rᵀ, the product written in place (np.dot's own BLAS call)
+        np.dot(np.array([[a, 0.0, c * X], [0.0, a, c * Y]]), Rt, out=J[row : row + 2])
 
     def visibility(self, p_world: np.ndarray, radius: float, margin_px: float = 1.0) -> str:
         """Whether a sphere's image lies in this camera's image.

@@ -94,8 +94,7 @@ def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarra
     A = np.empty((2 * len(views), 4))  # (2n, 4)
     for i, (view, uv) in enumerate(zip(views, pixels, strict=True)):
         P = view.P  # (3, 4)
-        A[2 * i] = uv[0] * P[2] - P[0]
-        A[2 * i + 1] = uv[1] * P[2] - P[1]
+        A[2 * i : 2 * i + 2] = np.multiply.outer(uv, P[2]) - P[:2]  # rows u·P₃ − P₁, v·P₃ − P₂
     A /= np.sqrt(np.add.reduce(A * A, axis=1, keepdims=True))  # np.linalg.norm's row norms
     X = small_linalg.svd(A)[2][-1]
     if abs(X[3]) < 1e-12:
@@ -114,7 +113,8 @@ def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.n
     xa, xb = np.array((uv_a[0], uv_a[1], 1.0)), np.array((uv_b[0], uv_b[1], 1.0))
     line_b, line_a = F.dot(xa), F.T.dot(xb)
     e = float(xb.dot(F).dot(xa))
-    return 0.5 * abs(e) * (1.0 / math.hypot(*line_b[:2]) + 1.0 / math.hypot(*line_a[:2]))
+    (ub, vb, _), (ua, va, _) = line_b.tolist(), line_a.tolist()  # the same values, as floats
+    return 0.5 * abs(e) * (1.0 / math.hypot(ub, vb) + 1.0 / math.hypot(ua, va))
 
 
 def triangulate(
@@ -137,11 +137,10 @@ def triangulate(
         )
     sigma = max(float(sigma_px), 1e-3)
     X = linear_triangulation(views, pixels)
-    nan3 = np.full(3, np.nan)
-    if not np.isfinite(X).all():
+    if not _finite(X):
         return StereoPoint(
             "degenerate",
-            nan3,
+            np.full(3, np.nan),
             np.full((3, 3), np.nan),
             np.full(len(views), np.nan),
             math.nan,
@@ -150,7 +149,8 @@ def triangulate(
         )
     depths = np.array([v.to_camera(X)[2] for v in views])
     epi = epipolar_distance(views[0], views[1], pixels[0], pixels[1])
-    if (depths <= max(config.min_depth, radius)).any():
+    near = max(config.min_depth, radius)
+    if _any_at_most(depths, near):
         return StereoPoint(
             "behind", X, np.full((3, 3), np.nan), depths, epi, math.nan, tuple(views)
         )
@@ -162,12 +162,13 @@ def triangulate(
         if float(step @ step) < 1e-16:  # converged to 10 nm
             break
     cov = triangulation_covariance(views, X, radius, sigma)
-    if not np.isfinite(cov).all():
+    if not _finite(cov):
         return StereoPoint("degenerate", X, cov, depths, epi, math.nan, tuple(views))
-    depths = np.array([v.to_camera(X)[2] for v in views])
-    ratio = _size_ratio(views, X, radius, radii_px)
+    cams = [v.to_camera(X) for v in views]  # (3,) each: X in each optical frame
+    depths = np.array([c[2] for c in cams])
+    ratio = _size_ratio(views, cams, radius, radii_px)
     status = "ok"
-    if (depths <= max(config.min_depth, radius)).any():
+    if _any_at_most(depths, near):
         status = "behind"
     elif epi > config.max_epipolar_px + config.epipolar_sigmas * math.sqrt(2.0) * sigma:
         status = "epipolar"
@@ -202,19 +203,23 @@ def _stack(
     """Predicted pixels (2n,) and their Jacobian (2n, 3) at the world point X."""
     h, J = np.empty(2 * len(views)), np.empty((2 * len(views), 3))
     for i, v in enumerate(views):
-        h[2 * i : 2 * i + 2], J[2 * i : 2 * i + 2] = v.project_with_jacobian(X, radius)
+        v.project_with_jacobian_into(X, radius, h, J, 2 * i)
     return h, J
 
 
 def _size_ratio(
-    views: Sequence[CameraView], X: np.ndarray, radius: float, radii_px: Sequence[float] | None
+    views: Sequence[CameraView],
+    cams: Sequence[np.ndarray],
+    radius: float,
+    radii_px: Sequence[float] | None,
 ) -> float:
-    """Mean over views of (distance from blob size) / (triangulated distance); NaN if unknown."""
+    """Mean over views of (distance from blob size) / (triangulated distance ‖X_cam‖, ``cams``
+    the point in each view's optical frame (3,)); NaN if unknown."""
     if radii_px is None or radius <= 0.0:
         return math.nan
     ratios = [
-        radius * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / _norm(v.to_camera(X))
-        for v, rho in zip(views, radii_px, strict=True)
+        radius * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / _norm(c)
+        for v, c, rho in zip(views, cams, radii_px, strict=True)
         if math.isfinite(rho) and rho > 0.0
     ]
     if len(ratios) == 2:  # a stereo pair: np.mean's (a + b) / 2, without its array
@@ -225,3 +230,13 @@ def _size_ratio(
 def _norm(x: np.ndarray) -> float:
     """‖x‖ of a vector (n,): √(x·x), what ``np.linalg.norm`` computes for it (the same bits)."""
     return math.sqrt(float(x @ x))
+
+
+def _finite(a: np.ndarray) -> bool:
+    """``np.isfinite(a).all()``, on Python floats (a (3,) point or a (3, 3) covariance)."""
+    return all(map(math.isfinite, a.ravel().tolist()))
+
+
+def _any_at_most(values: np.ndarray, bound: float) -> bool:
+    """``(values <= bound).any()`` on Python floats (NaN compares false either way)."""
+    return any(v <= bound for v in values.tolist())

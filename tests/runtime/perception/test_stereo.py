@@ -155,7 +155,30 @@ def test_size_ratio_of_a_pair_is_numpys_mean():
             0.04 * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / np.linalg.norm(v.to_camera(X))
             for v, rho in zip(pair, radii, strict=True)
         ]
-        assert _size_ratio(pair, X, 0.04, radii) == float(np.mean(ratios))
-    assert math.isnan(_size_ratio(pair, X, 0.04, [math.nan, math.nan]))
-    one = _size_ratio(pair, X, 0.04, [radii[0], math.nan])
+        cams = [v.to_camera(X) for v in pair]
+        assert _size_ratio(pair, cams, 0.04, radii) == float(np.mean(ratios))
+    assert math.isnan(_size_ratio(pair, cams, 0.04, [math.nan, math.nan]))
+    one = _size_ratio(pair, cams, 0.04, [radii[0], math.nan])
     assert one == float(np.mean([ratios[0]]))
+
+
+def test_finite_and_at_most_are_numpys_tests():
+    from runtime.perception.stereo import _any_at_most, _finite
+
+    for a in ([1.0, 2.0], [1.0, np.nan], [np.inf, 1.0], [1e308, 1e308], [-np.inf, np.inf]):
+        x = np.array(a)
+        assert _finite(x) == bool(np.isfinite(x).all())
+        for bound in (0.5, 1.0, 1.5, np.nan):
+            assert _any_at_most(x, bound) == bool((x <= bound).any())
+
+
+def test_project_with_jacobian_into_writes_the_rows_of_a_stack():
+    views = stereo_pair()
+    X = np.array([1.4, -0.1, 1.2])
+    h, J = np.full(4, np.nan), np.full((4, 3), np.nan)
+    for i, v in enumerate((views["left"], views["right"])):
+        v.project_with_jacobian_into(X, 0.04, h, J, 2 * i)
+        uv, Ji = v.project_with_jacobian(X, 0.04)
+        assert h[2 * i : 2 * i + 2].tobytes() == uv.tobytes()
+        assert J[2 * i : 2 * i + 2].tobytes() == Ji.tobytes()
+        assert np.allclose(uv, v.project(X, 0.04)) and np.allclose(Ji, v.project_jacobian(X, 0.04))
