@@ -225,17 +225,20 @@ class Perception(ABC):
         return track
 
     def estimate(self, name: str) -> ObjectEstimate:
-        """The estimate of object ``name`` at the current time (a prediction's covariance is
-        computed when first read: :mod:`runtime.perception.deferred`)."""
+        """The estimate of object ``name`` at the current time (a prediction's covariance, a
+        held object's velocity and covariance computed when first read:
+        :mod:`runtime.perception.deferred`)."""
         track = self._tracks.get(name)
         if track is None:
             track = self._track(name)  # raises: an unknown name
         now = self._now
         held = self._held.get(name)
         frame = self._latest.get(name)
+        deferred: dict[str, Callable[[], np.ndarray]] = {}  # computed when (if ever) read
+        fields: dict[str, np.ndarray]
         if held is not None:
-            state: GaussianState | None = held.at(now)  # new arrays
-            own = False
+            position, deferred["velocity"], deferred["covariance"] = held.reading(now)
+            fields = {"position": position.copy()}  # the held object keeps its own
             last_seen = held.last_seen
             seen = frame is not None and last_seen == frame.t  # its measurement was used
             status = "held"
@@ -250,16 +253,18 @@ class Perception(ABC):
                 status = "lost"
             else:
                 status = "tracking" if seen else "coasting"
-        deferred = {}
-        if state is None:
-            position, velocity = np.full(3, np.nan), np.full(3, np.nan)
-            covariance = np.full((6, 6), np.nan)
-        elif own:  # the filter's own arrays: copies
-            position, velocity, covariance = state.x[:3].copy(), state.x[3:].copy(), state.P.copy()
-        else:  # a prediction made for this call: nobody else holds its arrays
-            position, velocity, prediction = state.x[:3], state.x[3:], state
-            deferred["covariance"] = lambda: prediction.P  # when (if ever) it is read
-        fields = {} if deferred else {"covariance": covariance}
+            if state is None:
+                nan3 = np.full(3, np.nan)
+                fields = {"position": nan3, "velocity": np.full(3, np.nan)}
+                fields["covariance"] = np.full((6, 6), np.nan)
+            elif own:  # the filter's own arrays: copies
+                x = state.x
+                fields = {"position": x[:3].copy(), "velocity": x[3:].copy()}
+                fields["covariance"] = state.P.copy()
+            else:  # a prediction made for this call: nobody else holds its arrays
+                fields = {"position": state.x[:3], "velocity": state.x[3:]}
+                prediction = state
+                deferred["covariance"] = lambda: prediction.P
         return construct(
             ObjectEstimate,
             deferred,
@@ -268,8 +273,6 @@ class Perception(ABC):
             t=now,
             status=status,
             seen=seen,
-            position=position,
-            velocity=velocity,
             pixels=self._pixels(name, frame),
             frame_t=frame.t if frame is not None else math.nan,
             last_seen=last_seen,

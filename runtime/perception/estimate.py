@@ -125,4 +125,5 @@ class ObjectEstimate:
         return view.pixel_of_normalized(xy) if np.all(np.isfinite(xy)) else xy
 
 
+deferrable(ObjectEstimate, "velocity")  # a held object's, computed when first read
 deferrable(ObjectEstimate, "covariance")  # a prediction's, computed when first read

@@ -34,6 +34,7 @@ the held estimate (:meth:`HeldObject.world_state`).
 from __future__ import annotations
 
 import bisect
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -51,8 +52,6 @@ Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the 
 
 _EYE3 = np.eye(3)
 _EYE3.setflags(write=False)
-_ZERO3 = np.zeros(3)
-_ZERO3.setflags(write=False)
 
 
 @dataclass(frozen=True)
@@ -117,16 +116,28 @@ class HeldObject:
 
     # --- the estimate ------------------------------------------------------------------------
     def at(self, t: float) -> GaussianState:
-        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity.
+        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity
+        (:meth:`reading`, the covariance computed when first read). New arrays every call."""
+        position, velocity, covariance = self.reading(t)
+        x = np.concatenate((position, velocity()))  # (6,)
+        return construct(GaussianState, {"P": covariance}, t=t, x=x)
 
-        New arrays every call (a tick's estimate owns them); the products are ``ndarray.dot``,
-        the BLAS products of ``@`` in the same order (the same bits), without its dispatch."""
+    def reading(
+        self, t: float
+    ) -> tuple[np.ndarray, Callable[[], np.ndarray], Callable[[], np.ndarray]]:
+        """(position o_g + R_g p_g (3,), a function for the velocity (3,) — the finite
+        difference of the position between the last two control ticks, 0 before there are
+        two —, a function for the covariance (6, 6)) at ``t``: what an estimate read every tick
+        needs, the rest computed if read, from the operands of now (a kept pose, a p_g and P_g
+        an update replaces, never writes). The position is kept for the next tick's velocity:
+        copy it before handing it out. The products are ``ndarray.dot``, the BLAS products of
+        ``@`` in the same order (the same bits), without its dispatch."""
         poses = self._poses
         pose = poses[-1]
         R, o = pose
         p_g = self.p_g
-        position = o + R.dot(p_g)  # (3,), kept for the next tick (nobody else holds it)
-        velocity = _ZERO3  # (3,) m/s: the finite difference of the position, when there is one
+        position = o + R.dot(p_g)  # (3,)
+        velocity: Callable[[], np.ndarray] = _no_velocity
         if len(poses) > 1:
             times = self._times
             dt = times[-1] - times[-2]
@@ -134,16 +145,12 @@ class HeldObject:
                 last, carried = poses[-2], self._carried
                 if carried is not None and carried[0] is last and carried[1] is p_g:
                     before = carried[2]  # the same sum of the same arrays, made last tick
+                    velocity = lambda: (position - before) / dt  # noqa: E731
                 else:
-                    before = last[1] + last[0].dot(p_g)
-                velocity = (position - before) / dt
-        x = np.concatenate((position, velocity))  # (6,)
+                    velocity = lambda: (position - (last[1] + last[0].dot(p_g))) / dt  # noqa: E731
         self._carried = (pose, p_g, position)
-        # P when first read (runtime.perception.deferred), from what it is now: R is a kept
-        # pose and P_g is replaced by an update, never written
         P_g, t_g, slip = self.P_g, self._t, self.config.slip_density
-        P = {"P": lambda: _world_covariance(R, P_g, t_g, slip, t)}
-        return construct(GaussianState, P, t=t, x=x)
+        return position, velocity, lambda: _world_covariance(R, P_g, t_g, slip, t)
 
     def world_state(self, t: float, velocity_sigma: float) -> GaussianState:
         """The estimate at ``t`` as a world filter's start (on release): velocity 0 ± σ_v."""
@@ -203,6 +210,11 @@ class HeldObject:
     def _count(self, outcome: str) -> str:
         self.counts[outcome] += 1
         return outcome
+
+
+def _no_velocity() -> np.ndarray:
+    """The velocity (3,) m/s of a held object carried for one control tick only: 0."""
+    return np.zeros(3)
 
 
 def _grown(P_g: np.ndarray, t_g: float, slip: float, t: float) -> np.ndarray:

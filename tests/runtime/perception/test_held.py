@@ -163,3 +163,45 @@ def test_a_covariance_read_late_is_the_one_of_its_time():
     grown = P_g + held.config.slip_density * max(0.01 - t_g, 0.0) * np.eye(3)
     assert s.P[:3, :3].tobytes() == (R @ grown @ R.T).tobytes()
     assert "P" in vars(s)  # computed once, then kept
+
+
+def test_reading_is_at_with_velocity_and_covariance_when_asked():
+    """reading(t): at()'s position, and functions giving its velocity and covariance, bit for
+    bit, even when called after the next tick or an update."""
+    a, b = _held(np.array([0.01, 0.0, 0.0])), _held(np.array([0.01, 0.0, 0.0]))
+    late = []
+    for k in range(1, 20):
+        t = 0.005 * k
+        for held in (a, b):
+            held.carry(t, _hand(t))
+        s = a.at(t)
+        position, velocity, covariance = b.reading(t)
+        late.append((s, position.copy(), velocity, covariance))
+        if k == 10:
+            for held in (a, b):
+                assert held.point(t, _world(t), 1e-6 * np.eye(3)) == "stereo"
+    assert np.any(late[0][2]() != 0.0)  # a finite difference from the first tick on
+    for s, position, velocity, covariance in late:
+        assert s.x[:3].tobytes() == position.tobytes()
+        assert s.x[3:].tobytes() == velocity().tobytes()
+        assert s.P.tobytes() == covariance().tobytes()
+
+
+def test_a_held_estimate_hands_out_a_copy_of_the_position():
+    """Writing into an estimate's position cannot change the next tick's velocity."""
+    perception = OraclePerception([ObjectSpec("ball", "red", RADIUS)])
+    views = stereo_pair()
+    perception.observe(0.0, views, {"ball": _world(0.0)})
+    perception.hold("ball", "right_gripper", 0.0, _hand(0.0))
+    twin = OraclePerception([ObjectSpec("ball", "red", RADIUS)])
+    twin.observe(0.0, views, {"ball": _world(0.0)})
+    twin.hold("ball", "right_gripper", 0.0, _hand(0.0))
+    for k in range(1, 4):
+        t = 0.005 * k
+        for p in (perception, twin):
+            p.predict(t)
+            p.hold("ball", "right_gripper", t, _hand(t))
+        e = perception.estimate("ball")
+        e.position[:] = 0.0
+        kept = twin.estimate("ball")
+        assert e.status == "held" and e.velocity.tobytes() == kept.velocity.tobytes()
