@@ -38,7 +38,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from runtime.perception.deferred import construct
+from runtime.perception.deferred import construct, deferred_key
 from runtime.perception.detection import Detection
 from runtime.perception.errors import PerceptionError
 from runtime.perception.estimate import ObjectEstimate, ObjectSpec
@@ -57,6 +57,8 @@ from runtime.perception.stereo import (
 from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
 
 __all__ = ["Perception", "Views"]
+
+_LATER_VELOCITY, _LATER_COVARIANCE = deferred_key("velocity"), deferred_key("covariance")
 
 Views = Mapping[str, CameraView] | Sequence[CameraView]
 
@@ -234,18 +236,23 @@ class Perception(ABC):
         now = self._now
         held = self._held.get(name)
         frame = self._latest.get(name)
-        deferred: dict[str, Callable[[], np.ndarray]] = {}  # computed when (if ever) read
-        fields: dict[str, np.ndarray]
-        if held is not None:
-            position, deferred["velocity"], deferred["covariance"] = held.reading(now)
-            fields = {"position": position.copy()}  # the held object keeps its own
+        state: dict[str, Any] = {  # the estimate's fields (runtime.perception.deferred)
+            "kind": self.kind,
+            "name": name,
+            "t": now,
+            "pixels": self._pixels(name, frame),
+            "frame_t": frame.t if frame is not None else math.nan,
+        }
+        if held is not None:  # velocity and covariance computed when (if ever) read
+            position, state[_LATER_VELOCITY], state[_LATER_COVARIANCE] = held.reading(now)
+            state["position"] = position.copy()  # the held object keeps its own
             last_seen = held.last_seen
             seen = frame is not None and last_seen == frame.t  # its measurement was used
             status = "held"
         else:
-            state, own, measured, last_seen, lost = track.reading(now)
+            filtered, own, measured, last_seen, lost = track.reading(now)
             seen = frame is not None and last_seen == frame.t
-            if state is None:
+            if filtered is None:
                 status = "unseen"
             elif not measured:
                 status = "prior"
@@ -253,31 +260,19 @@ class Perception(ABC):
                 status = "lost"
             else:
                 status = "tracking" if seen else "coasting"
-            if state is None:
-                nan3 = np.full(3, np.nan)
-                fields = {"position": nan3, "velocity": np.full(3, np.nan)}
-                fields["covariance"] = np.full((6, 6), np.nan)
+            if filtered is None:
+                state["position"], state["velocity"] = np.full(3, np.nan), np.full(3, np.nan)
+                state["covariance"] = np.full((6, 6), np.nan)
             elif own:  # the filter's own arrays: copies
-                x = state.x
-                fields = {"position": x[:3].copy(), "velocity": x[3:].copy()}
-                fields["covariance"] = state.P.copy()
+                x = filtered.x
+                state["position"], state["velocity"] = x[:3].copy(), x[3:].copy()
+                state["covariance"] = filtered.P.copy()
             else:  # a prediction made for this call: nobody else holds its arrays
-                fields = {"position": state.x[:3], "velocity": state.x[3:]}
-                prediction = state
-                deferred["covariance"] = lambda: prediction.P
-        return construct(
-            ObjectEstimate,
-            deferred,
-            kind=self.kind,
-            name=name,
-            t=now,
-            status=status,
-            seen=seen,
-            pixels=self._pixels(name, frame),
-            frame_t=frame.t if frame is not None else math.nan,
-            last_seen=last_seen,
-            **fields,
-        )
+                x = filtered.x
+                state["position"], state["velocity"] = x[:3], x[3:]
+                state[_LATER_COVARIANCE] = lambda: filtered.P  # when (if ever) it is read
+        state["status"], state["seen"], state["last_seen"] = status, seen, last_seen
+        return construct(ObjectEstimate, state)
 
     def _pixels(self, name: str, frame: Frame | None) -> dict[str, np.ndarray]:
         """Camera -> the object's image point (2,) px in ``frame`` (NaN without a detection),

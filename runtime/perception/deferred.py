@@ -21,7 +21,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["PENDING", "DeferredAttribute", "construct", "defer", "deferrable"]
+__all__ = ["PENDING", "DeferredAttribute", "construct", "defer", "deferrable", "deferred_key"]
 
 T = TypeVar("T")
 
@@ -70,15 +70,18 @@ def defer(obj: T, name: str, make: Callable[[], Any]) -> T:
     return obj
 
 
-def construct(cls: type[T], deferred: dict[str, Callable[[], Any]], /, **fields: Any) -> T:
-    """A ``cls`` with these ``fields`` and the ``deferred`` ones (name -> function) computed when
-    first read, made without calling ``cls.__init__``: what a frozen dataclass's ``__init__``
-    does (set every field) without its per-field ``object.__setattr__`` calls (a third of the
-    cost of an estimate made every control tick). Only for dataclasses without
-    ``__post_init__``, and every field must be given, here or in ``deferred``."""
+def deferred_key(name: str) -> str:
+    """The key, in a :func:`construct` state, of the function that computes ``name``."""
+    return _PREFIX + name
+
+
+def construct(cls: type[T], state: dict[str, Any]) -> T:
+    """A ``cls`` whose attributes are ``state`` (taken, not copied): field name -> value, or
+    :func:`deferred_key` (name) -> the function computing that field when first read. Made
+    without calling ``cls.__init__``: what a frozen dataclass's ``__init__`` does (set every
+    field) without its per-field ``object.__setattr__`` calls (a third of the cost of an
+    estimate made every control tick). Only for dataclasses without ``__post_init__``, and
+    every field must be in ``state``, as itself or deferred."""
     obj = object.__new__(cls)
-    state = obj.__dict__
-    state.update(fields)
-    for name, make in deferred.items():
-        state[_PREFIX + name] = make
+    object.__setattr__(obj, "__dict__", state)
     return obj

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runtime.perception import small_linalg
-from runtime.perception.deferred import construct
+from runtime.perception.deferred import construct, deferred_key
 from runtime.perception.kalman import GaussianState
 from runtime.perception.pinhole import CameraView
 
@@ -120,7 +120,7 @@ class HeldObject:
         (:meth:`reading`, the covariance computed when first read). New arrays every call."""
         position, velocity, covariance = self.reading(t)
         x = np.concatenate((position, velocity()))  # (6,)
-        return construct(GaussianState, {"P": covariance}, t=t, x=x)
+        return construct(GaussianState, {"t": t, "x": x, deferred_key("P"): covariance})
 
     def reading(
         self, t: float

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runtime.perception import small_linalg
-from runtime.perception.deferred import construct, deferrable
+from runtime.perception.deferred import construct, deferrable, deferred_key
 from runtime.perception.errors import PerceptionError
 
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
@@ -85,6 +85,7 @@ class GaussianState:
 
 
 deferrable(GaussianState, "P")  # a prediction's P⁻ is computed when first read
+_DEFERRED_P = deferred_key("P")
 
 
 @dataclass(frozen=True)
@@ -170,9 +171,8 @@ class ConstantVelocityModel:
         F, Q = matrices
         # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch;
         # P⁻ when first read (runtime.perception.deferred): s.P, F and Q are never written
-        return construct(
-            GaussianState, {"P": lambda: F.dot(s.P).dot(F.T) + Q}, t=s.t + dt, x=F.dot(s.x)
-        )
+        make_P = lambda: F.dot(s.P).dot(F.T) + Q  # noqa: E731
+        return construct(GaussianState, {"t": s.t + dt, "x": F.dot(s.x), _DEFERRED_P: make_P})
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from runtime.perception.deferred import PENDING, construct, defer, deferrable
+from runtime.perception.deferred import PENDING, construct, defer, deferrable, deferred_key
 
 
 @dataclass(frozen=True)
@@ -30,12 +30,18 @@ def test_a_deferred_attribute_is_computed_once_on_first_read():
         calls.append(1)
         return np.full(2, 7.0)
 
-    pair = construct(_Pair, {"b": make}, a=2.0)
+    pair = construct(_Pair, {"a": 2.0, deferred_key("b"): make})
     assert calls == []
     first = pair.b
     assert calls == [1] and np.array_equal(first, [7.0, 7.0])
     assert pair.b is first and calls == [1]
     assert pair == _Pair(2.0, first)  # the dataclass's eq reads it like any field
+
+
+def test_construct_takes_the_state_given():
+    b = np.zeros(2)
+    pair = construct(_Pair, {"a": 4.0, "b": b})
+    assert pair.a == 4.0 and pair.b is b and pair == _Pair(4.0, b)
 
 
 def test_defer_replaces_a_placeholder():
@@ -53,6 +59,6 @@ def test_not_deferrable_and_missing_values_are_errors():
     with pytest.raises(TypeError, match="not deferrable"):
         defer(Plain(1.0), "c", lambda: 2.0)
     with pytest.raises(AttributeError, match="neither a value nor a deferred one"):
-        _ = construct(_Pair, {}, a=1.0).b
+        _ = construct(_Pair, {"a": 1.0}).b
     with pytest.raises(TypeError):
         _Pair(1.0)  # type: ignore[call-arg]  # the field keeps no default
