@@ -171,7 +171,7 @@ class HeldObject:
             return self._count(pose)
         Rg, o = pose
         nu = Rg.T @ (z - o) - self.p_g  # z_g − p_g
-        return self._update(t, nu, np.eye(3), Rg.T @ R @ Rg, self.config.gate_d2_point)
+        return self._update(t, nu, _EYE3, Rg.T @ R @ Rg, self.config.gate_d2_point)
 
     def pixel(self, t: float, view: CameraView, uv: np.ndarray, sigma_px: float, r: float) -> str:
         """The image point uv (2,) (px) of the sphere of radius ``r`` (m) in ``view`` alone."""

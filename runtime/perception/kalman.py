@@ -185,10 +185,16 @@ class ConstantVelocityModel:
         return Innovation(nu, S, float(nu @ small_linalg.solve(S, nu)))
 
     @staticmethod
-    def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:
-        """Posterior after a position measurement z (3,) with covariance R (3, 3)."""
-        nu = z - s.x[:3]
-        S = s.P[:3, :3] + R
+    def update(
+        s: GaussianState, z: np.ndarray, R: np.ndarray, innovation: Innovation | None = None
+    ) -> GaussianState:
+        """Posterior after a position measurement z (3,) with covariance R (3, 3); with the
+        ``innovation`` of z against s already computed (:meth:`innovation`), its ν and S."""
+        if innovation is None:
+            nu = z - s.x[:3]
+            S = s.P[:3, :3] + R
+        else:
+            nu, S = innovation.nu, innovation.S
         K = small_linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
         IKH = np.eye(6)
         IKH[:, :3] -= K

@@ -30,6 +30,7 @@ camera-pose errors). On the rendered walking test (2 cm/s drift, 1.3–1.9 m) th
 from __future__ import annotations
 
 import bisect
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -95,7 +96,7 @@ class Measurement:
         if self.covariance_at is None:
             return self.R
         R = self.covariance_at(p)
-        return R if np.all(np.isfinite(R)) else self.R
+        return R if all(map(math.isfinite, R.ravel().tolist())) else self.R
 
 
 @dataclass(frozen=True)
@@ -185,8 +186,11 @@ class ObjectTrack:
         if m.t < self._base_t:
             self._finalised["too_late"] += 1
             return "too_late"
-        times = [e.m.t for e in self._entries]
-        i = bisect.bisect_right(times, m.t)
+        entries = self._entries
+        if not entries or m.t >= entries[-1].m.t:  # in order (a constant latency): at the end
+            i = len(entries)
+        else:
+            i = bisect.bisect_right([e.m.t for e in entries], m.t)
         state = self._entries[i - 1].after if i > 0 else self._base
         tail = [m] + [e.m for e in self._entries[i:]]
         del self._entries[i:]
@@ -202,11 +206,12 @@ class ObjectTrack:
             return self._restart(m, "init")
         pred = self.model.predict_to(s.filter, m.t)
         R = m.covariance_near(pred.x[:3])
-        if self.model.innovation(pred, m.z, R).d2 > c.gate_d2:
+        innovation = self.model.innovation(pred, m.z, R)
+        if innovation.d2 > c.gate_d2:
             if s.rejections + 1 >= c.max_rejections:
                 return self._restart(m, "reinit")
             return _Entry(m, _State(pred, True, s.last_seen, s.rejections + 1), "gated")
-        post = self.model.update(pred, m.z, R)
+        post = self.model.update(pred, m.z, R, innovation)
         return _Entry(m, _State(post, True, m.t, 0), "accepted")
 
     def _restart(self, m: Measurement, outcome: str) -> _Entry:

@@ -150,3 +150,14 @@ def test_a_prediction_computes_its_covariance_when_first_read():
     F, Q = model.transition(0.02), model.process_noise(0.02)
     assert got.P.tobytes() == (F @ s.P @ F.T + Q).tobytes()
     assert got.P is got.P and "P" in vars(got)
+
+
+def test_update_with_its_innovation_is_the_same_update():
+    """update(..., innovation) reuses ν and S of innovation(): the same posterior, bit for bit."""
+    rng = np.random.default_rng(11)
+    A = rng.normal(size=(6, 6))
+    s = GaussianState(0.0, rng.normal(size=6), A @ A.T + np.eye(6))
+    z, R = rng.normal(size=3), np.diag([0.01, 0.02, 0.03])
+    plain = MODEL.update(s, z, R)
+    reused = MODEL.update(s, z, R, MODEL.innovation(s, z, R))
+    assert plain.x.tobytes() == reused.x.tobytes() and plain.P.tobytes() == reused.P.tobytes()

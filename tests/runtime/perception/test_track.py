@@ -159,3 +159,19 @@ def test_reading_is_at_measured_last_seen_and_lost_in_one_call():
         assert own == (t == 9 / 30)  # no prediction at the last capture time: the filter's own
         assert (measured, seen, lost) == (track.measured, track.last_seen, track.lost(t))
     assert ObjectTrack().reading(1.0) == (None, True, False, -np.inf, True)
+
+
+def test_a_measurement_of_the_same_capture_time_goes_after_the_one_there():
+    """Insertion is bisect_right's: a second measurement at the last capture time is filtered
+    after the first (the in-order fast path and the search agree)."""
+    ms = _measurements(5)
+    twin = Measurement(ms[2].t, ms[2].z + 0.001, R)
+    appended, inserted = _in_time(ms[:3]), _in_time(ms[:3])
+    appended.deliver(twin, ms[2].t)  # at the end: the fast path
+    for m in ms[3:]:
+        appended.deliver(m, m.t)
+    for m in ms[3:]:
+        inserted.deliver(m, m.t)
+    inserted.deliver(twin, ms[-1].t)  # in the middle: the search, after ms[2]
+    assert [e.m for e in appended._entries] == [e.m for e in inserted._entries]
+    assert appended.at(1.0).x.tobytes() == inserted.at(1.0).x.tobytes()
