@@ -108,13 +108,15 @@ def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.n
     # dispatch
     R_ba = b.rotation.T.dot(a.rotation)  # a's optical frame -> b's
     t_ba = b.rotation.T.dot(a.position - b.position)
-    tx = np.array([[0.0, -t_ba[2], t_ba[1]], [t_ba[2], 0.0, -t_ba[0]], [-t_ba[1], t_ba[0], 0.0]])
+    t0, t1, t2 = t_ba.tolist()  # [t]ₓ from Python floats: the same values
+    tx = np.array([[0.0, -t2, t1], [t2, 0.0, -t0], [-t1, t0, 0.0]])
     F = b.K_inv.T.dot(tx).dot(R_ba).dot(a.K_inv)  # (3, 3)
-    xa, xb = np.array((uv_a[0], uv_a[1], 1.0)), np.array((uv_b[0], uv_b[1], 1.0))
+    (ua, va), (ub, vb) = uv_a[:2], uv_b[:2]
+    xa, xb = np.array((ua, va, 1.0)), np.array((ub, vb, 1.0))
     line_b, line_a = F.dot(xa), F.T.dot(xb)
     e = float(xb.dot(F).dot(xa))
-    (ub, vb, _), (ua, va, _) = line_b.tolist(), line_a.tolist()  # the same values, as floats
-    return 0.5 * abs(e) * (1.0 / math.hypot(ub, vb) + 1.0 / math.hypot(ua, va))
+    (lb0, lb1, _), (la0, la1, _) = line_b.tolist(), line_a.tolist()  # the same values
+    return 0.5 * abs(e) * (1.0 / math.hypot(lb0, lb1) + 1.0 / math.hypot(la0, la1))
 
 
 def triangulate(
