@@ -34,10 +34,13 @@ the held estimate (:meth:`HeldObject.world_state`).
 from __future__ import annotations
 
 import bisect
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from runtime.perception import small_linalg
+from runtime.perception.deferred import construct, deferred_key
 from runtime.perception.kalman import GaussianState
 from runtime.perception.pinhole import CameraView
 
@@ -113,17 +116,28 @@ class HeldObject:
 
     # --- the estimate ------------------------------------------------------------------------
     def at(self, t: float) -> GaussianState:
-        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity.
+        """World estimate at ``t``: position o_g + R_g p_g, its covariance, the hand's velocity
+        (:meth:`reading`, the covariance computed when first read). New arrays every call."""
+        position, velocity, covariance = self.reading(t)
+        x = np.concatenate((position, velocity()))  # (6,)
+        return construct(GaussianState, {"t": t, "x": x, deferred_key("P"): covariance})
 
-        New arrays every call (a tick's estimate owns them); the products are ``ndarray.dot``,
-        the BLAS products of ``@`` in the same order (the same bits), without its dispatch."""
+    def reading(
+        self, t: float
+    ) -> tuple[np.ndarray, Callable[[], np.ndarray], Callable[[], np.ndarray]]:
+        """(position o_g + R_g p_g (3,), a function for the velocity (3,) — the finite
+        difference of the position between the last two control ticks, 0 before there are
+        two —, a function for the covariance (6, 6)) at ``t``: what an estimate read every tick
+        needs, the rest computed if read, from the operands of now (a kept pose, a p_g and P_g
+        an update replaces, never writes). The position is kept for the next tick's velocity:
+        copy it before handing it out. The products are ``ndarray.dot``, the BLAS products of
+        ``@`` in the same order (the same bits), without its dispatch."""
         poses = self._poses
         pose = poses[-1]
         R, o = pose
         p_g = self.p_g
-        x = np.zeros(6)
-        position = o + R.dot(p_g)  # (3,), kept for the next tick (nobody else holds it)
-        x[:3] = position
+        position = o + R.dot(p_g)  # (3,)
+        velocity: Callable[[], np.ndarray] = _no_velocity
         if len(poses) > 1:
             times = self._times
             dt = times[-1] - times[-2]
@@ -131,13 +145,12 @@ class HeldObject:
                 last, carried = poses[-2], self._carried
                 if carried is not None and carried[0] is last and carried[1] is p_g:
                     before = carried[2]  # the same sum of the same arrays, made last tick
+                    velocity = lambda: (position - before) / dt  # noqa: E731
                 else:
-                    before = last[1] + last[0].dot(p_g)
-                x[3:] = (position - before) / dt
+                    velocity = lambda: (position - (last[1] + last[0].dot(p_g))) / dt  # noqa: E731
         self._carried = (pose, p_g, position)
-        P = np.zeros((6, 6))
-        P[:3, :3] = R.dot(self._grown(t)).dot(R.T)
-        return GaussianState(t, x, P)
+        P_g, t_g, slip = self.P_g, self._t, self.config.slip_density
+        return position, velocity, lambda: _world_covariance(R, P_g, t_g, slip, t)
 
     def world_state(self, t: float, velocity_sigma: float) -> GaussianState:
         """The estimate at ``t`` as a world filter's start (on release): velocity 0 ± σ_v."""
@@ -148,7 +161,7 @@ class HeldObject:
 
     def _grown(self, t: float) -> np.ndarray:
         """P_g + s·(t − t_g)·I (3, 3): the covariance grown by the slip since its time."""
-        return self.P_g + self.config.slip_density * max(t - self._t, 0.0) * _EYE3
+        return _grown(self.P_g, self._t, self.config.slip_density, t)
 
     # --- measurements ------------------------------------------------------------------------
     def point(self, t: float, z: np.ndarray, R: np.ndarray) -> str:
@@ -158,7 +171,7 @@ class HeldObject:
             return self._count(pose)
         Rg, o = pose
         nu = Rg.T @ (z - o) - self.p_g  # z_g − p_g
-        return self._update(t, nu, np.eye(3), Rg.T @ R @ Rg, self.config.gate_d2_point)
+        return self._update(t, nu, _EYE3, Rg.T @ R @ Rg, self.config.gate_d2_point)
 
     def pixel(self, t: float, view: CameraView, uv: np.ndarray, sigma_px: float, r: float) -> str:
         """The image point uv (2,) (px) of the sphere of radius ``r`` (m) in ``view`` alone."""
@@ -184,9 +197,9 @@ class HeldObject:
         noise R (k, k), gated at d² = νᵀS⁻¹ν > ``gate``."""
         P = self._grown(t)
         S = H @ P @ H.T + R
-        if float(nu @ np.linalg.solve(S, nu)) > gate:
+        if float(nu @ small_linalg.solve(S, nu)) > gate:
             return self._count("gated")
-        K = np.linalg.solve(S, H @ P).T  # (3, k); S symmetric
+        K = small_linalg.solve(S, H @ P).T  # (3, k); S symmetric
         IKH = np.eye(3) - K @ H
         P_new = IKH @ P @ IKH.T + K @ R @ K.T
         self.p_g = self.p_g + K @ nu
@@ -197,3 +210,24 @@ class HeldObject:
     def _count(self, outcome: str) -> str:
         self.counts[outcome] += 1
         return outcome
+
+
+def _no_velocity() -> np.ndarray:
+    """The velocity (3,) m/s of a held object carried for one control tick only: 0."""
+    return np.zeros(3)
+
+
+def _grown(P_g: np.ndarray, t_g: float, slip: float, t: float) -> np.ndarray:
+    """P_g + s·(t − t_g)·I (3, 3): P_g (gripper frame, of time t_g, s) grown by the slip density
+    s (m²/s) until t (s)."""
+    return P_g + slip * max(t - t_g, 0.0) * _EYE3
+
+
+def _world_covariance(
+    R: np.ndarray, P_g: np.ndarray, t_g: float, slip: float, t: float
+) -> np.ndarray:
+    """The held estimate's world covariance (6, 6) at t: R P_g(t) Rᵀ on the position block,
+    0 elsewhere (the hand's velocity carries no uncertainty), R (3, 3) the gripper's rotation."""
+    P = np.zeros((6, 6))
+    P[:3, :3] = R.dot(_grown(P_g, t_g, slip, t)).dot(R.T)
+    return P

@@ -39,6 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from runtime.perception import small_linalg
+from runtime.perception.deferred import construct, deferrable, deferred_key
 from runtime.perception.errors import PerceptionError
 
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
@@ -80,6 +82,10 @@ class GaussianState:
     @property
     def velocity(self) -> np.ndarray:
         return self.x[3:]
+
+
+deferrable(GaussianState, "P")  # a prediction's P⁻ is computed when first read
+_DEFERRED_P = deferred_key("P")
 
 
 @dataclass(frozen=True)
@@ -148,7 +154,8 @@ class ConstantVelocityModel:
         return GaussianState(t, np.concatenate([z, np.zeros(3)]), P)
 
     def predict(self, s: GaussianState, dt: float) -> GaussianState:
-        """x⁻ = F x, P⁻ = F P Fᵀ + Q, at time t + dt (dt ≥ 0, s)."""
+        """x⁻ = F x, P⁻ = F P Fᵀ + Q, at time t + dt (dt ≥ 0, s); P⁻ is computed when first
+        read (the same bits; a control tick reading only the position never needs it)."""
         if dt < 0.0:
             raise PerceptionError(f"Kalman filter: cannot predict backwards (dt = {dt!r} s)")
         if dt == 0.0:
@@ -162,8 +169,10 @@ class ConstantVelocityModel:
             Q.setflags(write=False)
             matrices = self._matrices[dt] = (F, Q)
         F, Q = matrices
-        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch
-        return GaussianState(s.t + dt, F.dot(s.x), F.dot(s.P).dot(F.T) + Q)
+        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch;
+        # P⁻ when first read (runtime.perception.deferred): s.P, F and Q are never written
+        make_P = lambda: F.dot(s.P).dot(F.T) + Q  # noqa: E731
+        return construct(GaussianState, {"t": s.t + dt, "x": F.dot(s.x), _DEFERRED_P: make_P})
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)
@@ -173,14 +182,20 @@ class ConstantVelocityModel:
         """ν = z − p̂, S = P_pp + R, d² = νᵀS⁻¹ν."""
         nu = z - s.x[:3]
         S = s.P[:3, :3] + R
-        return Innovation(nu, S, float(nu @ np.linalg.solve(S, nu)))
+        return Innovation(nu, S, float(nu @ small_linalg.solve(S, nu)))
 
     @staticmethod
-    def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:
-        """Posterior after a position measurement z (3,) with covariance R (3, 3)."""
-        nu = z - s.x[:3]
-        S = s.P[:3, :3] + R
-        K = np.linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
+    def update(
+        s: GaussianState, z: np.ndarray, R: np.ndarray, innovation: Innovation | None = None
+    ) -> GaussianState:
+        """Posterior after a position measurement z (3,) with covariance R (3, 3); with the
+        ``innovation`` of z against s already computed (:meth:`innovation`), its ν and S."""
+        if innovation is None:
+            nu = z - s.x[:3]
+            S = s.P[:3, :3] + R
+        else:
+            nu, S = innovation.nu, innovation.S
+        K = small_linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
         IKH = np.eye(6)
         IKH[:, :3] -= K
         P = IKH @ s.P @ IKH.T + K @ R @ K.T

@@ -139,3 +139,25 @@ def test_predict_keeps_its_matrices_per_dt_and_gives_the_same_bits(tau):
     F, Q = model._matrices[0.005]
     assert not F.flags.writeable and not Q.flags.writeable
     assert model == ConstantVelocityModel(0.01, tau)  # the memo is not part of the value
+
+
+def test_a_prediction_computes_its_covariance_when_first_read():
+    """predict() leaves P⁻ = F P Fᵀ + Q for its first read (the same bits, then kept)."""
+    model = ConstantVelocityModel(0.01, 0.3)
+    s = GaussianState(0.0, np.arange(6.0), np.eye(6))
+    got = model.predict(s, 0.02)
+    assert "P" not in vars(got)  # not computed yet
+    F, Q = model.transition(0.02), model.process_noise(0.02)
+    assert got.P.tobytes() == (F @ s.P @ F.T + Q).tobytes()
+    assert got.P is got.P and "P" in vars(got)
+
+
+def test_update_with_its_innovation_is_the_same_update():
+    """update(..., innovation) reuses ν and S of innovation(): the same posterior, bit for bit."""
+    rng = np.random.default_rng(11)
+    A = rng.normal(size=(6, 6))
+    s = GaussianState(0.0, rng.normal(size=6), A @ A.T + np.eye(6))
+    z, R = rng.normal(size=3), np.diag([0.01, 0.02, 0.03])
+    plain = MODEL.update(s, z, R)
+    reused = MODEL.update(s, z, R, MODEL.innovation(s, z, R))
+    assert plain.x.tobytes() == reused.x.tobytes() and plain.P.tobytes() == reused.P.tobytes()
