@@ -136,6 +136,11 @@ class WalkingPattern:
         self.q, self.v = q, v  # (T, 19), (T, 18) base and legs
         self.q_legs, self.qdot_legs = q[:, ik.leg_q], v[:, ik.leg_v]  # (T, 12) each
         self.support, self.support_foot = _support_tables(self.t, self.steps, plan.first_side())
+        # (T − 1, 12): the rate from each sample to the next, (q_leg[k + 1] − q_leg[k])/dt
+        self.step_rates = (self.q_legs[1:] - self.q_legs[:-1]) / dt
+        self.step_rates.setflags(write=False)
+        self._last_sample = self.t.size - 1.0  # u's upper bound in _locate
+        self._last_index: tuple[float, tuple[int, float]] = (math.nan, (0, 0.0))  # (t, index)
         self.footprints = self._footprints()
 
     # -- LegReferenceProvider -------------------------------------------------------------
@@ -148,17 +153,26 @@ class WalkingPattern:
         which, frozen into each new support foot, drifts the kinematic walk by 0.8 mm per step).
         It differs from the instantaneous derivative (:attr:`qdot_legs`) by O(dt·q̈) < 0.15 rad/s.
         After the end, the last posture is held with q̇ = 0.
-        """
-        k, _ = self._index(t)
-        q = self._q_at(t)
-        if t >= self.duration:
-            return LegReference(q, np.zeros_like(q), self.support[k], self.support_foot[k])
-        qd = (self._q_at(t + self.dt) - q) / self.dt
-        return LegReference(q, qd, self.support[k], self.support_foot[k])
 
-    def _q_at(self, t: float) -> np.ndarray:
-        """q_leg*(t) (12,): cubic Hermite between samples, with the exact q̇ as slopes."""
+        On the samples (t = k·dt, as a control loop at the pattern's rate asks), t and t + dt
+        land on samples k and k + 1, and the rate is row k of :attr:`step_rates`, the same
+        subtraction and division made once for the whole table (the same bits).
+        """
         k, f = self._index(t)
+        support, foot = self.support[k], self.support_foot[k]
+        if t >= self.duration:
+            q = self._q_at(k, f)
+            return LegReference(q, np.zeros_like(q), support, foot)
+        k1, f1 = self._locate(t + self.dt)
+        if f == 0.0 and f1 == 0.0 and k1 == k + 1:
+            return LegReference(self.q_legs[k].copy(), self.step_rates[k].copy(), support, foot)
+        q = self._q_at(k, f)
+        qd = (self._q_at(k1, f1) - q) / self.dt
+        return LegReference(q, qd, support, foot)
+
+    def _q_at(self, k: int, f: float) -> np.ndarray:
+        """q_leg* (12,) at the fraction ``f`` ∈ [0, 1) of the way from sample k to k + 1 (what
+        :meth:`_index` gives for a time): cubic Hermite between samples, the exact q̇ as slopes."""
         if f == 0.0:
             return self.q_legs[k].copy()
         h, f2, f3 = self.dt, f * f, f * f * f
@@ -211,10 +225,22 @@ class WalkingPattern:
 
     # -- helpers --------------------------------------------------------------------------
     def _index(self, t: float) -> tuple[int, float]:
-        u = min(max(t / self.dt, 0.0), self.t.size - 1.0)
+        """(k, f): the sample k at or just before t (s) and the fraction f ∈ [0, 1) of the way
+        to k + 1 (0 within 1e-9 of a sample, and past the end). The last time asked is kept: a
+        tick asks for its own t several times (its leg reference, the planned ZMP of the log)."""
+        last = self._last_index
+        if last[0] == t:
+            return last[1]
+        index = self._locate(t)
+        self._last_index = (t, index)
+        return index
+
+    def _locate(self, t: float) -> tuple[int, float]:
+        """:meth:`_index` computed: u = t/dt clamped to [0, T − 1], k = ⌊u + 1e-9⌋, f = u − k."""
+        u = min(max(t / self.dt, 0.0), self._last_sample)
         k = math.floor(u + 1e-9)
         f = u - k
-        if k >= self.t.size - 1:
+        if k >= self._last_sample:
             return self.t.size - 1, 0.0
         return k, (0.0 if f < 1e-9 else f)
 

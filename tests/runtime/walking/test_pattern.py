@@ -135,6 +135,34 @@ def test_leg_reference_interpolates_the_table(straight_pattern: WalkingPattern) 
     assert ref.q.shape == ref.qdot.shape == (12,)
 
 
+def test_leg_reference_on_the_samples_is_the_interpolation_bit_for_bit(
+    straight_pattern: WalkingPattern,
+) -> None:
+    """At t = k·dt the rate comes from the precomputed table: the same bits as the Hermite
+    interpolation at t and t + dt; the result does not alias the tables."""
+    p = straight_pattern
+    for k in (0, 1, 333, 700, p.t.size - 2):
+        t = k * p.dt
+        ref = p.leg_reference(t)
+        q = p._q_at(*p._locate(t))
+        qdot = (p._q_at(*p._locate(t + p.dt)) - q) / p.dt
+        assert np.array_equal(ref.q, q) and np.array_equal(ref.qdot, qdot)
+        ref.q[:] = ref.qdot[:] = np.nan  # a copy: the tables are untouched
+        assert np.all(np.isfinite(p.q_legs[k])) and np.all(np.isfinite(p.step_rates[k]))
+    assert not p.step_rates.flags.writeable
+
+
+def test_index_remembers_the_last_time_and_agrees_with_locate(
+    straight_pattern: WalkingPattern,
+) -> None:
+    p = straight_pattern
+    for t in (0.0, 0.0025, 1.234, 3.5 * p.dt, p.duration, p.duration + 1.0, -1.0, 1.234):
+        assert p._index(t) == p._locate(t)
+    k, f = p._index(3.5 * p.dt)
+    assert k == 3 and f == pytest.approx(0.5)
+    assert p._index(p.duration + 1.0) == (p.t.size - 1, 0.0)
+
+
 def test_second_stage_reduces_the_multibody_zmp_error(straight_pattern: WalkingPattern) -> None:
     first, second = straight_pattern.zmp_error(False), straight_pattern.zmp_error(True)
     assert second.rms < 0.25 * first.rms  # measured: 19.3 mm → 2.5 mm rms
