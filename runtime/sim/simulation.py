@@ -39,7 +39,7 @@ from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer, R
 from runtime.sim.scene import SceneConfig, build_scene
 from runtime.sim.servos import ServoBank
 from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGains
-from runtime.sim.truth import FallLimits, FootContact, has_fallen
+from runtime.sim.truth import FallLimits, FootContact, has_fallen, surely_standing
 from runtime.sim.world import World
 
 __all__ = ["MODES", "GroundTruth", "Simulation", "Snapshot"]
@@ -351,8 +351,11 @@ class Simulation:
         return float(self.world.model.body_subtreemass[self.world.base_body])
 
     def fell(self) -> bool:
-        """Whether the base is lower or more tilted than :class:`FallLimits` allow."""
-        R, p = self.world.base_frame()  # the numbers of base_pose(), without a pin.SE3
+        """Whether the base is lower or more tilted than :class:`FallLimits` allow (the cheap
+        ``surely_standing`` first; the exact test on base_pose()'s numbers when it cannot tell)."""
+        if surely_standing(*self.world.base_height_quaternion(), self.fall_limits):
+            return False
+        R, p = self.world.base_frame()
         return has_fallen(p, R, self.fall_limits)
 
     def truth(self) -> GroundTruth:

@@ -118,6 +118,13 @@ class World:
         b = self.joint_map.base_qpos
         return self.base_rotation(), self.data.qpos[b : b + 3].copy()
 
+    def base_height_quaternion(self) -> tuple[float, list[float]]:
+        """The base's height (m) and orientation quaternion (w, x, y, z), as Python floats from
+        ``qpos`` (the fall test's cheap inputs, no arrays built)."""
+        b = self.joint_map.base_qpos
+        z, *quaternion = self.data.qpos[b + 2 : b + 7].tolist()
+        return z, quaternion
+
     # -- kinematic quantities (need :meth:`sync` after the state changed) ---------------------
     def sync(self) -> None:
         """Recompute positions, the CoM and the cameras from ``qpos`` (no dynamics)."""

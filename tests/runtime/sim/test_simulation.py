@@ -6,6 +6,7 @@ import pytest
 from sim_helpers import half_sitting
 
 from runtime.sim import DriftSpec, GroundTruth, Simulation, SimulationError, sphere
+from runtime.sim.truth import has_fallen
 
 
 @pytest.fixture(scope="module")
@@ -93,6 +94,23 @@ def test_collapsing_legs_is_a_fall(robot):
         if sim.fell():
             break
     assert sim.fell()
+
+
+@pytest.mark.parametrize(
+    ("height", "tilt_deg"), [(1.0, 0.0), (0.55, 0.0), (1.0, 34.0), (1.0, 36.0)]
+)
+def test_fell_agrees_with_the_exact_test_on_the_base_pose(robot, height, tilt_deg):
+    """The cheap test first, the exact one near the limits: the answer of has_fallen."""
+    sim = Simulation(robot, mode="kinematic")
+    sim.reset()
+    q = sim.q
+    R = pin.rpy.rpyToMatrix(0.0, np.radians(tilt_deg), 0.4)
+    q[:7] = pin.SE3ToXYZQUAT(pin.SE3(R, np.array([0.3, -0.2, height])))
+    sim.world.set_q(q)
+    z, (w, x, y, qz) = sim.world.base_height_quaternion()
+    assert z == height and [x, y, qz, w] == q[3:7].tolist()
+    expected = has_fallen(sim.base_pose.translation, sim.base_pose.rotation, sim.fall_limits)
+    assert sim.fell() is expected is (height < 0.6 or tilt_deg > 35.0)
 
 
 def test_support_phase_is_read_from_the_foot_loads_when_not_given(robot):

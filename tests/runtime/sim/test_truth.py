@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from runtime.sim.truth import FallLimits, FootContact, has_fallen, zmp
+from runtime.sim.truth import FallLimits, FootContact, has_fallen, surely_standing, zmp
 
 
 def _contact(points: list[tuple[float, float, float]], forces: list[tuple[float, float, float]]):
@@ -40,3 +40,24 @@ def test_zmp_is_nan_in_the_air():
 def test_fall_criterion(height, tilt_deg, fallen):
     R = pin.rpy.rpyToMatrix(math.radians(tilt_deg), 0.0, 0.3)
     assert has_fallen(np.array([0.2, 0.1, height]), R, FallLimits()) is fallen
+
+
+@pytest.mark.parametrize(
+    ("height", "tilt_deg", "sure"),
+    [
+        (1.0, 0.0, True),
+        (0.5, 0.0, False),
+        (0.6, 10.0, True),
+        (1.0, 30.0, True),
+        (1.0, 34.999999, True),  # 1e-8 below cos(35°) on R₂₂: beyond the margin
+        (1.0, 34.99999999, False),  # 1e-10: within it, the exact test decides (standing)
+        (1.0, 35.0, False),
+        (1.0, 40.0, False),
+    ],
+)
+def test_surely_standing_only_where_the_exact_test_says_standing(height, tilt_deg, sure):
+    R = pin.rpy.rpyToMatrix(math.radians(tilt_deg), 0.0, 0.3)
+    x, y, z, w = pin.Quaternion(R).coeffs().tolist()
+    assert surely_standing(height, [w, x, y, z], FallLimits()) is sure
+    if sure:
+        assert not has_fallen(np.array([0.2, 0.1, height]), R, FallLimits())
