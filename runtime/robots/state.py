@@ -1,8 +1,10 @@
 """The kinematic state of one control tick, with the support foot fixed to the ground.
 
 Built once per tick from ``(robot, q, support_foot)``: one call to ``pin.computeJointJacobians``
-(which also runs the forward kinematics) and one to ``pin.updateFramePlacements``; every task then
-reads frame placements and Jacobians from it.
+(which also runs the forward kinematics); every task then reads frame placements and Jacobians
+from it. A frame's placement oMf = oMi[parent]·placement is computed when it is first read
+(``pin.updateFramePlacement``, the product ``updateFramePlacements`` makes for all 132 frames of
+Talos, of which a tick reads a handful).
 
 **Support-fixed Jacobians** (paper eq. (17)-(18)). The free-flyer velocity is ``v = (ν_b, q̇_a)``:
 the base twist ``ν_b`` (6,) and the actuated joint rates. With the support sole held fixed,
@@ -111,8 +113,7 @@ class KinematicState:
         self.q = q  # (nq,)
         self.support_foot: SupportFoot = support_foot
         self.data = robot.create_data() if data is None else data
-        pin.computeJointJacobians(robot.model, self.data, q)
-        pin.updateFramePlacements(robot.model, self.data)
+        pin.computeJointJacobians(robot.model, self.data, q)  # oMf: per frame, in placement()
         self._jac: dict[tuple[str, str], np.ndarray] = {}
         self._placements: dict[str, pin.SE3] = {}  # data.oMf's entries (references), by name
         self._frame_ids = facts.frame_ids
@@ -141,13 +142,15 @@ class KinematicState:
     def placement(self, frame: str) -> pin.SE3:
         """World pose of a frame (a ``pin.SE3``: rotation (3, 3), translation (3,) in m).
 
-        The entry of ``data.oMf`` itself (a reference, as Pinocchio returns it), kept by name:
-        each ``data.oMf[i]`` builds a container proxy and a wrapper, ~1.5 µs."""
+        The entry of ``data.oMf`` itself (a reference, as Pinocchio returns it), computed on the
+        first read and kept by name: each ``data.oMf[i]`` builds a container proxy and a
+        wrapper, ~1.5 µs."""
         M = self._placements.get(frame)
         if M is None:
             fid = self._frame_ids.get(frame)
             if fid is None:
                 fid = frame_index(self.robot, frame)
+            pin.updateFramePlacement(self.robot.model, self.data, fid)
             M = self._placements[frame] = self.data.oMf[fid]
         return M
 

@@ -3,6 +3,7 @@
 from dataclasses import replace
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from runtime.errors import ProfileError
@@ -92,3 +93,26 @@ def test_states_of_two_robots_in_turn_read_their_own_feet_and_shapes(robot):
     KinematicState(robot, robot.q_reference, "right")  # and back
     with pytest.raises(ProfileError, match="nq = 39"):
         KinematicState(other, np.zeros(38), "left")
+
+
+def test_placements_and_jacobians_on_a_borrowed_data_are_those_of_a_fresh_one(robot):
+    """Frames are placed when first read: a state on a data left by another configuration
+    reads the same bits as one on a fresh data with every frame placed."""
+    rng = np.random.default_rng(3)
+    q_other = robot.q_reference.copy()
+    q_other[7:] += rng.uniform(-0.3, 0.3, robot.nq - 7)
+    q = robot.q_reference.copy()
+    q[7:] += rng.uniform(-0.3, 0.3, robot.nq - 7)
+    data = robot.create_data()
+    KinematicState(robot, q_other, "left", data).placement("right_gripper")
+    state = KinematicState(robot, q, "left", data)
+    fresh = robot.create_data()
+    pin.computeJointJacobians(robot.model, fresh, q)
+    pin.updateFramePlacements(robot.model, fresh)
+    for frame in ("right_gripper", "left_sole", "right_shoulder", "head", "left"):
+        fid = robot.frame_id(frame)
+        M = state.placement(frame)
+        assert np.array_equal(M.homogeneous, fresh.oMf[fid].homogeneous)
+        for ref, rf in (("local", pin.LOCAL), ("world", pin.LOCAL_WORLD_ALIGNED)):
+            J = state.support_fixed(pin.getFrameJacobian(robot.model, fresh, fid, rf))
+            assert np.array_equal(state.jacobian(frame, ref), J)
