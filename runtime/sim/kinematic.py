@@ -68,6 +68,10 @@ class KinematicMode:
         self.v = np.zeros(world.robot.nv)
         self.a = np.zeros(world.robot.nv)
         self._mimic = FingerCoupling(world.model)
+        # the fingers' drivers as indices of q (None if one is not a joint of q): the coupling
+        # is applied again only when their angles changed (the fingers keep theirs in qpos)
+        self._mimic_inputs = _q_indices(world.q_of_qpos, self._mimic.driver)
+        self._mimic_last: list[float] | None = None  # their angles the last time applied
         self._placed = False  # pin_data.oMf holds the frames of self.q
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
@@ -78,6 +82,7 @@ class KinematicMode:
         self.held_by_hand = dict.fromkeys(self.world.objects, True)
         self.resting.clear()
         self.support_pose = self._sole_pose(self.q, self.support_foot)
+        self._mimic_last = None
         self._write(0.0)
 
     def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
@@ -125,7 +130,10 @@ class KinematicMode:
         w = self.world
         w.set_q(self.q)
         m, d = w.model, w.data
-        self._mimic.apply(d.qpos)
+        drivers = None if self._mimic_inputs is None else self.q[self._mimic_inputs].tolist()
+        if drivers is None or drivers != self._mimic_last:
+            self._mimic.apply(d.qpos)
+            self._mimic_last = drivers
         held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
         for name in w.objects:
             if name in held:
@@ -226,6 +234,16 @@ class FingerCoupling:
             return
         for a, b, c0, c1 in zip(self.driven, self.driver, self.offset, self.scale, strict=True):
             qpos[a] = c0 + c1 * qpos[b]
+
+
+def _q_indices(q_of_qpos: np.ndarray, addresses: np.ndarray) -> np.ndarray | None:
+    """Indices i (k,) of q with ``q_of_qpos[i]`` each distinct qpos address (None if one is
+    not in q): where q holds those coordinates."""
+    where = {int(a): i for i, a in enumerate(q_of_qpos)}
+    distinct = sorted(set(addresses.tolist()))
+    if any(a not in where for a in distinct):
+        return None
+    return np.array([where[a] for a in distinct], dtype=int)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

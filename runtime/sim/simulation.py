@@ -132,6 +132,7 @@ class Simulation:
         }
         self.controlled = profile.joint_groups["controlled"]
         self._controlled_shape = (len(self.controlled),)
+        self._nq, self._nv = self.robot.nq, self.robot.nv  # ints: RobotModel's read Pinocchio
         self._controlled_dofs = np.array(
             [self.world.model.joint(j).dofadr[0] for j in self.controlled], dtype=int
         )
@@ -203,7 +204,7 @@ class Simulation:
         controlled = self._controlled(targets, "targets", self.controlled_q)
         rates = None
         if velocities is not None:
-            rates = self._controlled(velocities, "velocities", self.controlled_v, self.robot.nv)
+            rates = self._controlled(velocities, "velocities", self.controlled_v, self._nv)
         for name, command in (grippers or {}).items():
             self.open(name) if command == "open" else self.close(name)
         if not self.mode.feeds_forward:  # the kinematic mode applies references, not rates
@@ -241,7 +242,7 @@ class Simulation:
         x = np.asarray(x, dtype=float)
         if x.shape == self._controlled_shape:
             return x.copy()
-        full = self.robot.nq if full is None else full
+        full = self._nq if full is None else full
         if x.shape == (full,):
             return x[full_idx]
         raise SimulationError(

@@ -147,6 +147,34 @@ def test_finger_coupling_equals_the_equalities_one_by_one(sim):
     assert qpos.tobytes() == expected.tobytes()
 
 
+def test_fingers_follow_their_gripper_at_every_tick_and_after_a_reset(sim):
+    """The coupling is applied again only when a driver moved: the fingers are still where
+    the equalities put them, closing, held still, and after a reset."""
+    model, qpos = sim.world.model, sim.world.data.qpos
+    inputs = sim.mode._mimic_inputs
+    assert inputs is not None and np.array_equal(
+        sim.world.q_of_qpos[inputs], np.unique(sim.mode._mimic.driver)
+    )
+
+    def coupled() -> bool:
+        expected = qpos.copy()
+        _sequential_mimics(model, expected)
+        return np.array_equal(qpos, expected)
+
+    q = half_sitting(sim)
+    sim.close("right_gripper")
+    for _ in range(30):
+        sim.step(q)
+        assert coupled()
+    sim.open("right_gripper")
+    for _ in range(40):  # open again, then at rest
+        sim.step(q)
+        assert coupled()
+    closing = sim.world.data.qpos.copy()
+    sim.reset()
+    assert coupled() and not np.array_equal(qpos, closing)
+
+
 def test_cross_product_rounds_like_numpy():
     rng = np.random.default_rng(1)
     for _ in range(2000):
