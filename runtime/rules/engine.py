@@ -59,21 +59,26 @@ class RuleEngine:
     rules: tuple[Rule, ...]
     _edges: list[_Edge] = field(init=False)
     _tests: list[Condition] = field(init=False)
+    _checks: tuple[tuple[Rule, _Edge, Condition], ...] = field(init=False)
 
     def __post_init__(self) -> None:
         self._edges = [_Edge() for _ in self.rules]
         self._tests = [compile_condition(rule.condition) for rule in self.rules]
+        self._checks = tuple(zip(self.rules, self._edges, self._tests, strict=True))
 
     def step(self, state: RuleState) -> list[Firing]:
         """Evaluate every rule on ``state`` (at ``state.time``) and return those that fire now."""
         t = state.time
         firings: list[Firing] = []
-        for rule, edge, test in zip(self.rules, self._edges, self._tests, strict=True):
+        for rule, edge, test in self._checks:
             if not test(state):
-                edge.was_true, edge.true_since, edge.fired = False, None, False
+                if edge.was_true:  # an edge that was false already holds (False, None, False)
+                    edge.was_true, edge.true_since, edge.fired = False, None, False
                 continue
             if not edge.was_true:
                 edge.was_true, edge.true_since, edge.fired = True, t, False
+            elif edge.fired:
+                continue  # held true and fired already: nothing more until it turns false
             assert edge.true_since is not None
             held = t - edge.true_since
             if not edge.fired and (rule.hold is None or held + _TIME_EPS >= rule.hold):
