@@ -72,7 +72,7 @@ class KinematicMode:
         # is applied again only when their angles changed (the fingers keep theirs in qpos)
         self._mimic_inputs = _q_indices(world.q_of_qpos, self._mimic.driver)
         self._mimic_last: list[float] | None = None  # their angles the last time applied
-        self._placed = False  # pin_data.oMf holds the frames of self.q
+        self._placed = False  # pin_data.oMi holds the joints of self.q
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
         self.q = q0.copy()
@@ -90,15 +90,17 @@ class KinematicMode:
         same product oMi·placement as framesForwardKinematics makes for every frame)."""
         model = self.world.robot.model
         pin.forwardKinematics(model, self.pin_data, q)
-        self._placed = False  # pin_data.oMf holds only this frame of q
+        self._placed = False  # pin_data.oMi holds the joints of q, not self.q
         return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side]).copy()
 
-    def _frames(self) -> pin.StdVec_SE3:
-        """World poses of the frames at ``self.q`` (``pin_data.oMf``), computed when needed."""
+    def _frame(self, frame_id: int) -> pin.SE3:
+        """World pose of a frame at ``self.q``: the joints' placements once per configuration,
+        then that frame's alone (the product framesForwardKinematics makes for every frame)."""
+        model = self.world.robot.model
         if not self._placed:
-            pin.framesForwardKinematics(self.world.robot.model, self.pin_data, self.q)
+            pin.forwardKinematics(model, self.pin_data, self.q)
             self._placed = True
-        return self.pin_data.oMf
+        return pin.updateFramePlacement(model, self.pin_data, frame_id)
 
     def anchor(self, support_foot: str) -> None:
         """Make ``support_foot`` the fixed foot, where it is now."""
@@ -138,7 +140,7 @@ class KinematicMode:
         for name in w.objects:
             if name in held:
                 g, offset = held[name]
-                w.place_object(name, (self._frames()[self.grip_frames[g]] * offset).translation)
+                w.place_object(name, (self._frame(self.grip_frames[g]) * offset).translation)
             elif name in self.resting:
                 w.place_object(name, self.resting[name])
             else:
@@ -172,7 +174,7 @@ class KinematicMode:
                     if other in sides and w.data.contact.dist[i] <= 0.0:
                         touched.add(sides[other])
                 if touched == {1, -1}:
-                    grip = self._frames()[self.grip_frames[gripper]]
+                    grip = self._frame(self.grip_frames[gripper])
                     offset = grip.inverse() * pin.SE3(np.eye(3), w.object_position(obj))
                     q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
                     self.attached[gripper] = (obj, offset, q_stop)

@@ -140,6 +140,7 @@ class WalkingPattern:
         self.step_rates = (self.q_legs[1:] - self.q_legs[:-1]) / dt
         self.step_rates.setflags(write=False)
         self._last_sample = self.t.size - 1.0  # u's upper bound in _locate
+        self._duration = float(self.t[-1])
         self._last_index: tuple[float, tuple[int, float]] = (math.nan, (0, 0.0))  # (t, index)
         self.footprints = self._footprints()
 
@@ -187,7 +188,8 @@ class WalkingPattern:
     # -- lookups --------------------------------------------------------------------------
     @property
     def duration(self) -> float:
-        return float(self.t[-1])
+        """The plan's length (s): the time of the last sample."""
+        return self._duration
 
     def at(self, t: float) -> PatternSample:
         """The planned state at the sample at or just before t (s)."""

@@ -227,6 +227,23 @@ def test_sole_pose_is_the_frames_forward_kinematics_one(sim):
             assert got.homogeneous.tobytes() == expected.homogeneous.tobytes()
 
 
+def test_a_frame_at_the_current_q_is_the_frames_forward_kinematics_one(sim):
+    """_frame: the joints placed once per configuration, then the one frame; after a step
+    (a new q, and _sole_pose's kinematics at another one) it is placed again."""
+    mode, robot = sim.mode, sim.robot
+    data = robot.create_data()
+    q = half_sitting(sim)
+    knee = sim.controlled.index("leg_right_4_joint")
+    for _step in range(3):
+        q[knee] += 0.05
+        sim.step(q)
+        pin.framesForwardKinematics(robot.model, data, mode.q)
+        for fid in mode.grip_frames.values():
+            for _ in range(2):  # placed once, read again
+                got = mode._frame(fid).homogeneous
+                assert got.tobytes() == data.oMf[fid].homogeneous.tobytes()
+
+
 def test_the_zmp_is_the_matmul_formula_bit_for_bit(sim):
     """zmp() with ndarray.dot and float arithmetic: the numbers of R f_b, R n_b + p × f."""
     import pinocchio as pin
