@@ -115,7 +115,7 @@ class KinematicState:
         self.data = robot.create_data() if data is None else data
         pin.computeJointJacobians(robot.model, self.data, q)  # oMf: per frame, in placement()
         self._jac: dict[tuple[str, str], np.ndarray] = {}
-        self._placements: dict[str, pin.SE3] = {}  # data.oMf's entries (references), by name
+        self._placements: dict[str, pin.SE3] = {}  # copies of data.oMf's entries, by name
         self._frame_ids = facts.frame_ids
         self._indices = facts.indices
 
@@ -142,16 +142,15 @@ class KinematicState:
     def placement(self, frame: str) -> pin.SE3:
         """World pose of a frame (a ``pin.SE3``: rotation (3, 3), translation (3,) in m).
 
-        The entry of ``data.oMf`` itself (a reference, as Pinocchio returns it), computed on the
-        first read and kept by name: each ``data.oMf[i]`` builds a container proxy and a
-        wrapper, ~1.5 µs."""
+        Computed on the first read (``pin.updateFramePlacement``, which stores it in
+        ``data.oMf`` and returns a copy, 0.5 µs) and kept by name: the copy, not ``data.oMf[i]``,
+        which builds a container proxy and a wrapper (1.6 µs)."""
         M = self._placements.get(frame)
         if M is None:
             fid = self._frame_ids.get(frame)
             if fid is None:
                 fid = frame_index(self.robot, frame)
-            pin.updateFramePlacement(self.robot.model, self.data, fid)
-            M = self._placements[frame] = self.data.oMf[fid]
+            M = self._placements[frame] = pin.updateFramePlacement(self.robot.model, self.data, fid)
         return M
 
     def position(self, frame: str) -> np.ndarray:
