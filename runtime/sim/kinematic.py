@@ -72,6 +72,7 @@ class KinematicMode:
         # is applied again only when their angles changed (the fingers keep theirs in qpos)
         self._mimic_inputs = _q_indices(world.q_of_qpos, self._mimic.driver)
         self._mimic_last: list[float] | None = None  # their angles the last time applied
+        self._objects_placed = False  # objects in qpos unrotated and at rest (place_object)
         self._placed = False  # pin_data.oMi holds the joints of self.q
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
@@ -83,6 +84,7 @@ class KinematicMode:
         self.resting.clear()
         self.support_pose = self._sole_pose(self.q, self.support_foot)
         self._mimic_last = None
+        self._objects_placed = False
         self._write(0.0)
 
     def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
@@ -91,7 +93,7 @@ class KinematicMode:
         model = self.world.robot.model
         pin.forwardKinematics(model, self.pin_data, q)
         self._placed = False  # pin_data.oMi holds the joints of q, not self.q
-        return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side]).copy()
+        return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side])  # a copy
 
     def _frame(self, frame_id: int) -> pin.SE3:
         """World pose of a frame at ``self.q``: the joints' placements once per configuration,
@@ -137,14 +139,17 @@ class KinematicMode:
             self._mimic.apply(d.qpos)
             self._mimic_last = drivers
         held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
+        # placed unrotated and at rest once (reset); nothing here rotates them or sets a speed
+        place = w.move_object if self._objects_placed else w.place_object
+        self._objects_placed = True
         for name in w.objects:
             if name in held:
                 g, offset = held[name]
-                w.place_object(name, (self._frame(self.grip_frames[g]) * offset).translation)
+                place(name, (self._frame(self.grip_frames[g]) * offset).translation)
             elif name in self.resting:
-                w.place_object(name, self.resting[name])
+                place(name, self.resting[name])
             else:
-                w.place_object(name, self.hands[name].position(t))
+                place(name, self.hands[name].position(t))
         # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
         # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
         w.sync()

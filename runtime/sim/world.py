@@ -53,6 +53,7 @@ class World:
         self.q_of_qpos = np.concatenate([b + np.array([0, 1, 2, 4, 5, 6, 3]), jm.qpos_of_q])
         self.q_of_qpos.setflags(write=False)
         self.base_body = model.body(robot.profile.model.base).id
+        self._height_quaternion = slice(jm.base_qpos + 2, jm.base_qpos + 7)  # qpos: z, (w, x, y, z)
         self.sole_geoms = {side: model.geom(f"sole:{side}").id for side in robot.profile.feet}
         self.frame_sites = {f: model.site(f"frame:{f}").id for f in robot.profile.frames}
         self.cameras = {model.camera(i).name: i for i in range(model.ncam)}
@@ -121,8 +122,7 @@ class World:
     def base_height_quaternion(self) -> tuple[float, list[float]]:
         """The base's height (m) and orientation quaternion (w, x, y, z), as Python floats from
         ``qpos`` (the fall test's cheap inputs, no arrays built)."""
-        b = self.joint_map.base_qpos
-        z, *quaternion = self.data.qpos[b + 2 : b + 7].tolist()
+        z, *quaternion = self.data.qpos[self._height_quaternion].tolist()
         return z, quaternion
 
     # -- kinematic quantities (need :meth:`sync` after the state changed) ---------------------
@@ -167,3 +167,10 @@ class World:
         qpos[s.qpos : s.qpos + 3] = position
         qpos[s.qpos + 3 : s.qpos + 7] = _UNROTATED
         self.data.qvel[s.qvel : s.qvel + 6] = 0.0
+
+    def move_object(self, name: str, position: np.ndarray) -> None:
+        """Move an object to ``position`` (3,), its orientation and velocity as they are: what
+        :meth:`place_object` does to an object it placed, where nothing rotates or moves it
+        (a kinematic world), with one write instead of three."""
+        a = self.slots(name).qpos
+        self.data.qpos[a : a + 3] = position

@@ -175,6 +175,24 @@ def test_fingers_follow_their_gripper_at_every_tick_and_after_a_reset(sim):
     assert coupled() and not np.array_equal(qpos, closing)
 
 
+def test_objects_move_with_their_hand_unrotated_and_at_rest(sim):
+    """After the first placement only the position is written: the rest stays as placed."""
+    w = sim.world
+    a, v = w.objects["ball"].qpos, w.objects["ball"].qvel
+    w.data.qpos[a + 3 : a + 7] = [0.0, 1.0, 0.0, 0.0]  # as if something had turned it
+    w.data.qvel[v : v + 6] = 1.0
+    sim.reset()  # placed again: unrotated, at rest
+    q = half_sitting(sim)
+    for k in range(5):
+        sim.step(q)
+        t = (k + 1) * sim.control_dt
+        assert np.array_equal(w.data.qpos[a : a + 3], sim.hands["ball"].position(t))
+        assert w.data.qpos[a + 3 : a + 7].tolist() == [1.0, 0.0, 0.0, 0.0]
+        assert not np.any(w.data.qvel[v : v + 6])
+    w.move_object("ball", np.array([0.1, 0.2, 0.3]))
+    assert w.object_position("ball").tolist() == [0.1, 0.2, 0.3]
+
+
 def test_cross_product_rounds_like_numpy():
     rng = np.random.default_rng(1)
     for _ in range(2000):
