@@ -125,12 +125,14 @@ class KinematicMode:
         self.a = (v - self.v) / duration
         self.q, self.v = q, v
         self._placed = False
-        self._write(t0 + duration)
-        self._attach_on_contact()
+        if self._write(t0 + duration):  # contacts computed: a gripper closes on nothing yet
+            self._attach_on_contact()
         return duration
 
-    def _write(self, t: float) -> None:
-        """Robot, fingers and objects into MuJoCo; positions, CoM, cameras and contacts updated."""
+    def _write(self, t: float) -> bool:
+        """Robot, fingers and objects into MuJoCo; positions, CoM, cameras and contacts updated.
+        Whether contacts were computed (only while :meth:`_attach_on_contact` has a gripper to
+        test: without one it does nothing)."""
         w = self.world
         w.set_q(self.q)
         m, d = w.model, w.data
@@ -153,10 +155,12 @@ class KinematicMode:
         # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
         # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
         w.sync()
-        if self._grasping():
+        grasping = self._grasping()
+        if grasping:
             mujoco.mj_collision(m, d)
         else:
             d.ncon = 0  # the grasp test is the only reader of contacts: none computed meanwhile
+        return grasping
 
     def _grasping(self) -> bool:
         """Whether a gripper is closing on nothing yet (what :meth:`_attach_on_contact` tests)."""

@@ -161,7 +161,7 @@ class WalkingPattern:
         """
         k, f = self._index(t)
         support, foot = self.support[k], self.support_foot[k]
-        if t >= self.duration:
+        if t >= self._duration:
             q = self._q_at(k, f)
             return LegReference(q, np.zeros_like(q), support, foot)
         k1, f1 = self._locate(t + self.dt)
