@@ -138,7 +138,7 @@ class KinematicMode:
         m, d = w.model, w.data
         drivers = None if self._mimic_inputs is None else self.q[self._mimic_inputs].tolist()
         if drivers is None or drivers != self._mimic_last:
-            self._mimic.apply(d.qpos)
+            self._mimic.apply(w.qpos)
             self._mimic_last = drivers
         held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
         # placed unrotated and at rest once (reset); nothing here rotates them or sets a speed

@@ -48,6 +48,9 @@ class World:
         self.robot = robot
         self.model = model = scene.model
         self.data = mujoco.MjData(model)
+        # views of data's qpos and qvel buffers, kept: each data.qpos read builds one (0.3 µs)
+        self.qpos: np.ndarray = self.data.qpos  # (model.nq,)
+        self.qvel: np.ndarray = self.data.qvel  # (model.nv,)
         self.joint_map = jm = JointMap.build(model, list(robot.joints))
         b = jm.base_qpos  # q = qpos[q_of_qpos]: base position, quaternion (x, y, z, w), joints
         self.q_of_qpos = np.concatenate([b + np.array([0, 1, 2, 4, 5, 6, 3]), jm.qpos_of_q])
@@ -87,11 +90,11 @@ class World:
         """Configuration (nq,): base position, quaternion (x, y, z, w), joint angles.
 
         ``joint_map.from_mujoco_qpos`` as one gather (the same values; 0.3 µs instead of 4)."""
-        return self.data.qpos[self.q_of_qpos]
+        return self.qpos[self.q_of_qpos]
 
     def v(self) -> np.ndarray:
         """Velocity (nv,): base (v, ω) in the base frame, then joint rates."""
-        jm, qvel = self.joint_map, self.data.qvel
+        jm, qvel = self.joint_map, self.qvel
         b = jm.base_qvel
         R = self.base_rotation()
         return np.concatenate([R.T @ qvel[b : b + 3], qvel[b + 3 : b + 6], qvel[jm.qvel_of_v]])
@@ -101,13 +104,13 @@ class World:
 
         ``joint_map.to_mujoco_qpos`` as one scatter through the gather of :meth:`q` (the same
         copies: ``qpos[q_of_qpos[i]] = q[i]``)."""
-        self.data.qpos[self.q_of_qpos] = q
+        self.qpos[self.q_of_qpos] = q
 
     def base_rotation(self) -> np.ndarray:
         """Base orientation (3, 3) from ``qpos``."""
         b = self.joint_map.base_qpos
         R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, self.data.qpos[b + 3 : b + 7])
+        mujoco.mju_quat2Mat(R, self.qpos[b + 3 : b + 7])
         return R.reshape(3, 3)
 
     def base_pose(self) -> pin.SE3:
@@ -117,12 +120,12 @@ class World:
         """:meth:`base_pose` as new arrays (rotation (3, 3), position (3,) m): the same numbers
         without building a ``pin.SE3`` (8 -> 4.5 µs; the log reads the base every tick)."""
         b = self.joint_map.base_qpos
-        return self.base_rotation(), self.data.qpos[b : b + 3].copy()
+        return self.base_rotation(), self.qpos[b : b + 3].copy()
 
     def base_height_quaternion(self) -> tuple[float, list[float]]:
         """The base's height (m) and orientation quaternion (w, x, y, z), as Python floats from
         ``qpos`` (the fall test's cheap inputs, no arrays built)."""
-        z, *quaternion = self.data.qpos[self._height_quaternion].tolist()
+        z, *quaternion = self.qpos[self._height_quaternion].tolist()
         return z, quaternion
 
     # -- kinematic quantities (need :meth:`sync` after the state changed) ---------------------
@@ -154,23 +157,23 @@ class World:
 
     def object_position(self, name: str) -> np.ndarray:
         a = self.slots(name).qpos
-        return self.data.qpos[a : a + 3].copy()
+        return self.qpos[a : a + 3].copy()
 
     def object_velocity(self, name: str) -> np.ndarray:
         a = self.slots(name).qvel
-        return self.data.qvel[a : a + 3].copy()
+        return self.qvel[a : a + 3].copy()
 
     def place_object(self, name: str, position: np.ndarray) -> None:
         """Put an object at ``position`` (3,), unrotated and at rest."""
         s = self.slots(name)
-        qpos = self.data.qpos
+        qpos = self.qpos
         qpos[s.qpos : s.qpos + 3] = position
         qpos[s.qpos + 3 : s.qpos + 7] = _UNROTATED
-        self.data.qvel[s.qvel : s.qvel + 6] = 0.0
+        self.qvel[s.qvel : s.qvel + 6] = 0.0
 
     def move_object(self, name: str, position: np.ndarray) -> None:
         """Move an object to ``position`` (3,), its orientation and velocity as they are: what
         :meth:`place_object` does to an object it placed, where nothing rotates or moves it
         (a kinematic world), with one write instead of three."""
         a = self.slots(name).qpos
-        self.data.qpos[a : a + 3] = position
+        self.qpos[a : a + 3] = position

@@ -132,3 +132,13 @@ def test_support_phase_is_read_from_the_foot_loads_when_not_given(robot):
     assert sim.support == "left" and sim.support_foot == "left"
     assert sim.foot_contacts()["right"].normal == pytest.approx(0.0, abs=1e-6)
     assert not sim.fell()
+
+
+def test_the_worlds_qpos_and_qvel_views_stay_mujocos_buffers(sim):
+    """World.qpos/qvel are views of data's buffers: still so after a reset and steps."""
+    sim.reset()
+    sim.step(half_sitting(sim))
+    w = sim.world
+    assert np.shares_memory(w.qpos, w.data.qpos) and np.shares_memory(w.qvel, w.data.qvel)
+    assert w.qpos.shape == (w.model.nq,) and w.qvel.shape == (w.model.nv,)
+    assert np.array_equal(sim.q, w.joint_map.from_mujoco_qpos(w.data.qpos))
