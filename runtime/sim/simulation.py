@@ -18,42 +18,32 @@ the :mod:`.stabilizer` on the leg references) and ``kinematic`` (:mod:`.kinemati
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
-import mujoco
 import numpy as np
 import pinocchio as pin
 
 from runtime.robots.model import RobotModel, load_robot
-from runtime.sim.cameras import optical_frame, optical_pose
 from runtime.sim.dynamic import DynamicMode
 from runtime.sim.errors import SimulationError, unknown_name
 from runtime.sim.grasp import GraspCriteria, GripperDrive
 from runtime.sim.hand import hand_path
 from runtime.sim.kinematic import KinematicMode
 from runtime.sim.objects import Motion, ObjectSpec, StillSpec
-from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer, RenderStyle
+from runtime.sim.render import OffscreenRenderer
 from runtime.sim.scene import SceneConfig, build_scene
 from runtime.sim.servos import ServoBank
 from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGains
 from runtime.sim.truth import FallLimits, FootContact, has_fallen, surely_standing
+from runtime.sim.views import CameraViews, Snapshot
 from runtime.sim.world import World
 
 __all__ = ["MODES", "GroundTruth", "Simulation", "Snapshot"]
 
 Foot = Literal["left", "right"]
 SupportPhase = Literal["left", "right", "double"]
-
-
-@dataclass(frozen=True)
-class Snapshot:
-    """The simulation's state at one instant (a copy of its ``mujoco.MjData``), for rendering
-    later what the cameras saw then (:meth:`Simulation.snapshot`)."""
-
-    data: mujoco.MjData
 
 
 @dataclass(frozen=True)
@@ -86,8 +76,10 @@ MODES: dict[str, Callable[[Simulation], DynamicMode | KinematicMode]] = {
 }
 
 
-class Simulation:
-    """A robot, its objects and the hands moving them, in MuJoCo. Call :meth:`reset` first."""
+class Simulation(CameraViews):
+    """A robot, its objects and the hands moving them, in MuJoCo. Call :meth:`reset` first.
+
+    Its cameras' poses and images: :class:`~runtime.sim.views.CameraViews`."""
 
     def __init__(
         self,
@@ -370,60 +362,3 @@ class Simulation:
             {n: self.object_position(n) for n in self.world.objects},
             self.fell(),
         )
-
-    # -- cameras -----------------------------------------------------------------------------------
-    def camera_pose(self, camera: str) -> pin.SE3:
-        """World pose of ``camera``'s optical frame (Z forward, X right, Y down) now."""
-        if camera not in self.robot.profile.cameras and camera != "external":
-            raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
-        return optical_pose(self.world.data, self.world.cameras[camera])
-
-    def camera_frame(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`camera_pose` as new arrays (rotation (3, 3), position (3,) m), the same
-        numbers without building a ``pin.SE3`` (5 µs; the engine asks for it every tick)."""
-        if camera not in self.robot.profile.cameras and camera != "external":
-            raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
-        return optical_frame(self.world.data, self.world.cameras[camera])
-
-    def render(
-        self, camera: str, style: RenderStyle | None = None, at: Snapshot | None = None
-    ) -> np.ndarray:
-        """Image (height, width, 3) uint8 of a robot camera of the profile, now (or as it was
-        at a :meth:`snapshot`).
-
-        ``style`` defaults to :data:`runtime.sim.render.ROBOT_STYLE` (no skybox, reflections or
-        shadows; the robot drawn with its collision meshes).
-        """
-        try:
-            spec = self.robot.profile.cameras[camera]
-        except KeyError:
-            raise unknown_name("camera", camera, self.robot.profile.cameras) from None
-        return self._render(camera, spec.width, spec.height, style or ROBOT_STYLE, at)
-
-    def render_external(
-        self, style: RenderStyle | None = None, at: Snapshot | None = None
-    ) -> np.ndarray:
-        """Image of the external camera that follows the robot (for the video), now (or at a
-        :meth:`snapshot`)."""
-        w, h = self.scene.config.external.resolution
-        return self._render("external", w, h, style or EXTERNAL_STYLE, at)
-
-    def snapshot(self) -> Snapshot:
-        """The scene as it is now, to render later: :meth:`render` ``at`` it gives the images of
-        now, pixel for pixel (a copy of MuJoCo's data, under 1 ms; a render costs 10-200 ms)."""
-        return Snapshot(copy.copy(self.world.data))
-
-    def _render(
-        self, camera: str, width: int, height: int, style: RenderStyle, at: Snapshot | None
-    ) -> np.ndarray:
-        if self._renderer is None:
-            self._renderer = OffscreenRenderer(self.world.model)
-        cam = self.world.cameras[camera]
-        data = self.world.data if at is None else at.data
-        return self._renderer.render(data, cam, width, height, style)
-
-    def close_renderer(self) -> None:
-        """Free the OpenGL context, if one was made."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
