@@ -68,7 +68,12 @@ class KinematicMode:
         self.v = np.zeros(world.robot.nv)
         self.a = np.zeros(world.robot.nv)
         self._mimic = FingerCoupling(world.model)
-        self._placed = False  # pin_data.oMf holds the frames of self.q
+        # the fingers' drivers as indices of q (None if one is not a joint of q): the coupling
+        # is applied again only when their angles changed (the fingers keep theirs in qpos)
+        self._mimic_inputs = _q_indices(world.q_of_qpos, self._mimic.driver)
+        self._mimic_last: list[float] | None = None  # their angles the last time applied
+        self._objects_placed = False  # objects in qpos unrotated and at rest (place_object)
+        self._placed = False  # pin_data.oMi holds the joints of self.q
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
         self.q = q0.copy()
@@ -78,6 +83,8 @@ class KinematicMode:
         self.held_by_hand = dict.fromkeys(self.world.objects, True)
         self.resting.clear()
         self.support_pose = self._sole_pose(self.q, self.support_foot)
+        self._mimic_last = None
+        self._objects_placed = False
         self._write(0.0)
 
     def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
@@ -85,15 +92,17 @@ class KinematicMode:
         same product oMi·placement as framesForwardKinematics makes for every frame)."""
         model = self.world.robot.model
         pin.forwardKinematics(model, self.pin_data, q)
-        self._placed = False  # pin_data.oMf holds only this frame of q
-        return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side]).copy()
+        self._placed = False  # pin_data.oMi holds the joints of q, not self.q
+        return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side])  # a copy
 
-    def _frames(self) -> pin.StdVec_SE3:
-        """World poses of the frames at ``self.q`` (``pin_data.oMf``), computed when needed."""
+    def _frame(self, frame_id: int) -> pin.SE3:
+        """World pose of a frame at ``self.q``: the joints' placements once per configuration,
+        then that frame's alone (the product framesForwardKinematics makes for every frame)."""
+        model = self.world.robot.model
         if not self._placed:
-            pin.framesForwardKinematics(self.world.robot.model, self.pin_data, self.q)
+            pin.forwardKinematics(model, self.pin_data, self.q)
             self._placed = True
-        return self.pin_data.oMf
+        return pin.updateFramePlacement(model, self.pin_data, frame_id)
 
     def anchor(self, support_foot: str) -> None:
         """Make ``support_foot`` the fixed foot, where it is now."""
@@ -116,32 +125,42 @@ class KinematicMode:
         self.a = (v - self.v) / duration
         self.q, self.v = q, v
         self._placed = False
-        self._write(t0 + duration)
-        self._attach_on_contact()
+        if self._write(t0 + duration):  # contacts computed: a gripper closes on nothing yet
+            self._attach_on_contact()
         return duration
 
-    def _write(self, t: float) -> None:
-        """Robot, fingers and objects into MuJoCo; positions, CoM, cameras and contacts updated."""
+    def _write(self, t: float) -> bool:
+        """Robot, fingers and objects into MuJoCo; positions, CoM, cameras and contacts updated.
+        Whether contacts were computed (only while :meth:`_attach_on_contact` has a gripper to
+        test: without one it does nothing)."""
         w = self.world
         w.set_q(self.q)
         m, d = w.model, w.data
-        self._mimic.apply(d.qpos)
+        drivers = None if self._mimic_inputs is None else self.q[self._mimic_inputs].tolist()
+        if drivers is None or drivers != self._mimic_last:
+            self._mimic.apply(w.qpos)
+            self._mimic_last = drivers
         held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
+        # placed unrotated and at rest once (reset); nothing here rotates them or sets a speed
+        place = w.move_object if self._objects_placed else w.place_object
+        self._objects_placed = True
         for name in w.objects:
             if name in held:
                 g, offset = held[name]
-                w.place_object(name, (self._frames()[self.grip_frames[g]] * offset).translation)
+                place(name, (self._frame(self.grip_frames[g]) * offset).translation)
             elif name in self.resting:
-                w.place_object(name, self.resting[name])
+                place(name, self.resting[name])
             else:
-                w.place_object(name, self.hands[name].position(t))
+                place(name, self.hands[name].position(t))
         # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
         # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
         w.sync()
-        if self._grasping():
+        grasping = self._grasping()
+        if grasping:
             mujoco.mj_collision(m, d)
         else:
             d.ncon = 0  # the grasp test is the only reader of contacts: none computed meanwhile
+        return grasping
 
     def _grasping(self) -> bool:
         """Whether a gripper is closing on nothing yet (what :meth:`_attach_on_contact` tests)."""
@@ -164,7 +183,7 @@ class KinematicMode:
                     if other in sides and w.data.contact.dist[i] <= 0.0:
                         touched.add(sides[other])
                 if touched == {1, -1}:
-                    grip = self._frames()[self.grip_frames[gripper]]
+                    grip = self._frame(self.grip_frames[gripper])
                     offset = grip.inverse() * pin.SE3(np.eye(3), w.object_position(obj))
                     q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
                     self.attached[gripper] = (obj, offset, q_stop)
@@ -226,6 +245,16 @@ class FingerCoupling:
             return
         for a, b, c0, c1 in zip(self.driven, self.driver, self.offset, self.scale, strict=True):
             qpos[a] = c0 + c1 * qpos[b]
+
+
+def _q_indices(q_of_qpos: np.ndarray, addresses: np.ndarray) -> np.ndarray | None:
+    """Indices i (k,) of q with ``q_of_qpos[i]`` each distinct qpos address (None if one is
+    not in q): where q holds those coordinates."""
+    where = {int(a): i for i, a in enumerate(q_of_qpos)}
+    distinct = sorted(set(addresses.tolist()))
+    if any(a not in where for a in distinct):
+        return None
+    return np.array([where[a] for a in distinct], dtype=int)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -18,42 +18,32 @@ the :mod:`.stabilizer` on the leg references) and ``kinematic`` (:mod:`.kinemati
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
-import mujoco
 import numpy as np
 import pinocchio as pin
 
 from runtime.robots.model import RobotModel, load_robot
-from runtime.sim.cameras import optical_frame, optical_pose
 from runtime.sim.dynamic import DynamicMode
 from runtime.sim.errors import SimulationError, unknown_name
 from runtime.sim.grasp import GraspCriteria, GripperDrive
 from runtime.sim.hand import hand_path
 from runtime.sim.kinematic import KinematicMode
 from runtime.sim.objects import Motion, ObjectSpec, StillSpec
-from runtime.sim.render import EXTERNAL_STYLE, ROBOT_STYLE, OffscreenRenderer, RenderStyle
+from runtime.sim.render import OffscreenRenderer
 from runtime.sim.scene import SceneConfig, build_scene
 from runtime.sim.servos import ServoBank
 from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGains
-from runtime.sim.truth import FallLimits, FootContact, has_fallen
+from runtime.sim.truth import FallLimits, FootContact, has_fallen, surely_standing
+from runtime.sim.views import CameraViews, Snapshot
 from runtime.sim.world import World
 
 __all__ = ["MODES", "GroundTruth", "Simulation", "Snapshot"]
 
 Foot = Literal["left", "right"]
 SupportPhase = Literal["left", "right", "double"]
-
-
-@dataclass(frozen=True)
-class Snapshot:
-    """The simulation's state at one instant (a copy of its ``mujoco.MjData``), for rendering
-    later what the cameras saw then (:meth:`Simulation.snapshot`)."""
-
-    data: mujoco.MjData
 
 
 @dataclass(frozen=True)
@@ -86,8 +76,10 @@ MODES: dict[str, Callable[[Simulation], DynamicMode | KinematicMode]] = {
 }
 
 
-class Simulation:
-    """A robot, its objects and the hands moving them, in MuJoCo. Call :meth:`reset` first."""
+class Simulation(CameraViews):
+    """A robot, its objects and the hands moving them, in MuJoCo. Call :meth:`reset` first.
+
+    Its cameras' poses and images: :class:`~runtime.sim.views.CameraViews`."""
 
     def __init__(
         self,
@@ -132,6 +124,7 @@ class Simulation:
         }
         self.controlled = profile.joint_groups["controlled"]
         self._controlled_shape = (len(self.controlled),)
+        self._nq, self._nv = self.robot.nq, self.robot.nv  # ints: RobotModel's read Pinocchio
         self._controlled_dofs = np.array(
             [self.world.model.joint(j).dofadr[0] for j in self.controlled], dtype=int
         )
@@ -203,7 +196,7 @@ class Simulation:
         controlled = self._controlled(targets, "targets", self.controlled_q)
         rates = None
         if velocities is not None:
-            rates = self._controlled(velocities, "velocities", self.controlled_v, self.robot.nv)
+            rates = self._controlled(velocities, "velocities", self.controlled_v, self._nv)
         for name, command in (grippers or {}).items():
             self.open(name) if command == "open" else self.close(name)
         if not self.mode.feeds_forward:  # the kinematic mode applies references, not rates
@@ -241,7 +234,7 @@ class Simulation:
         x = np.asarray(x, dtype=float)
         if x.shape == self._controlled_shape:
             return x.copy()
-        full = self.robot.nq if full is None else full
+        full = self._nq if full is None else full
         if x.shape == (full,):
             return x[full_idx]
         raise SimulationError(
@@ -351,8 +344,11 @@ class Simulation:
         return float(self.world.model.body_subtreemass[self.world.base_body])
 
     def fell(self) -> bool:
-        """Whether the base is lower or more tilted than :class:`FallLimits` allow."""
-        R, p = self.world.base_frame()  # the numbers of base_pose(), without a pin.SE3
+        """Whether the base is lower or more tilted than :class:`FallLimits` allow (the cheap
+        ``surely_standing`` first; the exact test on base_pose()'s numbers when it cannot tell)."""
+        if surely_standing(*self.world.base_height_quaternion(), self.fall_limits):
+            return False
+        R, p = self.world.base_frame()
         return has_fallen(p, R, self.fall_limits)
 
     def truth(self) -> GroundTruth:
@@ -366,60 +362,3 @@ class Simulation:
             {n: self.object_position(n) for n in self.world.objects},
             self.fell(),
         )
-
-    # -- cameras -----------------------------------------------------------------------------------
-    def camera_pose(self, camera: str) -> pin.SE3:
-        """World pose of ``camera``'s optical frame (Z forward, X right, Y down) now."""
-        if camera not in self.robot.profile.cameras and camera != "external":
-            raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
-        return optical_pose(self.world.data, self.world.cameras[camera])
-
-    def camera_frame(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`camera_pose` as new arrays (rotation (3, 3), position (3,) m), the same
-        numbers without building a ``pin.SE3`` (5 µs; the engine asks for it every tick)."""
-        if camera not in self.robot.profile.cameras and camera != "external":
-            raise unknown_name("camera", camera, [*self.robot.profile.cameras, "external"])
-        return optical_frame(self.world.data, self.world.cameras[camera])
-
-    def render(
-        self, camera: str, style: RenderStyle | None = None, at: Snapshot | None = None
-    ) -> np.ndarray:
-        """Image (height, width, 3) uint8 of a robot camera of the profile, now (or as it was
-        at a :meth:`snapshot`).
-
-        ``style`` defaults to :data:`runtime.sim.render.ROBOT_STYLE` (no skybox, reflections or
-        shadows; the robot drawn with its collision meshes).
-        """
-        try:
-            spec = self.robot.profile.cameras[camera]
-        except KeyError:
-            raise unknown_name("camera", camera, self.robot.profile.cameras) from None
-        return self._render(camera, spec.width, spec.height, style or ROBOT_STYLE, at)
-
-    def render_external(
-        self, style: RenderStyle | None = None, at: Snapshot | None = None
-    ) -> np.ndarray:
-        """Image of the external camera that follows the robot (for the video), now (or at a
-        :meth:`snapshot`)."""
-        w, h = self.scene.config.external.resolution
-        return self._render("external", w, h, style or EXTERNAL_STYLE, at)
-
-    def snapshot(self) -> Snapshot:
-        """The scene as it is now, to render later: :meth:`render` ``at`` it gives the images of
-        now, pixel for pixel (a copy of MuJoCo's data, under 1 ms; a render costs 10-200 ms)."""
-        return Snapshot(copy.copy(self.world.data))
-
-    def _render(
-        self, camera: str, width: int, height: int, style: RenderStyle, at: Snapshot | None
-    ) -> np.ndarray:
-        if self._renderer is None:
-            self._renderer = OffscreenRenderer(self.world.model)
-        cam = self.world.cameras[camera]
-        data = self.world.data if at is None else at.data
-        return self._renderer.render(data, cam, width, height, style)
-
-    def close_renderer(self) -> None:
-        """Free the OpenGL context, if one was made."""
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None

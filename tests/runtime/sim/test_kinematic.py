@@ -147,6 +147,52 @@ def test_finger_coupling_equals_the_equalities_one_by_one(sim):
     assert qpos.tobytes() == expected.tobytes()
 
 
+def test_fingers_follow_their_gripper_at_every_tick_and_after_a_reset(sim):
+    """The coupling is applied again only when a driver moved: the fingers are still where
+    the equalities put them, closing, held still, and after a reset."""
+    model, qpos = sim.world.model, sim.world.data.qpos
+    inputs = sim.mode._mimic_inputs
+    assert inputs is not None and np.array_equal(
+        sim.world.q_of_qpos[inputs], np.unique(sim.mode._mimic.driver)
+    )
+
+    def coupled() -> bool:
+        expected = qpos.copy()
+        _sequential_mimics(model, expected)
+        return np.array_equal(qpos, expected)
+
+    q = half_sitting(sim)
+    sim.close("right_gripper")
+    for _ in range(30):
+        sim.step(q)
+        assert coupled()
+    sim.open("right_gripper")
+    for _ in range(40):  # open again, then at rest
+        sim.step(q)
+        assert coupled()
+    closing = sim.world.data.qpos.copy()
+    sim.reset()
+    assert coupled() and not np.array_equal(qpos, closing)
+
+
+def test_objects_move_with_their_hand_unrotated_and_at_rest(sim):
+    """After the first placement only the position is written: the rest stays as placed."""
+    w = sim.world
+    a, v = w.objects["ball"].qpos, w.objects["ball"].qvel
+    w.data.qpos[a + 3 : a + 7] = [0.0, 1.0, 0.0, 0.0]  # as if something had turned it
+    w.data.qvel[v : v + 6] = 1.0
+    sim.reset()  # placed again: unrotated, at rest
+    q = half_sitting(sim)
+    for k in range(5):
+        sim.step(q)
+        t = (k + 1) * sim.control_dt
+        assert np.array_equal(w.data.qpos[a : a + 3], sim.hands["ball"].position(t))
+        assert w.data.qpos[a + 3 : a + 7].tolist() == [1.0, 0.0, 0.0, 0.0]
+        assert not np.any(w.data.qvel[v : v + 6])
+    w.move_object("ball", np.array([0.1, 0.2, 0.3]))
+    assert w.object_position("ball").tolist() == [0.1, 0.2, 0.3]
+
+
 def test_cross_product_rounds_like_numpy():
     rng = np.random.default_rng(1)
     for _ in range(2000):
@@ -197,6 +243,23 @@ def test_sole_pose_is_the_frames_forward_kinematics_one(sim):
             expected = data.oMf[mode.sole_frames[side]]
             got = mode._sole_pose(q, side)
             assert got.homogeneous.tobytes() == expected.homogeneous.tobytes()
+
+
+def test_a_frame_at_the_current_q_is_the_frames_forward_kinematics_one(sim):
+    """_frame: the joints placed once per configuration, then the one frame; after a step
+    (a new q, and _sole_pose's kinematics at another one) it is placed again."""
+    mode, robot = sim.mode, sim.robot
+    data = robot.create_data()
+    q = half_sitting(sim)
+    knee = sim.controlled.index("leg_right_4_joint")
+    for _step in range(3):
+        q[knee] += 0.05
+        sim.step(q)
+        pin.framesForwardKinematics(robot.model, data, mode.q)
+        for fid in mode.grip_frames.values():
+            for _ in range(2):  # placed once, read again
+                got = mode._frame(fid).homogeneous
+                assert got.tobytes() == data.oMf[fid].homogeneous.tobytes()
 
 
 def test_the_zmp_is_the_matmul_formula_bit_for_bit(sim):
