@@ -30,6 +30,7 @@ from runtime.engine.setup import Components, build_components
 from runtime.engine.viewer import LiveViewer
 from runtime.engine.world import EngineWorld
 from runtime.errors import RuntimeFault
+from runtime.io.ticklog import TickLog
 from runtime.perception.pinhole import CameraView
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
@@ -95,7 +96,8 @@ class Engine:
         # the last command of each gripper (they start open): a rule repeating it changes nothing
         self.gripper_commands: dict[str, str] = dict.fromkeys(self.robot.profile.grippers, "open")
         self.on_event: Callable[[dict], None] = lambda record: None
-        self.on_tick: Callable[[dict], None] = lambda row: None
+        self.log: TickLog | None = None  # where each tick's row is written, in place
+        self.on_tick: Callable[[dict], None] | None = None  # a listener of each row, as a dict
         self.on_frames: Callable[[str, dict[str, np.ndarray]], None] = lambda label, imgs: None
         self.on_video: Callable[[np.ndarray, np.ndarray | None], None] = lambda ext, inset: None
 
@@ -142,7 +144,7 @@ class Engine:
         if self.viewer is not None:
             self.viewer.update(self.t + self.dt)
         tick_ms = 1e3 * (time.perf_counter() - start)
-        self._log_row.build(t, state, result, gait, solve_ms, tick_ms, self.on_tick)
+        self._log_row.build(t, state, result, gait, solve_ms, tick_ms)
         self.k += 1
         self._judge(effects)
 

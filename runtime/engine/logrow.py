@@ -11,8 +11,9 @@ A tick gathers only the row's *raw* values (:meth:`LogRow.values`): ``base`` is 
 ``object/<name>/in/<gripper frame>`` from the gripper's placement (kept in private channels, not
 saved) and the estimate, over all rows at once when the log is read or
 saved (:mod:`runtime.engine.derived`, :meth:`TickLog.derive <runtime.io.ticklog.TickLog.derive>`).
-When the listener is a :class:`~runtime.engine.recorder.Recorder`'s ``tick``, the values go
-straight into its log's column buffers (no dict); any other listener gets the row as a dict.
+The values go straight into the column buffers of the engine's ``log`` (a
+:class:`~runtime.io.ticklog.TickLog`, the recorder's: no dict); a listener (``on_tick``) gets
+the row as a dict.
 """
 
 from __future__ import annotations
@@ -25,7 +26,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from runtime.engine import derived
-from runtime.engine.recorder import Recorder
 from runtime.io.ticklog import TickLog
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
@@ -125,8 +125,7 @@ class LogRow:
                 function = partial(_project_camera, pinholes[cam], c)
                 self.derived[channel] = ((CAMERA_XMATS, CAMERA_POSITIONS, names.estimate), function)
         self.order = self._public_order()  # the channels of a row dict, in the order of before
-        self._listener: Callable[[dict], None] | None = None
-        self._log: TickLog | None = None  # the recorder's log the values go into, if any
+        self._log: TickLog | None = None  # the log whose channels were declared
 
     def _raw_names(self) -> tuple[str, ...]:
         names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "support", "active"]
@@ -154,21 +153,21 @@ class LogRow:
         gait: LegReference,
         solve_ms: float,
         tick_ms: float,
-        listener: Callable[[dict], None],
     ) -> None:
-        """The row of the tick at ``t`` (s), handed to ``listener``: written in place into the
-        log when ``listener`` is a :class:`Recorder`'s ``tick`` (then checkpointed, as
-        ``Recorder.tick`` does), else as a dict (channel name -> value, :meth:`row`)."""
+        """The row of the tick at ``t`` (s): written in place into the engine's ``log`` if it
+        has one (then checkpointed), and handed as a dict (channel name -> value, :meth:`row`)
+        to its ``on_tick`` if it has one."""
         values = self.values(t, state, result, gait, solve_ms, tick_ms)
-        if listener is not self._listener:
-            self._listener = listener
-            self._log = self._log_of(listener, values)
-        log = self._log
-        if log is None:
+        log = self.engine.log
+        if log is not None:
+            if log is not self._log:
+                self._declare(log, values)
+                self._log = log
+            log.append_values(values)
+            log.checkpoint()
+        listener = self.engine.on_tick
+        if listener is not None:
             listener(self.row(values))
-            return
-        log.append_values(values)
-        log.checkpoint()
 
     def values(
         self,
@@ -219,19 +218,19 @@ class LogRow:
             raw[channel] = function(*(np.array(raw[i])[None] for i in inputs))[0]
         return {name: raw[name] for name in self.order}
 
-    def _log_of(self, listener: Callable[[dict], None], values: list[Any]) -> TickLog | None:
-        """The log of the recorder whose ``tick`` ``listener`` is (its channels declared here
-        the first time), or None for any other listener or a log declared otherwise."""
-        recorder = getattr(listener, "__self__", None)
-        if not isinstance(recorder, Recorder) or listener != recorder.tick:
-            return None
-        log = recorder.log
+    def _declare(self, log: TickLog, values: list[Any]) -> None:
+        """Declare this row's channels (raw, private, derived, in the order of a row dict) in
+        ``log``, unless it already has exactly them."""
         if not log.channels:
             log.declare(dict(zip(self.names, values, strict=True)), self.private)
             for channel, (inputs, function) in self.derived.items():
                 log.derive(channel, inputs, function)
-            log.arrange(self.order)  # the channels in the order of a row of before
-        return log if log.channels == self.names else None
+            log.arrange(self.order)  # the channels in the order of a row dict
+        elif log.channels != self.names:
+            raise ValueError(
+                f"the engine's log holds other channels ({len(log.channels)}, "
+                f"{', '.join(log.channels[:3])}, ...) than its rows ({len(self.names)})"
+            )
 
     def _active(self, stack: tuple[str, ...]) -> np.ndarray:
         """Whether each declared task is in ``stack`` (bool (n_tasks,), read-only: the log copies

@@ -43,9 +43,8 @@ class Recorder:
         self.events.write(record)
 
     def tick(self, row: dict[str, Any]) -> None:
-        """Append one row dict to the log and checkpoint it. As an engine's ``on_tick``, the
-        engine's log row does not call it: it writes the row's values into :attr:`log` in place
-        (:meth:`LogRow.build <runtime.engine.logrow.LogRow.build>`), then checkpoints."""
+        """Append one row dict to the log and checkpoint it (a row listener's way; an engine
+        writes its rows into :attr:`log` in place when it is the engine's ``log``)."""
         self.log.append(row)
         self.log.checkpoint()
 

@@ -79,7 +79,7 @@ def run_mission(
         with _sigterm_as_interrupt():
             engine = Engine(plan, options)
             engine.on_event = on_event
-            engine.on_tick = recorder.tick
+            engine.log = recorder.log
             engine.on_frames = recorder.key_frames
             engine.on_video = recorder.video_frame
             _static_channels(recorder, engine)

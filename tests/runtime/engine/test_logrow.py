@@ -39,7 +39,7 @@ def runs(tmp_path_factory):
     each row against the simulation now, and to a listener handing the dicts to a recorder."""
     in_place = Recorder(tmp_path_factory.mktemp("a"), None, False)
     engine = _engine(in_place.out)
-    engine.on_tick = in_place.tick
+    engine.log = in_place.log
     for _ in range(TICKS):
         engine.tick()
 
@@ -109,3 +109,13 @@ def test_in_place_and_dict_logs_are_the_same_bit_for_bit(runs, tmp_path):
     saved = np.load(in_place.out / "log.npz")
     assert set(saved.files) == set(a)
     assert np.array_equal(saved["object/ball/in/right_gripper"], b["object/ball/in/right_gripper"])
+
+
+def test_a_log_with_other_channels_is_refused(tmp_path):
+    """An engine's log that already holds other channels is not appended to by position."""
+    recorder = Recorder(tmp_path, None, False)
+    recorder.log.append({"t": 0.0, "something": np.zeros(2)})
+    engine = _engine(tmp_path)
+    engine.log = recorder.log
+    with pytest.raises(ValueError, match="other channels"):
+        engine.tick()
