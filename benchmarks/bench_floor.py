@@ -47,6 +47,7 @@ from scipy.linalg import lapack
 import sotlang
 from runtime.engine import RunOptions, run_mission
 from runtime.engine.engine import Engine
+from runtime.perception import stereo_kernel
 from runtime.solvers import nullspace
 from sotlang.compiler import compile_mission
 
@@ -54,7 +55,11 @@ SHOWCASE = Path(__file__).resolve().parents[1] / "missions" / "grasp_while_walki
 LINALG = ("solve", "svd", "inv", "pinv", "lstsq", "eigh", "eigvalsh", "cholesky", "qr", "norm")
 LAPACK = ("dgesdd", "dgesvd", "dgesv", "dposv", "dpotrf", "dgeqrf")  # as ``lapack.<name>`` only
 SAMPLES = 3  # arguments kept per function (its first calls in the loop)
-COMPILED = ((nullspace, "eq1"),)  # (module that calls it, name): the project's numba kernels
+COMPILED = (
+    (nullspace, "eq1"),
+    (stereo_kernel, "triangulate_core"),
+    (stereo_kernel, "covariance_core"),
+)  # (module that calls it, name): the project's numba kernels
 
 
 class NativeCounter:

@@ -51,9 +51,10 @@ from runtime.perception.stats import FrameCounts
 from runtime.perception.stereo import (
     StereoConfig,
     StereoPoint,
+    covariance_function,
     triangulate,
-    triangulation_covariance,
 )
+from runtime.perception.stereo_kernel import prepare_kernel
 from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
 
 __all__ = ["Perception", "Views"]
@@ -104,6 +105,7 @@ class Perception(ABC):
         self._last_capture = -math.inf
         self._delivered: float | None = None
         self.counts = FrameCounts(names)  # for the summary
+        prepare_kernel()  # the compiled triangulation loaded now, not at the first camera tick
 
     # --- what a subclass provides ----------------------------------------------------------
     @abstractmethod
@@ -355,10 +357,7 @@ class Perception(ABC):
     def _measurement(self, name: str, t: float, point: StereoPoint) -> Measurement:
         views, radius, sigma = point.views, self.objects[name].radius, self.sigma_px
         return Measurement(
-            t,
-            point.position,
-            point.covariance,
-            lambda p: triangulation_covariance(views, p, radius, sigma),
+            t, point.position, point.covariance, covariance_function(views, radius, sigma)
         )
 
     def _triangulate(

@@ -149,6 +149,9 @@ class CameraView:
     K_inv: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     P: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 4) K [Rᵀ | −Rᵀc]
     _f_cx_cy: tuple[float, float, float] = field(init=False, repr=False, compare=False)  # K's
+    # (15,) R row-major (9), position (3), f, cx, cy: the view as the compiled triangulation
+    # (runtime.perception.stereo_kernel) takes it
+    packed: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         R = np.asarray(self.rotation, dtype=float)
@@ -177,6 +180,7 @@ class CameraView:
         object.__setattr__(self, "K_inv", K_inv)
         object.__setattr__(self, "P", K.dot(extrinsics))
         object.__setattr__(self, "_f_cx_cy", _f_cx_cy(self.spec))
+        object.__setattr__(self, "packed", np.concatenate((R.ravel(), p, self._f_cx_cy)))
 
     @property
     def focal_px(self) -> float:

@@ -21,17 +21,20 @@ Given the centroid of the ball in each image and each camera's pose at capture t
    radius r spans a half-angle asin(r/d), so d ≈ r·√(1 + (f/ρ)²) for an image radius ρ) within a
    factor 1 + ``size_tolerance`` of the triangulated one ("size": a different object, or a blob
    cut by an occluder).
+
+The arithmetic runs compiled, in one call (:mod:`runtime.perception.stereo_kernel`); this module
+packs its arguments, names the errors and applies the status rules above.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from runtime.perception import small_linalg
+from runtime.perception import stereo_kernel as kernel
 from runtime.perception.errors import PerceptionError
 from runtime.perception.pinhole import CameraView
 
@@ -39,6 +42,7 @@ __all__ = [
     "STEREO_STATUSES",
     "StereoConfig",
     "StereoPoint",
+    "covariance_function",
     "epipolar_distance",
     "linear_triangulation",
     "triangulate",
@@ -91,32 +95,12 @@ class StereoPoint:
 
 def linear_triangulation(views: Sequence[CameraView], pixels: Sequence[np.ndarray]) -> np.ndarray:
     """DLT point (3,) (world) from n ≥ 2 views and their pixels (2,); NaN if at infinity."""
-    A = np.empty((2 * len(views), 4))  # (2n, 4)
-    for i, (view, uv) in enumerate(zip(views, pixels, strict=True)):
-        P = view.P  # (3, 4)
-        A[2 * i : 2 * i + 2] = np.multiply.outer(uv, P[2]) - P[:2]  # rows u·P₃ − P₁, v·P₃ − P₂
-    A /= np.sqrt(np.add.reduce(A * A, axis=1, keepdims=True))  # np.linalg.norm's row norms
-    X = small_linalg.svd(A)[2][-1]
-    if abs(X[3]) < 1e-12:
-        return np.full(3, np.nan)
-    return X[:3] / X[3]
+    return kernel.dlt_core(_packed(views), _stacked(pixels))
 
 
 def epipolar_distance(a: CameraView, b: CameraView, uv_a: np.ndarray, uv_b: np.ndarray) -> float:
     """Symmetric epipolar distance (px) between pixel ``uv_a`` in ``a`` and ``uv_b`` in ``b``."""
-    # ndarray.dot: the BLAS products of @ in the same order (the same bits), without matmul's
-    # dispatch
-    R_ba = b.rotation.T.dot(a.rotation)  # a's optical frame -> b's
-    t_ba = b.rotation.T.dot(a.position - b.position)
-    t0, t1, t2 = t_ba.tolist()  # [t]ₓ from Python floats: the same values
-    tx = np.array([[0.0, -t2, t1], [t2, 0.0, -t0], [-t1, t0, 0.0]])
-    F = b.K_inv.T.dot(tx).dot(R_ba).dot(a.K_inv)  # (3, 3)
-    (ua, va), (ub, vb) = uv_a[:2], uv_b[:2]
-    xa, xb = np.array((ua, va, 1.0)), np.array((ub, vb, 1.0))
-    line_b, line_a = F.dot(xa), F.T.dot(xb)
-    e = float(xb.dot(F).dot(xa))
-    (lb0, lb1, _), (la0, la1, _) = line_b.tolist(), line_a.tolist()  # the same values
-    return 0.5 * abs(e) * (1.0 / math.hypot(lb0, lb1) + 1.0 / math.hypot(la0, la1))
+    return kernel.epipolar_core(_packed((a, b)), _stacked((uv_a[:2], uv_b[:2])))
 
 
 def triangulate(
@@ -138,47 +122,41 @@ def triangulate(
             f"{len(views)} views and {len(pixels)} pixels"
         )
     sigma = max(float(sigma_px), 1e-3)
-    X = linear_triangulation(views, pixels)
-    if not _finite(X):
-        return StereoPoint(
-            "degenerate",
-            np.full(3, np.nan),
-            np.full((3, 3), np.nan),
-            np.full(len(views), np.nan),
-            math.nan,
-            math.nan,
-            tuple(views),
-        )
-    depths = np.array([v.to_camera(X)[2] for v in views])
-    epi = epipolar_distance(views[0], views[1], pixels[0], pixels[1])
     near = max(config.min_depth, radius)
-    if _any_at_most(depths, near):
-        return StereoPoint(
-            "behind", X, np.full((3, 3), np.nan), depths, epi, math.nan, tuple(views)
-        )
-    z = np.concatenate(pixels)  # (2n,)
-    for _ in range(config.iterations):
-        h, J = _stack(views, X, radius)  # (2n,), (2n, 3)
-        step = small_linalg.solve(J.T @ J, J.T.dot(z - h))  # (JᵀJ keeps @: dot would take syrk)
-        X = X + step
-        if float(step @ step) < 1e-16:  # converged to 10 nm
-            break
-    cov = triangulation_covariance(views, X, radius, sigma)
-    if not _finite(cov):
-        return StereoPoint("degenerate", X, cov, depths, epi, math.nan, tuple(views))
-    cams = [v.to_camera(X) for v in views]  # (3,) each: X in each optical frame
-    depths = np.array([c[2] for c in cams])
-    ratio = _size_ratio(views, cams, radius, radii_px)
-    status = "ok"
-    if _any_at_most(depths, near):
-        status = "behind"
-    elif epi > config.max_epipolar_px + config.epipolar_sigmas * math.sqrt(2.0) * sigma:
-        status = "epipolar"
-    elif math.isfinite(ratio) and not (
-        1.0 / (1.0 + config.size_tolerance) <= ratio <= 1.0 + config.size_tolerance
-    ):
-        status = "size"
+    with_radii = radii_px is not None
+    radii = np.array(radii_px, dtype=float) if with_radii else np.full(len(views), np.nan)
+    stage, X, cov, depths, epi, ratio = kernel.triangulate_core(
+        _packed(views),
+        _stacked(pixels),
+        float(radius),
+        sigma,
+        config.iterations,
+        near,
+        radii,
+        with_radii,
+    )
+    status = _STAGE_STATUS.get(stage)
+    if stage == kernel.SINGULAR:
+        raise np.linalg.LinAlgError("Singular matrix")  # a Gauss–Newton step's JᵀJ
+    if status is None:  # DONE: the tests on the refined point
+        status = "ok"
+        if _any_at_most(depths, near):
+            status = "behind"
+        elif epi > config.max_epipolar_px + config.epipolar_sigmas * math.sqrt(2.0) * sigma:
+            status = "epipolar"
+        elif math.isfinite(ratio) and not (
+            1.0 / (1.0 + config.size_tolerance) <= ratio <= 1.0 + config.size_tolerance
+        ):
+            status = "size"
     return StereoPoint(status, X, cov, depths, epi, ratio, tuple(views))
+
+
+# the statuses of the stages where the kernel stopped early (DONE: decided above)
+_STAGE_STATUS = {
+    kernel.DLT_AT_INFINITY: "degenerate",  # X̃ at infinity: everything NaN
+    kernel.BEHIND_AT_DLT: "behind",  # the DLT point, before Gauss–Newton
+    kernel.UNOBSERVABLE: "degenerate",  # parallel rays: covariance NaN
+}
 
 
 def triangulation_covariance(
@@ -190,53 +168,26 @@ def triangulation_covariance(
     *predicted* position rather than at the noisy triangulated one: R grows as Z⁴, so weighting
     each frame by R at its own (noisy) depth would favour the frames that came out too close.
     """
-    J = _stack(views, X, radius)[1]  # (2n, 3)
-    JtJ = J.T @ J
-    eig = small_linalg.eigvalsh(JtJ)
-    if not eig[0] > 1e-12 * eig[-1]:  # rays (nearly) parallel: depth unobservable
-        return np.full((3, 3), np.nan)
-    cov = max(float(sigma_px), 1e-3) ** 2 * small_linalg.inv(JtJ)
-    return 0.5 * (cov + cov.T)
+    return covariance_function(views, radius, sigma_px)(X)
 
 
-def _stack(
-    views: Sequence[CameraView], X: np.ndarray, radius: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Predicted pixels (2n,) and their Jacobian (2n, 3) at the world point X."""
-    h, J = np.empty(2 * len(views)), np.empty((2 * len(views), 3))
-    for i, v in enumerate(views):
-        v.project_with_jacobian_into(X, radius, h, J, 2 * i)
-    return h, J
+def covariance_function(
+    views: Sequence[CameraView], radius: float, sigma_px: float
+) -> Callable[[np.ndarray], np.ndarray]:
+    """X (3,) ↦ :func:`triangulation_covariance` (3, 3) of these views, packed once (a
+    measurement's ``covariance_at``)."""
+    geo, r, s = _packed(views), float(radius), float(sigma_px)
+    return lambda X: kernel.covariance_core(geo, np.asarray(X, dtype=float), r, s)
 
 
-def _size_ratio(
-    views: Sequence[CameraView],
-    cams: Sequence[np.ndarray],
-    radius: float,
-    radii_px: Sequence[float] | None,
-) -> float:
-    """Mean over views of (distance from blob size) / (triangulated distance ‖X_cam‖, ``cams``
-    the point in each view's optical frame (3,)); NaN if unknown."""
-    if radii_px is None or radius <= 0.0:
-        return math.nan
-    ratios = [
-        radius * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / _norm(c)
-        for v, c, rho in zip(views, cams, radii_px, strict=True)
-        if math.isfinite(rho) and rho > 0.0
-    ]
-    if len(ratios) == 2:  # a stereo pair: np.mean's (a + b) / 2, without its array
-        return (ratios[0] + ratios[1]) / 2
-    return float(np.mean(ratios)) if ratios else math.nan
+def _packed(views: Sequence[CameraView]) -> np.ndarray:
+    """The views' :attr:`CameraView.packed` rows, one after the other (15n,)."""
+    return np.concatenate([v.packed for v in views])
 
 
-def _norm(x: np.ndarray) -> float:
-    """‖x‖ of a vector (n,): √(x·x), what ``np.linalg.norm`` computes for it (the same bits)."""
-    return math.sqrt(float(x @ x))
-
-
-def _finite(a: np.ndarray) -> bool:
-    """``np.isfinite(a).all()``, on Python floats (a (3,) point or a (3, 3) covariance)."""
-    return all(map(math.isfinite, a.ravel().tolist()))
+def _stacked(pixels: Sequence[np.ndarray]) -> np.ndarray:
+    """The pixels (2,) one after the other (2n,), float64."""
+    return np.concatenate(pixels).astype(float, copy=False)
 
 
 def _any_at_most(values: np.ndarray, bound: float) -> bool:

@@ -142,34 +142,20 @@ def test_rendered_pairs_triangulate_within_a_centimetre(red_scene):
     assert errors.max() < 0.02
 
 
-def test_size_ratio_of_a_pair_is_numpys_mean():
-    from runtime.perception.stereo import _size_ratio
-
-    views = stereo_pair()
-    pair = (views["left"], views["right"])
-    rng = np.random.default_rng(8)
-    for _ in range(200):
-        X = pair[0].position + pair[0].rotation @ np.array([*rng.uniform(-0.3, 0.3, 2), 1.5])
-        radii = rng.uniform(2.0, 40.0, 2).tolist()
-        ratios = [
-            0.04 * math.sqrt(1.0 + (v.focal_px / rho) ** 2) / np.linalg.norm(v.to_camera(X))
-            for v, rho in zip(pair, radii, strict=True)
-        ]
-        cams = [v.to_camera(X) for v in pair]
-        assert _size_ratio(pair, cams, 0.04, radii) == float(np.mean(ratios))
-    assert math.isnan(_size_ratio(pair, cams, 0.04, [math.nan, math.nan]))
-    one = _size_ratio(pair, cams, 0.04, [radii[0], math.nan])
-    assert one == float(np.mean([ratios[0]]))
-
-
-def test_finite_and_at_most_are_numpys_tests():
-    from runtime.perception.stereo import _any_at_most, _finite
+def test_at_most_is_numpys_test():
+    from runtime.perception.stereo import _any_at_most
 
     for a in ([1.0, 2.0], [1.0, np.nan], [np.inf, 1.0], [1e308, 1e308], [-np.inf, np.inf]):
         x = np.array(a)
-        assert _finite(x) == bool(np.isfinite(x).all())
         for bound in (0.5, 1.0, 1.5, np.nan):
             assert _any_at_most(x, bound) == bool((x <= bound).any())
+
+
+def test_packed_is_the_view_for_the_kernel():
+    left = stereo_pair()["left"]
+    f, cx, cy = left.focal_px, left.K[0, 2], left.K[1, 2]
+    expected = np.concatenate((left.rotation.ravel(), left.position, [f, cx, cy]))
+    assert left.packed.tobytes() == expected.tobytes()
 
 
 def test_project_with_jacobian_into_writes_the_rows_of_a_stack():
