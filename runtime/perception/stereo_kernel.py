@@ -25,7 +25,9 @@ compiled arithmetic (fused, reordered, another LAPACK path) agrees with it to ~1
 bit (tests/runtime/perception/test_stereo_kernel.py keeps the numpy formulas as the reference).
 
 The first call compiles (some seconds); numba keeps it in ``__pycache__`` (``cache=True``), and
-:func:`prepare_kernel` loads it when a perception is built, so that no tick compiles.
+:func:`prepare_kernel` loads it when a perception is built, so that no tick compiles. The kernels
+release the GIL (``nogil``): a camera perception's vision thread triangulates beside the control
+loop. ``error_model="numpy"``: a division by zero gives ±inf/NaN as in numpy, no exception.
 """
 
 from __future__ import annotations
@@ -53,7 +55,7 @@ PACKED = 15  # floats per view: R (9, row-major), c (3), f, cx, cy
 DLT_AT_INFINITY, BEHIND_AT_DLT, SINGULAR, UNOBSERVABLE, DONE = 0, 1, 2, 3, 4
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def _to_camera(
     geo: np.ndarray, i: int, X: np.ndarray
 ) -> tuple[float, float, float]:  # pragma: no cover
@@ -67,7 +69,7 @@ def _to_camera(
     )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def dlt_core(geo: np.ndarray, z: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
     """The DLT point (3,) of n views ``geo`` (15n,) and pixels ``z`` (2n,); NaN at infinity or
     for a non-finite A."""
@@ -102,7 +104,7 @@ def dlt_core(geo: np.ndarray, z: np.ndarray) -> np.ndarray:  # pragma: no cover 
     return X
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def _smallest_right_singular_vector(A: np.ndarray) -> np.ndarray:  # pragma: no cover
     """The unit right singular vector (k,) of A (m, k) (overwritten) of smallest singular value,
     by one-sided (Hestenes) Jacobi: plane rotations V of column pairs (p, q), with
@@ -158,7 +160,7 @@ def _smallest_right_singular_vector(A: np.ndarray) -> np.ndarray:  # pragma: no 
     return V[:, best].copy()
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def _normal_equations(
     geo: np.ndarray, X: np.ndarray, radius: float, z: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:  # pragma: no cover - compiled
@@ -185,7 +187,7 @@ def _normal_equations(
     return JtJ, Jtr
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def _eigvals_sym3(S: np.ndarray) -> tuple[float, float]:  # pragma: no cover - compiled
     """(λ_min, λ_max) of the symmetric S (3, 3) (copied), by cyclic Jacobi rotations
     θ = (s_qq − s_pp)/(2 s_pq), t = sign(θ)/(|θ| + √(θ² + 1)) zeroing s_pq until the
@@ -212,7 +214,7 @@ def _eigvals_sym3(S: np.ndarray) -> tuple[float, float]:  # pragma: no cover - c
     return min(A[0, 0], A[1, 1], A[2, 2]), max(A[0, 0], A[1, 1], A[2, 2])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def _solve3(A: np.ndarray, B: np.ndarray) -> bool:  # pragma: no cover - compiled
     """B (3, k) ← A⁻¹B by Gaussian elimination with partial pivoting (A (3, 3) overwritten);
     False (B undefined) when a pivot is exactly zero: A is singular."""
@@ -244,7 +246,7 @@ def _solve3(A: np.ndarray, B: np.ndarray) -> bool:  # pragma: no cover - compile
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def covariance_core(
     geo: np.ndarray, X: np.ndarray, radius: float, sigma_px: float
 ) -> np.ndarray:  # pragma: no cover - compiled
@@ -267,7 +269,7 @@ def covariance_core(
     return cov
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def epipolar_core(geo: np.ndarray, z: np.ndarray) -> float:  # pragma: no cover - compiled
     """Symmetric epipolar distance (px) of pixels z[0:2] in view 0 and z[2:4] in view 1."""
     t0, t1, t2 = _to_camera(geo, 1, geo[9:12])  # t = R_bᵀ(c_a − c_b)
@@ -298,7 +300,7 @@ def epipolar_core(geo: np.ndarray, z: np.ndarray) -> float:  # pragma: no cover 
     return 0.5 * abs(e) * (1.0 / norm_b + 1.0 / norm_a)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def triangulate_core(
     geo: np.ndarray,  # (15n,) the packed views
     z: np.ndarray,  # (2n,) px, the pixels stacked
