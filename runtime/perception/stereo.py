@@ -123,24 +123,25 @@ def triangulate(
         )
     sigma = max(float(sigma_px), 1e-3)
     near = max(config.min_depth, radius)
-    with_radii = radii_px is not None
-    radii = np.array(radii_px, dtype=float) if with_radii else np.full(len(views), np.nan)
-    stage, X, cov, depths, epi, ratio = kernel.triangulate_core(
-        _packed(views),
-        _stacked(pixels),
-        float(radius),
-        sigma,
-        config.iterations,
-        near,
-        radii,
-        with_radii,
+    unknown = np.full(len(views), np.nan) if radii_px is None else radii_px
+    obs = np.concatenate((*pixels, unknown))  # (3n,) float64 (the NaN or radii upcast ints)
+    if obs.size != 3 * len(views):
+        raise PerceptionError(
+            f"triangulate: expected a (2,) pixel and a blob radius per view ({len(views)} views), "
+            f"got pixels of sizes {[np.size(p) for p in pixels]} and radii {radii_px!r}"
+        )
+    out = kernel.triangulate_core(
+        _packed(views), obs, float(radius), sigma, config.iterations, near
     )
+    head, epi, ratio, *_ = values = out.tolist()
+    stage = int(head)
+    X, cov, depths = out[3:6], out[6:15].reshape(3, 3), out[15:]
     status = _STAGE_STATUS.get(stage)
     if stage == kernel.SINGULAR:
         raise np.linalg.LinAlgError("Singular matrix")  # a Gauss–Newton step's JᵀJ
     if status is None:  # DONE: the tests on the refined point
         status = "ok"
-        if _any_at_most(depths, near):
+        if any(v <= near for v in values[15:]):  # (depths <= near).any(); NaN compares false
             status = "behind"
         elif epi > config.max_epipolar_px + config.epipolar_sigmas * math.sqrt(2.0) * sigma:
             status = "epipolar"
@@ -188,8 +189,3 @@ def _packed(views: Sequence[CameraView]) -> np.ndarray:
 def _stacked(pixels: Sequence[np.ndarray]) -> np.ndarray:
     """The pixels (2,) one after the other (2n,), float64."""
     return np.concatenate(pixels).astype(float, copy=False)
-
-
-def _any_at_most(values: np.ndarray, bound: float) -> bool:
-    """``(values <= bound).any()`` on Python floats (NaN compares false either way)."""
-    return any(v <= bound for v in values.tolist())

@@ -301,57 +301,71 @@ def epipolar_core(geo: np.ndarray, z: np.ndarray) -> float:  # pragma: no cover 
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
+def _result(
+    stage: int, X: np.ndarray, cov: np.ndarray, depths: np.ndarray, epi: float, ratio: float
+) -> np.ndarray:  # pragma: no cover - compiled
+    """The results in one array (15 + n,) (one array to box: the caller slices it)."""
+    n = depths.size
+    out = np.empty(15 + n)
+    out[0], out[1], out[2] = stage, epi, ratio
+    out[3:6] = X
+    out[6:15] = cov.ravel()
+    out[15:] = depths
+    return out
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
 def triangulate_core(
     geo: np.ndarray,  # (15n,) the packed views
-    z: np.ndarray,  # (2n,) px, the pixels stacked
+    obs: np.ndarray,  # (3n,) the pixels stacked (2n, px), then the blob radii (n, px; NaN unknown)
     radius: float,  # m
     sigma_px: float,
     iterations: int,
     near: float,  # m: a depth at most this at the DLT point stops there
-    radii_px: np.ndarray,  # (n,) px blob radii (NaN: unknown)
-    with_radii: bool,
-) -> tuple[int, np.ndarray, np.ndarray, np.ndarray, float, float]:  # pragma: no cover
-    """(stage, X (3,), covariance (3, 3), depths (n,), epipolar px, size ratio), stage one of
-    DLT_AT_INFINITY (nothing else set), BEHIND_AT_DLT (X, depths, epipolar at the DLT point),
-    SINGULAR (a Gauss–Newton JᵀJ), UNOBSERVABLE (X refined, covariance NaN) or DONE."""
+) -> np.ndarray:  # pragma: no cover - compiled
+    """(stage, epipolar px, size ratio, X (3,), covariance (9,) row-major, depths (n,)) in one
+    array (15 + n,), stage one of DLT_AT_INFINITY (nothing else set), BEHIND_AT_DLT (X, depths,
+    epipolar at the DLT point), SINGULAR (a Gauss–Newton JᵀJ), UNOBSERVABLE (X refined,
+    covariance NaN) or DONE."""
     n = geo.size // PACKED
+    z, radii_px = obs[: 2 * n], obs[2 * n :]
     depths = np.full(n, np.nan)
     cov = np.full((3, 3), np.nan)
     X = dlt_core(geo, z)
     if not (math.isfinite(X[0]) and math.isfinite(X[1]) and math.isfinite(X[2])):
-        return DLT_AT_INFINITY, X, cov, depths, math.nan, math.nan
+        return _result(DLT_AT_INFINITY, X, cov, depths, math.nan, math.nan)
     behind = False
     for i in range(n):
         depths[i] = _to_camera(geo, i, X)[2]
         behind = behind or depths[i] <= near
     epi = epipolar_core(geo, z)
     if behind:
-        return BEHIND_AT_DLT, X, cov, depths, epi, math.nan
+        return _result(BEHIND_AT_DLT, X, cov, depths, epi, math.nan)
     step = np.empty((3, 1))
     for _ in range(iterations):
         JtJ, Jtr = _normal_equations(geo, X, radius, z)
         step[:, 0] = Jtr
         if not _solve3(JtJ, step):
-            return SINGULAR, X, cov, depths, epi, math.nan
+            return _result(SINGULAR, X, cov, depths, epi, math.nan)
         X = X + step[:, 0]
         if step[0, 0] ** 2 + step[1, 0] ** 2 + step[2, 0] ** 2 < 1e-16:  # converged to 10 nm
             break
     cov = covariance_core(geo, X, radius, sigma_px)
     if not np.isfinite(cov).all():
-        return UNOBSERVABLE, X, cov, depths, epi, math.nan
+        return _result(UNOBSERVABLE, X, cov, depths, epi, math.nan)
     total, count = 0.0, 0
     for i in range(n):
         Xc, Yc, Zc = _to_camera(geo, i, X)
         depths[i] = Zc
         rho = radii_px[i]
-        if with_radii and radius > 0.0 and math.isfinite(rho) and rho > 0.0:
+        if radius > 0.0 and math.isfinite(rho) and rho > 0.0:
             f = geo[PACKED * i + 12]
             total += (
                 radius * math.sqrt(1.0 + (f / rho) ** 2) / math.sqrt(Xc * Xc + Yc * Yc + Zc * Zc)
             )
             count += 1
     ratio = total / count if count else math.nan
-    return DONE, X, cov, depths, epi, ratio
+    return _result(DONE, X, cov, depths, epi, ratio)
 
 
 def prepare_kernel() -> None:
@@ -361,6 +375,6 @@ def prepare_kernel() -> None:
     geo = np.array(
         [*eye, 0.0, 0.0, 0.0, 300.0, 160.0, 120.0, *eye, 0.1, 0.0, 0.0, 300.0, 160.0, 120.0]
     )
-    z = np.array([160.0, 120.0, 140.0, 120.0])
-    triangulate_core(geo, z, 0.04, 0.1, 3, 0.1, np.full(2, np.nan), False)
+    obs = np.array([160.0, 120.0, 140.0, 120.0, np.nan, np.nan])
+    triangulate_core(geo, obs, 0.04, 0.1, 3, 0.1)
     covariance_core(geo, np.array([0.0, 0.0, 2.0]), 0.04, 0.1)  # a track's covariance_at

@@ -106,6 +106,10 @@ def test_arguments_are_checked():
     left, _ = _pair()
     with pytest.raises(PerceptionError, match="need ≥ 2 views"):
         triangulate([left], [np.zeros(2)], 0.04, 0.1)
+    with pytest.raises(PerceptionError, match="a blob radius per view"):
+        triangulate([left, left], [np.zeros(2), np.zeros(3)], 0.04, 0.1)
+    with pytest.raises(PerceptionError, match="a blob radius per view"):
+        triangulate([left, left], [np.zeros(2), np.zeros(2)], 0.04, 0.1, radii_px=[1.0])
     with pytest.raises(PerceptionError, match="min_depth"):
         StereoConfig(min_depth=0.0)
 
@@ -140,15 +144,6 @@ def test_rendered_pairs_triangulate_within_a_centimetre(red_scene):
     assert np.median(errors) < 0.005
     assert np.percentile(errors, 90) < 0.01
     assert errors.max() < 0.02
-
-
-def test_at_most_is_numpys_test():
-    from runtime.perception.stereo import _any_at_most
-
-    for a in ([1.0, 2.0], [1.0, np.nan], [np.inf, 1.0], [1e308, 1e308], [-np.inf, np.inf]):
-        x = np.array(a)
-        for bound in (0.5, 1.0, 1.5, np.nan):
-            assert _any_at_most(x, bound) == bool((x <= bound).any())
 
 
 def test_packed_is_the_view_for_the_kernel():

@@ -189,12 +189,10 @@ def test_the_size_ratio_skips_unknown_radii_and_needs_radii():
 def test_the_kernel_reports_where_it_stopped():
     views, pixels, radii, _ = CASES[1]
     geo = np.concatenate([v.packed for v in views])
-    z = np.concatenate(pixels)
-    stage = kernel.triangulate_core(geo, z, RADIUS, 0.5, 3, 0.1, np.array(radii), True)[0]
-    assert stage == kernel.DONE
-    stage, X, cov, depths, epi, _ = kernel.triangulate_core(
-        geo, z, RADIUS, 0.5, 3, 50.0, np.array(radii), True
-    )
+    obs = np.concatenate((*pixels, radii))
+    assert kernel.triangulate_core(geo, obs, RADIUS, 0.5, 3, 0.1)[0] == kernel.DONE
+    out = kernel.triangulate_core(geo, obs, RADIUS, 0.5, 3, 50.0)
+    stage, epi, X, cov, depths = out[0], out[1], out[3:6], out[6:15], out[15:]
     assert stage == kernel.BEHIND_AT_DLT and np.isnan(cov).all()
     assert (depths < 50.0).all() and epi == pytest.approx(ref_epipolar(views[0], views[1], *pixels))
     assert np.abs(X - ref_dlt(views, pixels)).max() <= 1e-9
