@@ -122,7 +122,7 @@ def triangulate(
             f"{len(views)} views and {len(pixels)} pixels"
         )
     sigma = max(float(sigma_px), 1e-3)
-    near = max(config.min_depth, radius)
+    near = float(max(config.min_depth, radius))
     unknown = np.full(len(views), np.nan) if radii_px is None else radii_px
     obs = np.concatenate((*pixels, unknown))  # (3n,) float64 (the NaN or radii upcast ints)
     if obs.size != 3 * len(views):
@@ -178,7 +178,7 @@ def covariance_function(
     """X (3,) ↦ :func:`triangulation_covariance` (3, 3) of these views, packed once (a
     measurement's ``covariance_at``)."""
     geo, r, s = _packed(views), float(radius), float(sigma_px)
-    return lambda X: kernel.covariance_core(geo, np.asarray(X, dtype=float), r, s)
+    return lambda X: kernel.covariance_core(geo, np.ascontiguousarray(X, dtype=float), r, s)
 
 
 def _packed(views: Sequence[CameraView]) -> np.ndarray:
