@@ -42,6 +42,7 @@ __all__ = [
     "frame_index",
     "group_columns",
     "group_q",
+    "group_q_selector",
 ]
 
 CONTROLLED_GROUP = "controlled"
@@ -116,6 +117,8 @@ class KinematicState:
         pin.computeJointJacobians(robot.model, self.data, q)  # oMf: per frame, in placement()
         self._jac: dict[tuple[str, str], np.ndarray] = {}
         self._placements: dict[str, pin.SE3] = {}  # copies of data.oMf's entries, by name
+        self._poses: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # their (R, p) arrays
+        self._facts = facts
         self._frame_ids = facts.frame_ids
         self._indices = facts.indices
 
@@ -123,7 +126,7 @@ class KinematicState:
     @_once
     def controlled_v(self) -> np.ndarray:
         """Velocity indices (30,) of the controlled joints, in eq. (13) order."""
-        return controlled_v(self.robot)
+        return self._facts.controlled
 
     @property
     def nc(self) -> int:
@@ -134,9 +137,10 @@ class KinematicState:
         return group_columns(self.robot, group)
 
     def group_positions(self, group: str) -> np.ndarray:
-        """Joint positions (k,) of a group, rad."""
-        idx = self._indices.get("q:" + group)  # group_q's memo, without its look-up per call
-        return self.q[idx if idx is not None else group_q(self.robot, group)]
+        """Joint positions (k,) of a group, rad (a read-only view of ``q`` when the group's
+        configuration indices are consecutive, as the legs', the torso's and an arm's are)."""
+        sel = self._indices.get("qs:" + group)  # group_q_selector's memo, without its look-up
+        return self.q[sel if sel is not None else group_q_selector(self.robot, group)]
 
     # -- placements ------------------------------------------------------------------------------
     def placement(self, frame: str) -> pin.SE3:
@@ -153,6 +157,18 @@ class KinematicState:
             M = self._placements[frame] = pin.updateFramePlacement(self.robot.model, self.data, fid)
         return M
 
+    def pose(self, frame: str) -> tuple[np.ndarray, np.ndarray]:
+        """(R (3, 3), p (3,) m) of a frame's world placement: read-only arrays kept by name
+        (every read of a ``pin.SE3``'s ``rotation`` or ``translation`` converts anew, 0.5 µs)."""
+        pose = self._poses.get(frame)
+        if pose is None:
+            M = self.placement(frame)
+            R, p = M.rotation, M.translation
+            R.setflags(write=False)
+            p.setflags(write=False)
+            pose = self._poses[frame] = (R, p)
+        return pose
+
     def position(self, frame: str) -> np.ndarray:
         """World position (3,) of a frame's origin, m."""
         return np.array(self.placement(frame).translation)
@@ -167,19 +183,26 @@ class KinematicState:
         """K (6, nc): base twist caused by the controlled joints with the support sole fixed.
 
         ``K = −J_sb⁻¹ J_sc`` where ``J_sb``, the sole's base block, is the adjoint of the
-        base-to-sole transform, so its inverse is the adjoint of the sole-to-base one.
+        base-to-sole transform, so its inverse is the adjoint of the sole-to-base one. A
+        read-only view of the first rows of :attr:`_velocity_map`, where it is computed.
         """
-        sole = self.robot.profile.feet[self.support_foot].frame
-        Js = self._full_jacobian(sole, "local")  # (6, nv)
-        base_in_world = self.data.oMi[1]  # the free flyer is joint 1
-        sole_to_base = (base_in_world.inverse() * self.placement(sole)).action  # (6, 6)
-        return (-sole_to_base).dot(Js[:, self.controlled_v])
+        return self._velocity_map[:6]
 
     @_once
     def _velocity_map(self) -> np.ndarray:
-        """T (nv, nc): full velocity v = T q̇_c (base from K, controlled joints, others 0)."""
-        T = _selection(self.robot).copy()
-        T[:6] = self.base_map
+        """T (nv, nc): full velocity v = T q̇_c (base from K, controlled joints, others 0).
+
+        K is written into T's first rows by the product itself (``out=``: the same BLAS call).
+        The base placement oMi[1] is read through the free flyer's JOINT frame, whose placement
+        is the identity (oMi[1]·I: the same bits), a copy instead of ``data.oMi``'s proxy."""
+        facts = self._facts
+        sole = self.robot.profile.feet[self.support_foot].frame
+        Js = self._full_jacobian(sole, "local")  # (6, nv)
+        base_in_world = pin.updateFramePlacement(self.robot.model, self.data, facts.base_frame)
+        sole_to_base = (base_in_world.inverse() * self.placement(sole)).action  # (6, 6)
+        T = facts.selection.copy()  # (nv, nc)
+        np.dot(-sole_to_base, Js.take(facts.controlled, axis=1), out=T[:6])
+        T.setflags(write=False)
         return T
 
     def jacobian(self, frame: str, reference: JacobianFrame = "local") -> np.ndarray:
@@ -226,22 +249,26 @@ class KinematicState:
         return pin.getFrameJacobian(self.robot.model, self.data, fid, rf)
 
 
-_CACHES: weakref.WeakKeyDictionary[RobotModel, dict[str, np.ndarray]] = weakref.WeakKeyDictionary()
+_CACHES: weakref.WeakKeyDictionary[RobotModel, dict[str, Any]] = weakref.WeakKeyDictionary()
 _FRAMES: weakref.WeakKeyDictionary[RobotModel, dict[str, int]] = weakref.WeakKeyDictionary()
 
 
-def _cache(robot: RobotModel) -> dict[str, np.ndarray]:
+def _cache(robot: RobotModel) -> dict[str, Any]:
     return _CACHES.setdefault(robot, {})
 
 
 class _Facts(NamedTuple):
-    """What every state of one robot reads before computing: its memos, q's shape, its feet."""
+    """What every state of one robot reads before computing: its memos, q's shape, its feet,
+    the controlled joints and the free flyer's frame."""
 
     robot: weakref.ref[RobotModel]
     shape: tuple[int]  # (nq,)
     feet: Collection[str]
     frame_ids: dict[str, int]  # _FRAMES[robot]
-    indices: dict[str, np.ndarray]  # _CACHES[robot]
+    indices: dict[str, Any]  # _CACHES[robot]
+    controlled: np.ndarray  # (nc,) controlled_v(robot)
+    selection: np.ndarray  # (nv, nc) _selection(robot)
+    base_frame: int  # the JOINT frame of the free flyer (joint 1): its placement is oMi[1]
 
 
 _LAST: list[_Facts] = []  # the facts of the robot last built a state (a loop has one robot)
@@ -256,6 +283,9 @@ def _facts(robot: RobotModel) -> _Facts:
         robot.profile.feet,
         _FRAMES.setdefault(robot, {}),
         _cache(robot),
+        controlled_v(robot),
+        _selection(robot),
+        robot.model.getFrameId(robot.model.names[1], pin.JOINT),
     )
     _LAST[:] = [facts]
     return facts
@@ -303,6 +333,19 @@ def group_q(robot: RobotModel, group: str) -> np.ndarray:
         out = robot.group_q(group)
         out.setflags(write=False)
         cache[key] = out
+    return out
+
+
+def group_q_selector(robot: RobotModel, group: str) -> slice | np.ndarray:
+    """What indexes a group's positions in q: a slice when :func:`group_q` is consecutive
+    (a view, no gather; the same values), else those indices (memoised)."""
+    cache = _cache(robot)
+    key = "qs:" + group
+    out = cache.get(key)
+    if out is None:
+        idx = group_q(robot, group)
+        consecutive = idx.size > 0 and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size))
+        out = cache[key] = slice(int(idx[0]), int(idx[0]) + idx.size) if consecutive else idx
     return out
 
 

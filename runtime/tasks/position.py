@@ -36,8 +36,8 @@ __all__ = ["Position", "object_in_frame"]
 
 def object_in_frame(state: KinematicState, frame: str, p_world: np.ndarray) -> np.ndarray:
     """ᶠp_o (3,): a world point expressed in a frame, ``Rᵀ(p_o − p_f)``, m."""
-    M = state.placement(frame)
-    return M.rotation.T.dot(np.asarray(p_world, dtype=float) - M.translation)
+    R, p = state.pose(frame)
+    return R.T.dot(np.asarray(p_world, dtype=float) - p)
 
 
 @register

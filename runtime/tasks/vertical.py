@@ -110,15 +110,15 @@ class Vertical(Task):
         return min(1.0, norm / _FADE) ** 2
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        R = state.placement(self._frame).rotation
+        R = state.pose(self._frame)[0]
         return self._weight(R) * (R[:, 1] - self._y_ref(R))
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        R = state.placement(self._frame).rotation
+        R = state.pose(self._frame)[0]
         return self._weight(R) * self._jacobian(R, state)
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
-        R = state.placement(self._frame).rotation
+        R = state.pose(self._frame)[0]
         n = pin.skew(R[:, 2]).dot(self._axis)  # z_rh × a, for both w and y_ref
         norm = _norm(n)
         w = self._fade(norm)
@@ -134,7 +134,7 @@ class Vertical(Task):
         return R[:, 2, None] * w[3] - R[:, 0, None] * w[5]  # np.outer's products, fewer calls
 
     def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
-        R = state.placement(self._frame).rotation
+        R = state.pose(self._frame)[0]
         return Vertical(
             self.robot, self.gripper, tuple(self._axis), tuple(self._y_ref(R)), self._weight(R)
         )

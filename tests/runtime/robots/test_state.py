@@ -116,3 +116,47 @@ def test_placements_and_jacobians_on_a_borrowed_data_are_those_of_a_fresh_one(ro
         for ref, rf in (("local", pin.LOCAL), ("world", pin.LOCAL_WORLD_ALIGNED)):
             J = state.support_fixed(pin.getFrameJacobian(robot.model, fresh, fid, rf))
             assert np.array_equal(state.jacobian(frame, ref), J)
+
+
+@pytest.mark.parametrize("foot", ["left", "right"])
+def test_base_map_is_the_adjoint_formula_bit_for_bit(robot, foot):
+    """K = −Ad(base⁻¹·sole)·J_sc with the base read through its JOINT frame: the bits of the
+    formula on data.oMi[1], and T's other rows the selection of the controlled joints."""
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        q = random_configuration(robot, rng)
+        state = KinematicState(robot, q, foot)
+        sole = robot.profile.feet[foot].frame
+        Js = pin.getFrameJacobian(robot.model, state.data, robot.frame_id(sole), pin.LOCAL)
+        A = (state.data.oMi[1].inverse() * state.placement(sole)).action
+        K = (-A).dot(Js[:, state.controlled_v])
+        assert state.base_map.tobytes() == K.tobytes()
+        T = state._velocity_map
+        assert not T.flags.writeable
+        expected = np.zeros((robot.nv, 30))
+        expected[state.controlled_v, np.arange(30)] = 1.0
+        np.testing.assert_array_equal(T[6:], expected[6:])
+
+
+def test_pose_is_the_placement_as_read_only_arrays(robot):
+    state = KinematicState(robot, robot.q_reference, "right")
+    R, p = state.pose("right_gripper")
+    M = state.placement("right_gripper")
+    assert np.array_equal(R, M.rotation) and np.array_equal(p, M.translation)
+    assert state.pose("right_gripper")[0] is R  # kept
+    with pytest.raises(ValueError):
+        R[0, 0] = 2.0
+    with pytest.raises(ValueError):
+        p[0] = 2.0
+
+
+def test_group_positions_views_consecutive_groups_and_gathers_the_others(robot):
+    from runtime.robots.state import group_q, group_q_selector
+
+    q = random_configuration(robot, np.random.default_rng(5))
+    state = KinematicState(robot, q, "left")
+    for group in robot.profile.joint_groups:
+        np.testing.assert_array_equal(state.group_positions(group), q[group_q(robot, group)])
+    assert isinstance(group_q_selector(robot, "legs"), slice)
+    assert not isinstance(group_q_selector(robot, "upper_body"), slice)  # torso, neck, arms
+    assert not state.group_positions("legs").flags.writeable  # a view of the read-only q
