@@ -48,6 +48,7 @@ class Position(Task):
     target: Any  # object name (str) or world point (3,) m
     _frame: str = field(init=False, repr=False, compare=False)
     _point: np.ndarray | None = field(init=False, repr=False, compare=False)
+    _in_gripper: bool = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         grippers = self.robot.profile.grippers
@@ -58,6 +59,7 @@ class Position(Task):
             point = as_vector(f"position({self.frame}) target point", self.target, 3)
         object.__setattr__(self, "_frame", frame)
         object.__setattr__(self, "_point", point)
+        object.__setattr__(self, "_in_gripper", point is None and self.frame in grippers)
 
     @property
     def dim(self) -> int:
@@ -66,7 +68,7 @@ class Position(Task):
     @property
     def in_gripper_frame(self) -> bool:
         """True for the paper's e_3D: a gripper reaching an object, error in the gripper frame."""
-        return self._point is None and self.frame in self.robot.profile.grippers
+        return self._in_gripper
 
     def _target(self, world: TaskWorld) -> np.ndarray:
         if self._point is not None:
@@ -78,7 +80,7 @@ class Position(Task):
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
         p_o = self._target(world)
-        if self.in_gripper_frame:
+        if self._in_gripper:
             return -object_in_frame(state, self._frame, p_o)
         return state.position(self._frame) - p_o
 
@@ -91,7 +93,7 @@ class Position(Task):
 
     def jacobian_at(self, state: KinematicState, world: TaskWorld, error: np.ndarray) -> np.ndarray:
         """J (3, nc) from e: in the gripper frame J = J_v + [e]ₓ J_ω (local), else J_v (world)."""
-        if self.in_gripper_frame:
+        if self._in_gripper:
             J6 = state.jacobian(self._frame, "local")  # (6, nc)
             return J6[:3] + pin.skew(error).dot(J6[3:])
         return state.jacobian(self._frame, "world")[:3]

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runtime.robots.state import KinematicState, group_columns
-from runtime.tasks.base import Task, TaskError, register
+from runtime.tasks.base import Task, TaskError, negated_gain, register
 from runtime.tasks.world import TaskWorld
 
 __all__ = ["LEGS_GROUP", "Walk"]
@@ -31,6 +31,8 @@ class Walk(Task):
     kind = "walk"
     plan: str
     _J: np.ndarray = field(init=False, repr=False, compare=False)
+    # the last leg reference checked and its arrays: error and reference read the same one
+    _checked: list[object] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         cols = group_columns(self.robot, LEGS_GROUP)
@@ -38,6 +40,7 @@ class Walk(Task):
         J[np.arange(cols.size), cols] = 1.0
         J.setflags(write=False)
         object.__setattr__(self, "_J", J)
+        object.__setattr__(self, "_checked", [None, None, None])
 
     @property
     def dim(self) -> int:
@@ -45,6 +48,9 @@ class Walk(Task):
 
     def _leg_reference(self, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         ref = world.leg_reference(self.plan)
+        checked = self._checked
+        if checked[0] is ref:  # the same object (kept alive here): its arrays, checked
+            return checked[1], checked[2]  # type: ignore[return-value]
         q, qd = np.asarray(ref.q, dtype=float), np.asarray(ref.qdot, dtype=float)
         shape = self._J.shape[:1]  # (dim,), without the property twice per call
         if q.shape != shape or qd.shape != shape:
@@ -52,6 +58,7 @@ class Walk(Task):
                 f"walk({self.plan}): leg reference has shapes q {q.shape}, qdot {qd.shape}; "
                 f"expected ({self.dim},) each, in the {LEGS_GROUP!r} group order"
             )
+        checked[:] = (ref, q, qd)
         return q, qd
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
@@ -65,4 +72,4 @@ class Walk(Task):
         self, state: KinematicState, world: TaskWorld, gain: float, error: np.ndarray
     ) -> np.ndarray:
         _, qdot_ref = self._leg_reference(world)
-        return qdot_ref - gain * error
+        return qdot_ref + error * negated_gain(gain)  # q̇* − λe: x + (−y) is x − y in IEEE
