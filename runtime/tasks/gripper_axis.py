@@ -47,6 +47,7 @@ class GripperAxis(Task):
         return self.evaluate(state, world)[1]
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
-        X, Y, Z = object_in_frame(state, self._frame, world.object_position(self.object)).tolist()
+        p = object_in_frame(state, self._frame, world.object_position(self.object))  # (3,)
+        X, Y, Z = p.tolist()
         L = np.array([[-1.0, 0.0, 0.0, 0.0, -Z, Y], [0.0, -1.0, 0.0, Z, 0.0, -X]])  # (2, 6)
-        return np.array([X, Y]), L.dot(state.jacobian(self._frame, "local"))
+        return p[:2], L.dot(state.jacobian(self._frame, "local"))  # e: (X, Y), a view of p

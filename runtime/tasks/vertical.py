@@ -119,13 +119,14 @@ class Vertical(Task):
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         R = state.pose(self._frame)[0]
+        y_rh = R[:, 1]
         n = pin.skew(R[:, 2]).dot(self._axis)  # z_rh × a, for both w and y_ref
         norm = _norm(n)
         w = self._fade(norm)
-        y_ref = self._ref if self._ref is not None else _reference(R[:, 1], n, norm)
+        y_ref = self._ref if self._ref is not None else _reference(y_rh, n, norm)
         if w == 1.0:  # away from the singularity: 1·x is x, bit for bit (two products fewer)
-            return R[:, 1] - y_ref, self._jacobian(R, state)
-        return w * (R[:, 1] - y_ref), w * self._jacobian(R, state)
+            return y_rh - y_ref, self._jacobian(R, state)
+        return w * (y_rh - y_ref), w * self._jacobian(R, state)
 
     def _jacobian(self, R: np.ndarray, state: KinematicState) -> np.ndarray:
         # −[y]× R ω_l = −R (e_y × ω_l) = −R (ω_z, 0, −ω_x): from the local Jacobian, which the
