@@ -17,6 +17,7 @@ import numpy as np
 from runtime.limits.joint_limits import (
     JointLimits,
     LimitPrediction,
+    LimitWatch,
     approaching_limit,
 )
 from runtime.perception.estimate import ObjectEstimate
@@ -58,6 +59,7 @@ class EngineWorld:
         self._errors: dict[str, np.ndarray] = {}
         self._distances: dict[tuple[str, str], float] = {}
         self._columns: dict[str, np.ndarray] = {}  # group -> its columns (k,), for the limits
+        self._watches: dict[str, LimitWatch] = {}  # group -> its q, q̇ of this tick
 
     def refresh(
         self,
@@ -78,6 +80,7 @@ class EngineWorld:
         self._legs = legs
         self._errors = {}
         self._distances = {}
+        self._watches = {}
 
     @property
     def known_errors(self) -> Mapping[str, np.ndarray]:
@@ -133,11 +136,15 @@ class EngineWorld:
 
     def approaching_limit(self, group: str, within: float) -> bool:
         """Whether q + q̇·T of a joint of ``group`` passes its threshold (the limits'
-        ``approaching`` on the group's columns, looked up once per group)."""
-        columns = self._columns.get(group)
-        if columns is None:
-            columns = self._columns[group] = group_columns(self.robot, group)
-        return self.limits.approaching(self.q_controlled, self.qdot, within, columns)
+        ``approaching`` on the group's columns, looked up once per group); the group's q and
+        q̇ are gathered once per tick (rules watch the same group at several horizons T)."""
+        watch = self._watches.get(group)
+        if watch is None:
+            columns = self._columns.get(group)
+            if columns is None:
+                columns = self._columns[group] = group_columns(self.robot, group)
+            watch = self._watches[group] = self.limits.watch(self.q_controlled, self.qdot, columns)
+        return watch.approaching(within)
 
     def limit_prediction(self, group: str, within: float) -> LimitPrediction:
         return approaching_limit(

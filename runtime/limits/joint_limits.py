@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -26,6 +27,7 @@ __all__ = [
     "JointLimitError",
     "JointLimits",
     "LimitPrediction",
+    "LimitWatch",
     "approaching_limit",
     "controlled_limits",
 ]
@@ -46,6 +48,48 @@ class LimitPrediction:
 
     def __bool__(self) -> bool:
         return bool(self.joints)
+
+
+class LimitWatch(NamedTuple):
+    """The watched joints' positions q (rad) and velocities q̇ (rad/s) at one instant, and their
+    activation thresholds (rad), each (k,) as Python floats: gathered once, compared for any
+    horizon T (a rule asking ``approaching_limit(neck, …)`` at two horizons gathers once)."""
+
+    now: list[float]  # q (k,) rad
+    rates: list[float]  # q̇ (k,) rad/s
+    low: tuple[float, ...]  # q̄ℓᵐⁱⁿ (k,) rad
+    high: tuple[float, ...]  # q̄ℓᵐᵃˣ (k,) rad
+
+    def hits(self, horizon: float) -> list[tuple[int, float, float]]:
+        """(watched index, q + q̇·T, threshold crossed) of each joint beyond a threshold now or
+        at T (:meth:`JointLimits.predict`)."""
+        _check_horizon(horizon)
+        # A Python loop over the few watched joints (2 for the neck) beats a dozen numpy calls;
+        # q + T·q̇ is the same multiply and add per joint as numpy's, so the same bits.
+        hit: list[tuple[int, float, float]] = []
+        for i, (now, rate, low, high) in enumerate(
+            zip(self.now, self.rates, self.low, self.high, strict=True)
+        ):
+            pred = now + horizon * rate
+            if pred < low or now < low:
+                hit.append((i, pred, low))
+            elif pred > high or now > high:
+                hit.append((i, pred, high))
+        return hit
+
+    def approaching(self, horizon: float) -> bool:
+        """``bool(hits(horizon))``, stopping at the first joint that crosses."""
+        _check_horizon(horizon)
+        for now, rate, low, high in zip(self.now, self.rates, self.low, self.high, strict=True):
+            pred = now + horizon * rate
+            if pred < low or now < low or pred > high or now > high:
+                return True
+        return False
+
+
+def _check_horizon(horizon: float) -> None:
+    if horizon < 0:
+        raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
 
 
 @dataclass(frozen=True)
@@ -118,27 +162,21 @@ class JointLimits:
     ) -> bool:
         """``bool(predict(q, qdot, horizon, columns))`` without building the prediction (a rule
         condition asks it every tick)."""
-        return bool(self._hits(q, qdot, horizon, columns))
+        return self.watch(q, qdot, columns).approaching(horizon)
+
+    def watch(
+        self, q: np.ndarray, qdot: np.ndarray, columns: np.ndarray | None = None
+    ) -> LimitWatch:
+        """The watched joints' (``columns``, default all) q and q̇ gathered once, with their
+        thresholds: predictions over several horizons compare without gathering again."""
+        idx, lo, hi = self._watched(columns)
+        return LimitWatch(np.asarray(q)[idx].tolist(), np.asarray(qdot)[idx].tolist(), lo, hi)
 
     def _hits(
         self, q: np.ndarray, qdot: np.ndarray, horizon: float, columns: np.ndarray | None
     ) -> list[tuple[int, float, float]]:
         """(watched index, q + q̇·T, threshold crossed) of each joint :meth:`predict` names."""
-        if horizon < 0:
-            raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
-        idx, lo, hi = self._watched(columns)
-        q_now = np.asarray(q)[idx].tolist()
-        rates = np.asarray(qdot)[idx].tolist()
-        # A Python loop over the few watched joints (2 for the neck) beats a dozen numpy calls;
-        # q + T·q̇ is the same multiply and add per joint as numpy's, so the same bits.
-        hit: list[tuple[int, float, float]] = []
-        for i, (now, rate, low, high) in enumerate(zip(q_now, rates, lo, hi, strict=True)):
-            pred = now + horizon * rate
-            if pred < low or now < low:
-                hit.append((i, pred, low))
-            elif pred > high or now > high:
-                hit.append((i, pred, high))
-        return hit
+        return self.watch(q, qdot, columns).hits(horizon)
 
     def _watched(
         self, columns: np.ndarray | None

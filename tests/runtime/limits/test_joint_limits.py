@@ -197,3 +197,30 @@ def test_a_read_only_column_array_is_found_again_and_a_new_one_is_not_confused(r
     assert not limits.predict(q, qdot, 0.1, legs)
     assert limits.predict(q, qdot, 0.1, neck) == first
     assert not limits.predict(q, qdot, 0.1, group_columns(robot, "legs"))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.lists(st.floats(0.0, 2.0), min_size=1, max_size=4))
+def test_one_watch_answers_every_horizon_as_a_prediction_does(limits, seed, horizons):
+    """q and q̇ gathered once (``watch``) give, at each horizon, the prediction's hits and its
+    truth value, bit for bit."""
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(limits.lower - 0.2, limits.upper + 0.2)
+    qdot = rng.normal(0.0, 2.0, 30)
+    idx = np.array([14, 15])
+    watch = limits.watch(q, qdot, idx)
+    assert watch.now == q[idx].tolist() and watch.rates == qdot[idx].tolist()
+    for horizon in horizons:
+        joints, predicted, thresholds = _numpy_prediction(limits, q, qdot, horizon, idx)
+        hits = watch.hits(horizon)
+        assert tuple(limits.names[idx[i]] for i, _, _ in hits) == joints
+        assert np.array_equal([p for _, p, _ in hits], predicted)
+        assert tuple(th for _, _, th in hits) == thresholds
+        assert watch.approaching(horizon) is bool(joints)
+
+
+def test_a_watch_refuses_a_negative_horizon(limits):
+    watch = limits.watch(np.zeros(30), np.zeros(30))
+    for ask in (watch.hits, watch.approaching):
+        with pytest.raises(JointLimitError, match=r"horizon must be ≥ 0 s, got -0\.1"):
+            ask(-0.1)

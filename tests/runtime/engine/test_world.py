@@ -1,0 +1,49 @@
+"""The tick's view the rules read: joint-limit predictions gathered once per tick."""
+
+import numpy as np
+import pytest
+
+from runtime.engine.world import EngineWorld
+from runtime.limits.joint_limits import JointLimits, approaching_limit, controlled_limits
+from runtime.robots.model import load_robot
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("talos")
+
+
+def _world(robot, limits, q, qdot, t=0.0):
+    world = EngineWorld(robot, None, {}, {}, limits)
+    world.refresh(t, None, {}, (), q, qdot, {})
+    return world
+
+
+def test_approaching_limit_gathers_once_per_tick_and_follows_each_refresh(robot, monkeypatch):
+    limits = controlled_limits(robot)
+    gathered = []
+    watch = JointLimits.watch
+
+    def counting(self, q, qdot, columns=None):
+        gathered.append(columns)
+        return watch(self, q, qdot, columns)
+
+    monkeypatch.setattr(JointLimits, "watch", counting)
+    q = robot.q_reference[robot.group_q("controlled")].copy()
+    qdot = np.zeros(30)
+    col = 14  # head_1_joint
+    q[col] = limits.thresholds[1][col] - 0.1
+    qdot[col] = 1.0  # at its threshold in 0.1 s
+    world = _world(robot, limits, q, qdot)
+    assert world.approaching_limit("neck", 0.2)
+    assert not world.approaching_limit("neck", 0.05)
+    assert world.approaching_limit("neck", 0.5)
+    assert len(gathered) == 1  # one gather for three horizons
+    assert approaching_limit(robot, limits, q, qdot, "neck", 0.2).joints == ("head_1_joint",)
+    # the next tick: the neck has stopped, the answers change with it
+    world.refresh(0.005, None, {}, (), q, np.zeros(30), {})
+    gathered.clear()
+    assert not world.approaching_limit("neck", 0.2)
+    assert not world.approaching_limit("neck", 0.5)
+    assert not world.approaching_limit("torso", 0.2)
+    assert len(gathered) == 2  # the neck again, the torso
