@@ -163,8 +163,8 @@ class Engine:
             for old in [k for k in list(self._left_images) if k < delivered]:
                 del self._left_images[old]
             self.pixels = {
-                ch.pixel(cam, name): est.pixels.get(cam, NAN2)
-                for name, est in perception.estimates().items()
+                ch.pixel(cam, name): pixels.get(cam, NAN2)
+                for name, pixels in perception.pixels().items()
                 for cam in self.plan.cameras
             }
 

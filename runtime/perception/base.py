@@ -292,6 +292,12 @@ class Perception(ABC):
     def estimates(self) -> dict[str, ObjectEstimate]:
         return {name: self.estimate(name) for name in self._tracks}
 
+    def pixels(self) -> dict[str, Mapping[str, np.ndarray]]:
+        """Object -> camera -> its image point (2,) px in the latest frame delivered (NaN
+        without a detection): every estimate's ``pixels``, without making the estimates."""
+        latest = self._latest
+        return {name: self._pixels(name, latest.get(name)) for name in self._tracks}
+
     def summary(self) -> dict[str, Any]:
         """Counts for a run's summary, labelled with ``kind``."""
         return {

@@ -211,3 +211,22 @@ def test_estimates_share_nothing_the_filter_keeps_and_pixels_are_read_only():
     later = perception.estimate("ball")  # a prediction: new arrays, the same frame's pixels
     assert not np.shares_memory(later.position, again.position)
     assert later.pixels["left"] is px
+
+
+def test_pixels_are_the_estimates_pixels_without_the_estimates():
+    """``pixels()`` gives, for every object, the very arrays its estimate's ``pixels`` holds:
+    NaN before a frame and after a drop, the detection once delivered."""
+    perception = OraclePerception(BALL, noise=PerceptionNoise(drop_rate=0.5, seed=3), tracker=CV)
+    assert np.all(np.isnan(perception.pixels()["ball"]["left"]))
+    seen_nan = seen_finite = False
+    for k in range(12):
+        t = k / 30.0
+        perception.observe(t, VIEWS, {"ball": _truth(t)})
+        pixels = perception.pixels()
+        est = perception.estimate("ball")
+        assert list(pixels) == ["ball"] and list(pixels["ball"]) == ["left", "right"]
+        for cam in ("left", "right"):
+            assert pixels["ball"][cam] is est.pixels[cam]
+        finite = bool(np.all(np.isfinite(pixels["ball"]["left"])))
+        seen_nan, seen_finite = seen_nan or not finite, seen_finite or finite
+    assert seen_nan and seen_finite  # both cases were met
