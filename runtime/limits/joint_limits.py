@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from typing import NamedTuple
+from typing import NamedTuple, NoReturn
 
 import numpy as np
 
@@ -63,7 +63,8 @@ class LimitWatch(NamedTuple):
     def hits(self, horizon: float) -> list[tuple[int, float, float]]:
         """(watched index, q + q̇·T, threshold crossed) of each joint beyond a threshold now or
         at T (:meth:`JointLimits.predict`)."""
-        _check_horizon(horizon)
+        if horizon < 0:
+            _bad_horizon(horizon)
         # A Python loop over the few watched joints (2 for the neck) beats a dozen numpy calls;
         # q + T·q̇ is the same multiply and add per joint as numpy's, so the same bits.
         hit: list[tuple[int, float, float]] = []
@@ -79,7 +80,8 @@ class LimitWatch(NamedTuple):
 
     def approaching(self, horizon: float) -> bool:
         """``bool(hits(horizon))``, stopping at the first joint that crosses."""
-        _check_horizon(horizon)
+        if horizon < 0:
+            _bad_horizon(horizon)
         for now, rate, low, high in zip(self.now, self.rates, self.low, self.high, strict=True):
             pred = now + horizon * rate
             if pred < low or now < low or pred > high or now > high:
@@ -87,9 +89,12 @@ class LimitWatch(NamedTuple):
         return False
 
 
-def _check_horizon(horizon: float) -> None:
-    if horizon < 0:
-        raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
+_Watched = tuple[np.ndarray, tuple[float, ...], tuple[float, ...], slice | np.ndarray]
+"""(indices (k,), lower thresholds (k), upper thresholds (k), what to index q with)."""
+
+
+def _bad_horizon(horizon: float) -> NoReturn:
+    raise JointLimitError(f"prediction horizon must be ≥ 0 s, got {horizon}")
 
 
 @dataclass(frozen=True)
@@ -169,8 +174,8 @@ class JointLimits:
     ) -> LimitWatch:
         """The watched joints' (``columns``, default all) q and q̇ gathered once, with their
         thresholds: predictions over several horizons compare without gathering again."""
-        idx, lo, hi = self._watched(columns)
-        return LimitWatch(np.asarray(q)[idx].tolist(), np.asarray(qdot)[idx].tolist(), lo, hi)
+        _, lo, hi, take = self._watched(columns)
+        return LimitWatch(np.asarray(q)[take].tolist(), np.asarray(qdot)[take].tolist(), lo, hi)
 
     def _hits(
         self, q: np.ndarray, qdot: np.ndarray, horizon: float, columns: np.ndarray | None
@@ -178,10 +183,9 @@ class JointLimits:
         """(watched index, q + q̇·T, threshold crossed) of each joint :meth:`predict` names."""
         return self.watch(q, qdot, columns).hits(horizon)
 
-    def _watched(
-        self, columns: np.ndarray | None
-    ) -> tuple[np.ndarray, tuple[float, ...], tuple[float, ...]]:
-        """Indices (k,) and thresholds (lo, hi) (k each, Python floats) of the watched joints,
+    def _watched(self, columns: np.ndarray | None) -> _Watched:
+        """Indices (k,), thresholds (lo, hi) (k each, Python floats) and what to index q with
+        (the slice of consecutive indices, a view, else the indices) of the watched joints,
         kept per set of columns (the limits are frozen: they cannot go stale). A read-only
         ``columns`` array (:func:`~runtime.robots.state.group_columns`'s) is found by identity,
         without building its key."""
@@ -195,7 +199,7 @@ class JointLimits:
             lo, hi = self.thresholds[0][idx], self.thresholds[1][idx]
             idx = idx.copy()
             idx.setflags(write=False)
-            cached = self._watch[key] = (idx, tuple(lo.tolist()), tuple(hi.tolist()))
+            cached = self._watch[key] = (idx, tuple(lo.tolist()), tuple(hi.tolist()), _take(idx))
         if isinstance(columns, np.ndarray) and not columns.flags.writeable and columns.base is None:
             last[:] = (columns, cached)  # it cannot change: the next call with it is a hit
         return cached
@@ -206,9 +210,7 @@ class JointLimits:
         return []
 
     @cached_property
-    def _watch(
-        self,
-    ) -> dict[tuple[str, bytes], tuple[np.ndarray, tuple[float, ...], tuple[float, ...]]]:
+    def _watch(self) -> dict[tuple[str, bytes], _Watched]:
         return {}
 
     def _excess(self, q: np.ndarray) -> np.ndarray:
@@ -217,6 +219,17 @@ class JointLimits:
             raise JointLimitError(f"q has shape {q.shape}, expected {self.span.shape}")
         lo, hi = self.thresholds
         return q - q.clip(lo, hi)  # np.clip calls this method
+
+
+def _take(idx: np.ndarray) -> slice | np.ndarray:
+    """``slice(i, j)`` when ``idx`` (valid indices, as thresholds[idx] checked) is i, i+1, …,
+    j−1 (a group's columns usually are): the same elements, a view instead of a gather."""
+    if idx.dtype.kind not in "iu" or idx.ndim != 1 or not idx.size or idx[0] < 0:
+        return idx
+    start = int(idx[0])
+    if not np.array_equal(idx, np.arange(start, start + idx.size)):
+        return idx
+    return slice(start, start + idx.size)
 
 
 def controlled_limits(robot: RobotModel, rho: float = 0.1) -> JointLimits:

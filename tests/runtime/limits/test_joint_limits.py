@@ -200,14 +200,18 @@ def test_a_read_only_column_array_is_found_again_and_a_new_one_is_not_confused(r
 
 
 @settings(max_examples=100, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.lists(st.floats(0.0, 2.0), min_size=1, max_size=4))
-def test_one_watch_answers_every_horizon_as_a_prediction_does(limits, seed, horizons):
-    """q and q̇ gathered once (``watch``) give, at each horizon, the prediction's hits and its
-    truth value, bit for bit."""
+@given(
+    st.integers(0, 2**32 - 1),
+    st.lists(st.floats(0.0, 2.0), min_size=1, max_size=4),
+    st.sampled_from([[14, 15], [15, 14], [3, 14, 15], [0], list(range(12, 30)), [29, 0, 7]]),
+)
+def test_one_watch_answers_every_horizon_as_a_prediction_does(limits, seed, horizons, columns):
+    """q and q̇ gathered once (``watch``; consecutive columns as a slice, others as indices)
+    give, at each horizon, the prediction's hits and its truth value, bit for bit."""
     rng = np.random.default_rng(seed)
     q = rng.uniform(limits.lower - 0.2, limits.upper + 0.2)
     qdot = rng.normal(0.0, 2.0, 30)
-    idx = np.array([14, 15])
+    idx = np.array(columns)
     watch = limits.watch(q, qdot, idx)
     assert watch.now == q[idx].tolist() and watch.rates == qdot[idx].tolist()
     for horizon in horizons:
