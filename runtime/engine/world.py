@@ -119,7 +119,7 @@ class EngineWorld:
         """‖a − b‖ (m), kept for the tick (two rules often watch the same pair)."""
         d = self._distances.get((a, b))
         if d is None:
-            d = self._distances[a, b] = _norm(self._point(a) - self._point(b))
+            d = self._distances[a, b] = _distance(self._point(a), self._point(b))
         return d
 
     def error(self, task: str) -> np.ndarray:
@@ -162,6 +162,16 @@ class EngineWorld:
 
     def active(self, task: str) -> bool:
         return task in self.stack
+
+
+def _distance(p: np.ndarray, q: np.ndarray) -> float:
+    """‖p − q‖ (m) of two points (3,): √(dx² + dy² + dz²) in Python floats, summed left to
+    right — the bits ``_norm(p - q)`` gives (numpy's dot of a 3-vector adds its products in
+    that order, without a fused multiply-add: tests compare them), without two array ops."""
+    px, py, pz = p.tolist()
+    qx, qy, qz = q.tolist()
+    dx, dy, dz = px - qx, py - qy, pz - qz
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 def _norm(x: np.ndarray) -> float:
