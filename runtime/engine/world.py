@@ -17,6 +17,7 @@ import numpy as np
 from runtime.limits.joint_limits import (
     JointLimits,
     LimitPrediction,
+    LimitWatch,
     approaching_limit,
 )
 from runtime.perception.estimate import ObjectEstimate
@@ -58,6 +59,7 @@ class EngineWorld:
         self._errors: dict[str, np.ndarray] = {}
         self._distances: dict[tuple[str, str], float] = {}
         self._columns: dict[str, np.ndarray] = {}  # group -> its columns (k,), for the limits
+        self._watches: dict[str, LimitWatch] = {}  # group -> its q, q̇ of this tick
 
     def refresh(
         self,
@@ -78,6 +80,7 @@ class EngineWorld:
         self._legs = legs
         self._errors = {}
         self._distances = {}
+        self._watches = {}
 
     @property
     def known_errors(self) -> Mapping[str, np.ndarray]:
@@ -116,7 +119,7 @@ class EngineWorld:
         """‖a − b‖ (m), kept for the tick (two rules often watch the same pair)."""
         d = self._distances.get((a, b))
         if d is None:
-            d = self._distances[a, b] = _norm(self._point(a) - self._point(b))
+            d = self._distances[a, b] = _distance(self._point(a), self._point(b))
         return d
 
     def error(self, task: str) -> np.ndarray:
@@ -133,11 +136,15 @@ class EngineWorld:
 
     def approaching_limit(self, group: str, within: float) -> bool:
         """Whether q + q̇·T of a joint of ``group`` passes its threshold (the limits'
-        ``approaching`` on the group's columns, looked up once per group)."""
-        columns = self._columns.get(group)
-        if columns is None:
-            columns = self._columns[group] = group_columns(self.robot, group)
-        return self.limits.approaching(self.q_controlled, self.qdot, within, columns)
+        ``approaching`` on the group's columns, looked up once per group); the group's q and
+        q̇ are gathered once per tick (rules watch the same group at several horizons T)."""
+        watch = self._watches.get(group)
+        if watch is None:
+            columns = self._columns.get(group)
+            if columns is None:
+                columns = self._columns[group] = group_columns(self.robot, group)
+            watch = self._watches[group] = self.limits.watch(self.q_controlled, self.qdot, columns)
+        return watch.approaching(within)
 
     def limit_prediction(self, group: str, within: float) -> LimitPrediction:
         return approaching_limit(
@@ -155,6 +162,16 @@ class EngineWorld:
 
     def active(self, task: str) -> bool:
         return task in self.stack
+
+
+def _distance(p: np.ndarray, q: np.ndarray) -> float:
+    """‖p − q‖ (m) of two points (3,): √(dx² + dy² + dz²) in Python floats, summed left to
+    right — the bits ``_norm(p - q)`` gives (numpy's dot of a 3-vector adds its products in
+    that order, without a fused multiply-add: tests compare them), without two array ops."""
+    px, py, pz = p.tolist()
+    qx, qy, qz = q.tolist()
+    dx, dy, dz = px - qx, py - qy, pz - qz
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 def _norm(x: np.ndarray) -> float:
