@@ -8,15 +8,20 @@ gufuncs those wrappers call (``numpy.linalg._umath_linalg``: dgesv, also for the
 dsyevd, dgesdd), with the same signature and the same error state, so the results are the same
 bits and the failures the same :class:`numpy.linalg.LinAlgError` ("Singular matrix", ...).
 
-The caller guarantees what the wrappers would check: real float64 arrays, ``a`` square (n, n)
-(no stacks needed here, though the gufuncs take them).
+On a numpy without that private module the functions are ``np.linalg``'s own (the same
+results, the wrappers' cost). The caller guarantees what the wrappers would check: real float64
+arrays, ``a`` square (n, n) (no stacks needed here, though the gufuncs take them).
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.linalg import LinAlgError
-from numpy.linalg import _umath_linalg as _lapack
+
+try:
+    from numpy.linalg import _umath_linalg as _lapack
+except ImportError:  # pragma: no cover - a numpy without it: its public wrappers, below
+    _lapack = None
 
 __all__ = ["eigvalsh", "inv", "solve", "svd"]
 
@@ -67,3 +72,10 @@ def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ):
         u, s, vh = _lapack.svd_f(a, signature="d->ddd")
     return u, s, vh
+
+
+if _lapack is None:  # pragma: no cover - see the module docstring
+    solve = np.linalg.solve  # type: ignore[assignment]
+    inv = np.linalg.inv  # type: ignore[assignment]
+    eigvalsh = np.linalg.eigvalsh  # type: ignore[assignment]
+    svd = np.linalg.svd  # type: ignore[assignment]

@@ -11,10 +11,10 @@ f, cx, cy (px). From them, in one call (:func:`triangulate_core`):
 3. **Gauss–Newton**, ``iterations`` steps of JᵀJ·δ = Jᵀ(z − h), X += δ, stopping once
    δ·δ < 1e-16 m², with the sphere-centre image h_i(X) = (cx + a·X_c, cy + a·Y_c), a = f·Z_c/D,
    D = Z_c² − r², and its Jacobian f·[[a', 0, c·X_c], [0, a', c·Y_c]]·Rᵀ, a' = Z_c/D,
-   c = −(Z_c² + r²)/D² (:mod:`runtime.perception.pinhole`). The 3×3 systems are solved by
-   Gaussian elimination with partial pivoting (LAPACK ``gesv``'s algorithm).
+   c = −(Z_c² + r²)/D² (:mod:`runtime.perception.pinhole`); the 3×3 systems by LAPACK ``gesv``
+   (``numpy.linalg.solve``).
 4. **Covariance** σ²(JᵀJ)⁻¹ at the final point, symmetrised, NaN when λ_min(JᵀJ) ≤ 1e-12·λ_max
-   (rays nearly parallel: :func:`covariance_core`).
+   (rays nearly parallel; LAPACK ``syevd``, as ``numpy.linalg.eigvalsh``: :func:`covariance_core`).
 5. **Epipolar distance** (px) between the first two views: F = K_b⁻ᵀ[t]ₓR K_a⁻¹ with
    R = R_bᵀR_a, t = R_bᵀ(c_a − c_b); ½|x̃_bᵀFx̃_a|·(1/‖(Fx̃_a)₁,₂‖ + 1/‖(Fᵀx̃_b)₁,₂‖).
 6. **Size ratio**: the mean over views with a finite blob radius ρ > 0 of r·√(1 + (f/ρ)²)/‖X_c‖
@@ -97,67 +97,11 @@ def dlt_core(geo: np.ndarray, z: np.ndarray) -> np.ndarray:  # pragma: no cover 
     X = np.full(3, np.nan)
     if not np.isfinite(A).all():
         return X
-    Xh = _smallest_right_singular_vector(A)
+    Xh = np.linalg.svd(A)[2][-1]  # (4,) the right singular vector of the smallest σ
     if abs(Xh[3]) < 1e-12:
         return X
     X[0], X[1], X[2] = Xh[0] / Xh[3], Xh[1] / Xh[3], Xh[2] / Xh[3]
     return X
-
-
-@njit(cache=True, error_model="numpy", nogil=True)
-def _smallest_right_singular_vector(A: np.ndarray) -> np.ndarray:  # pragma: no cover
-    """The unit right singular vector (k,) of A (m, k) (overwritten) of smallest singular value,
-    by one-sided (Hestenes) Jacobi: plane rotations V of column pairs (p, q), with
-    ζ = (‖a_q‖² − ‖a_p‖²)/(2 a_p·a_q), t = sign(ζ)/(|ζ| + √(1 + ζ²)), c = 1/√(1 + t²), s = c·t,
-    until every pair is orthogonal to machine precision; then AV has orthogonal columns whose
-    norms are the singular values (Golub & Van Loan, *Matrix Computations*, §8.6.3; accurate
-    singular vectors, Demmel & Veselić 1992). The sign is arbitrary, as LAPACK's."""
-    m, k = A.shape
-    V = np.eye(k)
-    total = 0.0  # ‖A‖_F², invariant under the rotations
-    for i in range(m):
-        for j in range(k):
-            total += A[i, j] * A[i, j]
-    for _sweep in range(60):
-        rotated = False
-        for p in range(k - 1):
-            for q in range(p + 1, k):
-                alpha, beta, gamma = 0.0, 0.0, 0.0
-                for i in range(m):
-                    alpha += A[i, p] * A[i, p]
-                    beta += A[i, q] * A[i, q]
-                    gamma += A[i, p] * A[i, q]
-                # orthogonal to machine precision, or a column numerically zero (σ < ε‖A‖:
-                # its direction is the one orthogonal to the others)
-                if (
-                    abs(gamma) <= 1e-15 * math.sqrt(alpha * beta)
-                    or min(alpha, beta) <= 1e-30 * total
-                ):
-                    continue
-                rotated = True
-                zeta = (beta - alpha) / (2.0 * gamma)
-                if abs(zeta) > 1e150:  # t ≈ 1/(2ζ), without overflowing ζ²
-                    t = 0.5 / zeta
-                else:
-                    t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for i in range(m):
-                    ap, aq = A[i, p], A[i, q]
-                    A[i, p], A[i, q] = c * ap - s * aq, s * ap + c * aq
-                for i in range(k):
-                    vp, vq = V[i, p], V[i, q]
-                    V[i, p], V[i, q] = c * vp - s * vq, s * vp + c * vq
-        if not rotated:
-            break
-    best, smallest = 0, math.inf
-    for j in range(k):
-        norm2 = 0.0
-        for i in range(m):
-            norm2 += A[i, j] * A[i, j]
-        if norm2 < smallest:
-            best, smallest = j, norm2
-    return V[:, best].copy()
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -188,62 +132,12 @@ def _normal_equations(
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
-def _eigvals_sym3(S: np.ndarray) -> tuple[float, float]:  # pragma: no cover - compiled
-    """(λ_min, λ_max) of the symmetric S (3, 3) (copied), by cyclic Jacobi rotations
-    θ = (s_qq − s_pp)/(2 s_pq), t = sign(θ)/(|θ| + √(θ² + 1)) zeroing s_pq until the
-    off-diagonal part is below machine precision (Golub & Van Loan, §8.5.2)."""
-    A = S.copy()
-    for _sweep in range(60):
-        off = A[0, 1] ** 2 + A[0, 2] ** 2 + A[1, 2] ** 2
-        if off <= 1e-32 * (A[0, 0] ** 2 + A[1, 1] ** 2 + A[2, 2] ** 2):
-            break
-        for p in range(2):
-            for q in range(p + 1, 3):
-                if A[p, q] == 0.0:
-                    continue
-                theta = (A[q, q] - A[p, p]) / (2.0 * A[p, q])
-                t = math.copysign(1.0, theta) / (abs(theta) + math.sqrt(theta * theta + 1.0))
-                c = 1.0 / math.sqrt(t * t + 1.0)
-                s = t * c
-                for i in range(3):  # A ← A·G (columns p, q)
-                    aip, aiq = A[i, p], A[i, q]
-                    A[i, p], A[i, q] = c * aip - s * aiq, s * aip + c * aiq
-                for i in range(3):  # A ← Gᵀ·A (rows p, q)
-                    api, aqi = A[p, i], A[q, i]
-                    A[p, i], A[q, i] = c * api - s * aqi, s * api + c * aqi
-    return min(A[0, 0], A[1, 1], A[2, 2]), max(A[0, 0], A[1, 1], A[2, 2])
-
-
-@njit(cache=True, error_model="numpy", nogil=True)
-def _solve3(A: np.ndarray, B: np.ndarray) -> bool:  # pragma: no cover - compiled
-    """B (3, k) ← A⁻¹B by Gaussian elimination with partial pivoting (A (3, 3) overwritten);
-    False (B undefined) when a pivot is exactly zero: A is singular."""
-    k = B.shape[1]
-    for col in range(3):
-        p = col
-        for r in range(col + 1, 3):
-            if abs(A[r, col]) > abs(A[p, col]):
-                p = r
-        if A[p, col] == 0.0:
-            return False
-        if p != col:
-            for j in range(3):
-                A[col, j], A[p, j] = A[p, j], A[col, j]
-            for j in range(k):
-                B[col, j], B[p, j] = B[p, j], B[col, j]
-        for r in range(col + 1, 3):
-            m = A[r, col] / A[col, col]
-            for j in range(col, 3):
-                A[r, j] -= m * A[col, j]
-            for j in range(k):
-                B[r, j] -= m * B[col, j]
-    for col in range(2, -1, -1):
-        for j in range(k):
-            s = B[col, j]
-            for r in range(col + 1, 3):
-                s -= A[col, r] * B[r, j]
-            B[col, j] = s / A[col, col]
-    return True
+def _solve(A: np.ndarray, b: np.ndarray) -> tuple[bool, np.ndarray]:  # pragma: no cover
+    """(True, A⁻¹b) by LAPACK ``gesv``, or (False, b) when A is singular."""
+    try:
+        return True, np.linalg.solve(A, b)
+    except Exception:  # numba's LinAlgError: "Matrix is singular to machine precision."
+        return False, b
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -256,11 +150,11 @@ def covariance_core(
     cov = np.full((3, 3), np.nan)
     if not np.isfinite(JtJ).all():
         return cov
-    low, high = _eigvals_sym3(JtJ)
-    if not low > 1e-12 * high:  # rays (nearly) parallel: depth unobservable
+    eig = np.linalg.eigvalsh(JtJ)  # ascending (LAPACK syevd)
+    if not eig[0] > 1e-12 * eig[2]:  # rays (nearly) parallel: depth unobservable
         return cov
-    inv = np.eye(3)
-    if not _solve3(JtJ.copy(), inv):
+    solved, inv = _solve(JtJ, np.eye(3))
+    if not solved:
         return cov
     s2 = max(sigma_px, 1e-3) ** 2
     for k in range(3):
@@ -341,14 +235,13 @@ def triangulate_core(
     epi = epipolar_core(geo, z)
     if behind:
         return _result(BEHIND_AT_DLT, X, cov, depths, epi, math.nan)
-    step = np.empty((3, 1))
     for _ in range(iterations):
         JtJ, Jtr = _normal_equations(geo, X, radius, z)
-        step[:, 0] = Jtr
-        if not _solve3(JtJ, step):
+        solved, step = _solve(JtJ, Jtr)
+        if not solved:
             return _result(SINGULAR, X, cov, depths, epi, math.nan)
-        X = X + step[:, 0]
-        if step[0, 0] ** 2 + step[1, 0] ** 2 + step[2, 0] ** 2 < 1e-16:  # converged to 10 nm
+        X = X + step
+        if step[0] ** 2 + step[1] ** 2 + step[2] ** 2 < 1e-16:  # converged to 10 nm
             break
     cov = covariance_core(geo, X, radius, sigma_px)
     if not np.isfinite(cov).all():
