@@ -20,8 +20,10 @@ from numpy.linalg import LinAlgError
 
 try:
     from numpy.linalg import _umath_linalg as _lapack
+
+    _GUFUNCS = True
 except ImportError:  # pragma: no cover - a numpy without it: its public wrappers, below
-    _lapack = None
+    _GUFUNCS = False
 
 __all__ = ["eigvalsh", "inv", "solve", "svd"]
 
@@ -74,8 +76,8 @@ def svd(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return u, s, vh
 
 
-if _lapack is None:  # pragma: no cover - see the module docstring
-    solve = np.linalg.solve  # type: ignore[assignment]
-    inv = np.linalg.inv  # type: ignore[assignment]
-    eigvalsh = np.linalg.eigvalsh  # type: ignore[assignment]
-    svd = np.linalg.svd  # type: ignore[assignment]
+if not _GUFUNCS:  # pragma: no cover - see the module docstring
+    solve = np.linalg.solve
+    inv = np.linalg.inv
+    eigvalsh = np.linalg.eigvalsh
+    svd = np.linalg.svd

@@ -43,3 +43,24 @@ def test_singular_matrix_raises_like_numpy() -> None:
         small_linalg.solve(a, np.ones(3))
     with pytest.raises(np.linalg.LinAlgError, match="Singular matrix"):
         small_linalg.inv(a)
+
+
+def test_without_numpys_private_gufuncs_the_public_wrappers_serve(monkeypatch):
+    """A numpy that no longer has numpy.linalg._umath_linalg: the module still imports and its
+    functions are np.linalg's."""
+    import importlib
+    import sys
+
+    import runtime.perception.small_linalg as module
+
+    monkeypatch.setitem(sys.modules, "numpy.linalg._umath_linalg", None)
+    monkeypatch.delattr(np.linalg, "_umath_linalg", raising=False)
+    try:
+        fallback = importlib.reload(module)
+        assert fallback.solve is np.linalg.solve
+        assert fallback.svd is np.linalg.svd
+        a = np.array([[2.0, 1.0], [1.0, 3.0]])
+        assert np.array_equal(fallback.inv(a), np.linalg.inv(a))
+    finally:
+        monkeypatch.undo()
+        importlib.reload(module)
