@@ -29,7 +29,7 @@ from multiprocessing.connection import Connection, wait
 from multiprocessing.process import BaseProcess
 from typing import Any
 
-from sotlang.sweep.work import WorkItem, error_record, run_item
+from sotlang.sweep.work import WorkItem, enable_fault_tracebacks, error_record, run_item
 
 __all__ = ["GRACE_S", "SweepBroken", "run_local"]
 
@@ -44,6 +44,7 @@ class SweepBroken(RuntimeError):
 def _worker_main(conn: Connection) -> None:
     """A worker's loop: receive an item, run it, send its record; stop on None or EOF."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle
+    enable_fault_tracebacks()  # a native crash leaves its traceback in the run's output.log
     import runtime.engine  # noqa: F401  (MuJoCo, Pinocchio: imported once per worker)
     import sotlang.compiler  # noqa: F401
 

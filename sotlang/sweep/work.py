@@ -10,15 +10,22 @@ by :func:`~sotlang.sweep.placement.with_object_positions`), the seed and the run
 ``summary.json``. The run's own stdout and stderr (C libraries included) go to
 ``output.log`` in its run directory.
 
+A worker that dies of a native fault (SIGSEGV, SIGFPE, SIGABRT, SIGBUS, SIGILL) first writes
+the Python traceback of every thread to the run's ``output.log`` (:mod:`faulthandler`, enabled
+by :func:`enable_fault_tracebacks` in each worker), so that a rare crash says where it was.
+
 Test hook (documented in docs/sweep.md): ``SOTLANG_SWEEP_TEST_CRASH="3:exit,5:kill,6:hang"``
 makes the worker of run 3 call ``os._exit(70)``, that of run 5 SIGKILL itself, that of run 6
-sleep forever (for the timeout), and ``N:raise`` raises inside the run. It exists so that the
-tests can check that a dying worker costs one run, not the sweep.
+sleep forever (for the timeout), ``N:segv`` makes it read address 0 (a segmentation fault), and
+``N:raise`` raises inside the run. It exists so that the tests can check that a dying worker
+costs one run, not the sweep.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import faulthandler
 import inspect
 import os
 import signal
@@ -29,7 +36,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["CRASH_ENV", "WorkItem", "error_record", "faults_supported", "key_metrics", "run_item"]
+__all__ = [
+    "CRASH_ENV",
+    "WorkItem",
+    "enable_fault_tracebacks",
+    "error_record",
+    "faults_supported",
+    "key_metrics",
+    "run_item",
+]
 
 CRASH_ENV = "SOTLANG_SWEEP_TEST_CRASH"
 
@@ -172,6 +187,12 @@ def _output_to(path: Path) -> Iterator[None]:
         os.close(saved[1])
 
 
+def enable_fault_tracebacks() -> None:
+    """On a native fault, dump every thread's Python traceback to file descriptor 2: during a
+    run, that is its ``output.log`` (:func:`_output_to`)."""
+    faulthandler.enable(file=sys.__stderr__ or sys.stderr, all_threads=True)
+
+
 def _test_hook(index: int) -> None:
     """The crash injection of the tests (see the module docstring); a no-op without the env."""
     spec = os.environ.get(CRASH_ENV)
@@ -186,6 +207,8 @@ def _test_hook(index: int) -> None:
             os._exit(70)
         elif how == "kill":
             os.kill(os.getpid(), signal.SIGKILL)
+        elif how == "segv":
+            ctypes.string_at(0)  # reads address 0: SIGSEGV
         elif how == "hang":
             while True:
                 time.sleep(3600)

@@ -54,14 +54,19 @@ def test_varied_values_and_seeds_reach_every_run(tmp_path: Path) -> None:
 
 
 def test_a_dying_worker_costs_one_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv(CRASH_ENV, "0:kill,1:exit")
+    monkeypatch.setenv(CRASH_ENV, "0:kill,1:exit,2:segv")
     out = tmp_path / "sweep"
-    code = main(["sweep", FIXTURE, *FAST, "--runs", "3", "--jobs", "2", "--out", str(out)])
+    code = main(["sweep", FIXTURE, *FAST, "--runs", "4", "--jobs", "2", "--out", str(out)])
     assert code == 1
     report = json.loads((out / "sweep.json").read_text())
     runs = report["runs"]
-    assert report["complete"] and [e["outcome"] for e in runs] == ["error", "error", "success"]
+    outcomes = [e["outcome"] for e in runs]
+    assert report["complete"] and outcomes == ["error", "error", "error", "success"]
     assert runs[0]["reason"] == "worker process killed by SIGKILL"
     assert runs[1]["reason"] == "worker process died (exit code 70)"
-    assert json.loads((out / "run-0002" / "summary.json").read_text())["outcome"] == "success"
-    assert report["aggregate"]["counts"] == {"success": 1, "failure": 0, "error": 2}
+    assert runs[2]["reason"] == "worker process killed by SIGSEGV"
+    # the segmentation fault left its Python traceback in the run's output
+    log = (out / "run-0002" / "output.log").read_text()
+    assert "Segmentation fault" in log and "_test_hook" in log
+    assert json.loads((out / "run-0003" / "summary.json").read_text())["outcome"] == "success"
+    assert report["aggregate"]["counts"] == {"success": 1, "failure": 0, "error": 3}
