@@ -19,6 +19,7 @@ Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import os
 import sys
 from collections.abc import Sequence
@@ -341,6 +342,8 @@ def _version() -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``sotlang`` console script and of ``python -m sotlang``."""
+    if not faulthandler.is_enabled():  # a native crash prints where each thread was
+        faulthandler.enable(all_threads=True)
     args = _parser().parse_args(argv)
     try:
         return int(args.handler(args))
