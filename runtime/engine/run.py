@@ -5,6 +5,11 @@ checkpointed while running and saved in a ``finally``, and ``summary.json`` is w
 happened — a success, a failure (a ``fail`` rule, a fall, the time limit), an internal error
 (outcome ``error``, with ``error.txt`` holding the traceback), or an interrupt (Ctrl-C or
 SIGTERM, outcome ``error``, reason ``interrupted``).
+
+An interrupt ends the run *between* two ticks: the signal handler only asks, and the loop stops
+before its next tick. An exception raised by a handler in the middle of a tick could land inside
+a compiled kernel (numba's eq. (1) and triangulation), which then fails with a ``SystemError``
+instead of the interrupt. A second signal, while the first is pending, interrupts at once.
 """
 
 from __future__ import annotations
@@ -75,8 +80,9 @@ def run_mission(
         recorder.event(record)
         events.append(record)
 
+    stop = threading.Event()  # set by SIGTERM or Ctrl-C: the loop ends before its next tick
     try:
-        with _sigterm_as_interrupt():
+        with _signals_stop(stop):
             engine = Engine(plan, options)
             engine.on_event = on_event
             engine.log = recorder.log
@@ -87,7 +93,7 @@ def run_mission(
             if options.frames:
                 engine.save_key_frames("t000.00s_start")
             timing["setup_s"] = time.perf_counter() - wall0
-            _loop(engine, plan.control_dt, progress, timing)
+            _loop(engine, plan.control_dt, progress, timing, stop)
             assert engine.outcome is not None  # the loop ends only with an outcome
             outcome = engine.outcome
             if options.frames:
@@ -122,11 +128,14 @@ def _loop(
     dt: float,
     progress: Callable[[Progress], None] | None,
     timing: dict[str, float],
+    stop: threading.Event,
 ) -> None:
     every = max(1, round(0.1 / dt))
     loop0 = time.perf_counter()
     try:
         while engine.outcome is None:
+            if stop.is_set():
+                raise KeyboardInterrupt
             engine.tick()
             if progress is not None and engine.k % every == 0:
                 wall = time.perf_counter() - loop0
@@ -218,17 +227,25 @@ def _plots(recorder: Recorder, events: list[dict[str, Any]], summary: dict[str, 
 
 
 @contextlib.contextmanager
-def _sigterm_as_interrupt() -> Iterator[None]:
-    """Turn SIGTERM into KeyboardInterrupt while running, so the same cleanup runs."""
+def _signals_stop(stop: threading.Event) -> Iterator[None]:
+    """While running, SIGTERM and Ctrl-C set ``stop`` (the loop ends before its next tick); a
+    second one while ``stop`` is set raises KeyboardInterrupt at once (a setup that hangs).
+    Ctrl-C is left alone where it is ignored (a sweep's worker: its parent handles it)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
+        if stop.is_set():
+            raise KeyboardInterrupt
+        stop.set()
 
-    previous = signal.signal(signal.SIGTERM, handler)
+    signals = [signal.SIGTERM]
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+        signals.append(signal.SIGINT)
+    previous = {sig: signal.signal(sig, handler) for sig in signals}
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, old in previous.items():
+            signal.signal(sig, old)

@@ -52,10 +52,13 @@ def test_a_killed_run_keeps_every_event_it_wrote(tmp_path):
 
 
 @pytest.mark.slow
-def test_sigterm_ends_the_run_cleanly_with_its_files(tmp_path):
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_ends_the_run_cleanly_with_its_files(tmp_path, signum):
+    """SIGTERM or Ctrl-C: the loop stops between two ticks (never inside a compiled kernel,
+    which would turn the interrupt into a SystemError) and the run directory is complete."""
     proc = start(tmp_path)
     wait_for_events(proc, tmp_path / "events.jsonl", 4)
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(signum)
     code = proc.wait(timeout=60)
     assert code == 3
     summary = json.loads((tmp_path / "summary.json").read_text())
