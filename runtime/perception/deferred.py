@@ -3,37 +3,31 @@
 The control loop reads an object's estimate every tick (200 Hz) but only its position: the
 covariance the filter predicts with it, P⁻ = F P Fᵀ + Q (6, 6) (:mod:`kalman`), or the one a
 held object's estimate carries, R_g P_g R_gᵀ (:mod:`held`), is read by tests, benchmarks and
-the filter's own update, not by the tasks. A value made with :func:`defer` holds the function
+the filter's own update, not by the tasks. A value made with :func:`construct` can hold the function
 that computes such an attribute instead; the first read calls it (with the operands it captured
 when the value was made, so the result is the one an eager computation gives, bit for bit) and
 keeps the result. A value constructed normally holds its attribute in its ``__dict__``, which
 shadows the (non-data) descriptor: reading it costs nothing more.
 
-Functions given to :func:`defer` must capture arrays nobody writes afterwards (the filter's
+Functions given to :func:`construct` must capture arrays nobody writes afterwards (the filter's
 states, the gripper poses: all replaced, never written in place). The first read is not
 thread-safe; values are read in the control thread.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any, TypeVar
 
-import numpy as np
-
-__all__ = ["PENDING", "DeferredAttribute", "construct", "defer", "deferrable", "deferred_key"]
+__all__ = ["DeferredAttribute", "construct", "deferrable", "deferred_key"]
 
 T = TypeVar("T")
-
-# the placeholder a value is constructed with before :func:`defer`
-PENDING: np.ndarray = np.empty(0)
-PENDING.setflags(write=False)
 
 _PREFIX = "_deferred_"
 
 
 class DeferredAttribute:
-    """A class's attribute ``name`` computed on first read on the instances :func:`defer` made."""
+    """A class's attribute ``name`` computed on first read on the instances :func:`construct`
+    made with a function for it."""
 
     def __init__(self, name: str) -> None:
         self.name = name
@@ -54,20 +48,9 @@ class DeferredAttribute:
 
 
 def deferrable(cls: type[T], name: str) -> type[T]:
-    """Let :func:`defer` postpone attribute ``name`` of (frozen dataclass) ``cls``."""
+    """Let :func:`construct` postpone attribute ``name`` of (frozen dataclass) ``cls``."""
     setattr(cls, name, DeferredAttribute(name))
     return cls
-
-
-def defer(obj: T, name: str, make: Callable[[], Any]) -> T:
-    """``obj`` (constructed with :data:`PENDING` for ``name``) with ``name`` computed by
-    ``make()`` when first read."""
-    if not isinstance(type(obj).__dict__.get(name), DeferredAttribute):
-        raise TypeError(f"{type(obj).__name__}.{name} is not deferrable")
-    state = obj.__dict__
-    del state[name]
-    state[_PREFIX + name] = make
-    return obj
 
 
 def deferred_key(name: str) -> str:

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 import numpy as np
 import pytest
 
-from runtime.perception.deferred import PENDING, construct, defer, deferrable, deferred_key
+from runtime.perception.deferred import construct, deferrable, deferred_key
 
 
 @dataclass(frozen=True)
@@ -44,20 +44,7 @@ def test_construct_takes_the_state_given():
     assert pair.a == 4.0 and pair.b is b and pair == _Pair(4.0, b)
 
 
-def test_defer_replaces_a_placeholder():
-    pair = defer(_Pair(3.0, PENDING), "b", lambda: np.ones(4))
-    assert np.array_equal(pair.b, np.ones(4))
-    with pytest.raises(ValueError):
-        PENDING[...] = 1.0  # the shared placeholder cannot be written
-
-
-def test_not_deferrable_and_missing_values_are_errors():
-    @dataclass(frozen=True)
-    class Plain:
-        c: float
-
-    with pytest.raises(TypeError, match="not deferrable"):
-        defer(Plain(1.0), "c", lambda: 2.0)
+def test_a_missing_value_is_an_error():
     with pytest.raises(AttributeError, match="neither a value nor a deferred one"):
         _ = construct(_Pair, {"a": 1.0}).b
     with pytest.raises(TypeError):
