@@ -23,8 +23,9 @@ CPU time (the process's, the software renderer's threads included) is the measur
 machine is shared: wall time includes the waits for a core. The baselines are measured before and
 after the missions, in rounds; their median CPU times are the unit. Timers cost about 1 µs per
 wrapped call, some 35 calls per tick: on a 1 ms kinematic tick that is a fifth of it, so each
-``mode/perception`` is also run bare (no timer) and its real-time factor printed last, as
-``sotlang run`` would get it.
+``mode/perception`` is also run bare (no timer) ``--bare`` times (default 3) and its real-time
+factor printed last, as ``sotlang run`` would get it: the median, with the lowest and the highest
+(on a shared machine one run's CPU time per tick varies by a quarter from one run to the next).
 """
 
 from __future__ import annotations
@@ -364,11 +365,15 @@ def main() -> None:
     )
     parser.add_argument("--max-time", type=float, default=120.0, help="end the mission here (s)")
     parser.add_argument("--rounds", type=int, default=30, help="rounds of each baseline")
+    parser.add_argument("--bare", type=int, default=3, help="bare runs of each MODE/PERCEPTION")
     args = parser.parse_args()
 
     samples = baselines(args.rounds)
     results = [run_once(args.mission, label, args) for label in args.runs]
-    bare = [bare_factor(args.mission, label, args) for label in args.runs]
+    bare = [
+        [bare_factor(args.mission, label, args) for _ in range(max(1, args.bare))]
+        for label in args.runs
+    ]
     after = baselines(args.rounds)
     base_solve = statistics.median(samples["solve"] + after["solve"])
     base_tick = statistics.median(samples["tick"] + after["tick"])
@@ -381,8 +386,12 @@ def main() -> None:
         report(result, base_tick, base_solve)
     factors = ", ".join(f"{r.label} {r.summary['real_time_factor']:.2f}×" for r in results)
     print(f"\nreal-time factors, timed runs: {factors}")
-    factors = ", ".join(f"{r.label} {f:.2f}×" for r, f in zip(results, bare, strict=True))
-    print(f"real-time factors, bare runs (no timers): {factors}")
+    factors = ", ".join(
+        f"{r.label} {statistics.median(f):.2f}× ({min(f):.2f}–{max(f):.2f})"
+        for r, f in zip(results, bare, strict=True)
+    )
+    runs = len(bare[0])
+    print(f"real-time factors, bare runs (no timers; median of {runs}, lowest–highest): {factors}")
 
 
 if __name__ == "__main__":
