@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["eq1"]
+__all__ = ["eq1", "project"]
 
 
 @njit(cache=True)
@@ -117,3 +117,11 @@ def eq1(  # pragma: no cover - compiled; tests/runtime/solvers/test_nullspace.py
         Z = np.ascontiguousarray(W[:, r:])  # (n, k - r)
         k -= r
     return qdot, parts, ranks, Z.copy()  # a copy: Z may be a view of the cache's W
+
+
+@njit(cache=True)
+def project(Z: np.ndarray, g: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
+    """Pₙ g = Z (Zᵀ g) (n,) for an orthonormal null basis Z (n, k) (eq. (4)'s last term)."""
+    if Z.shape[1] == 0:
+        return np.zeros(Z.shape[0])
+    return np.ascontiguousarray(Z) @ (np.ascontiguousarray(Z.T) @ g)

@@ -34,12 +34,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import lapack
 
-from runtime.solvers.eq1_kernel import eq1
+from runtime.solvers.eq1_kernel import eq1, project
 from runtime.solvers.levels import Level, SolverError, check_levels
 
 __all__ = [
     "FactorCache",
     "NullspaceSolution",
+    "eq1_arguments",
+    "explain_failure",
     "nullspace_decompose",
     "nullspace_solve",
     "prepare_kernel",
@@ -64,8 +66,7 @@ class NullspaceSolution:
 
     def project(self, g: np.ndarray) -> np.ndarray:
         """P_n g (n,): a joint-space vector projected into the last null space."""
-        Z = self.null_basis
-        return Z @ (Z.T @ g)  # not ndarray.dot: on these views it rounds otherwise (test)
+        return project(self.null_basis, g)  # compiled, as the controller's eq. (4)
 
 
 def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -156,20 +157,33 @@ class _Stacked:
 _NO_CACHE = FactorCache()  # never used (use_cache False): the kernel's arguments
 
 
-def _solve(
+def eq1_arguments(
     levels: Sequence[Level],
     damping: float,
     rcond: float,
     n: int,
     cache: FactorCache | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple:
+    """The arguments of :func:`~runtime.solvers.eq1_kernel.eq1` for ``levels`` (stacked in
+    the cache's buffers), in its order; the factor cache is readied for this solve."""
     stacked = cache.stacked if cache is not None else _Stacked()
     J_all, v_all, offsets, widest = stacked.fill(levels, n)
     d2 = damping * damping
     if cache is not None:
         cache.use(rcond, d2, len(levels), widest, n)
     store = cache if cache is not None else _NO_CACHE
-    return eq1(J_all, v_all, offsets, d2, rcond, cache is not None, *store.arrays())
+    return (J_all, v_all, offsets, d2, rcond, cache is not None, *store.arrays())
+
+
+def explain_failure(levels: Sequence[Level], failure: Exception | None) -> SolverError:
+    """The error of an eq. (1) whose q̇ is not finite or whose SVD raised ``failure``: the
+    first level with a NaN or an infinity, else the failed SVD, else the non-finite q̇."""
+    for i, (J, v) in enumerate(levels):
+        if not (np.isfinite(J).all() and np.isfinite(v).all()):
+            return SolverError(f"level {i}: J or v has a NaN or an infinity")
+    if failure is not None:
+        return SolverError(f"eq. (1): the SVD of a projected Jacobian failed ({failure})")
+    return SolverError("eq. (1) produced a non-finite q̇; raise `damping` or `rcond`")
 
 
 def _checked_solve(
@@ -179,21 +193,16 @@ def _checked_solve(
     n: int,
     cache: FactorCache | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """_solve, checking finiteness once at the end (cheap) and naming the culprit level only if
+    """eq1, checking finiteness once at the end (cheap) and naming the culprit level only if
     something is not finite (LAPACK refuses a NaN on the way) or the SVD failed."""
     failure = None
     try:
-        out = _solve(levels, damping, rcond, n, cache)
+        out = eq1(*eq1_arguments(levels, damping, rcond, n, cache))
         if math.isfinite(out[0].sum()):
             return out
     except np.linalg.LinAlgError as exc:  # a NaN or an infinity, or an SVD that did not converge
         failure = exc
-    for i, (J, v) in enumerate(levels):
-        if not (np.isfinite(J).all() and np.isfinite(v).all()):
-            raise SolverError(f"level {i}: J or v has a NaN or an infinity")
-    if failure is not None:
-        raise SolverError(f"eq. (1): the SVD of a projected Jacobian failed ({failure})")
-    raise SolverError("eq. (1) produced a non-finite q̇; raise `damping` or `rcond`")
+    raise explain_failure(levels, failure)
 
 
 def nullspace_solve(

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Switch", "continuity_term"]
+__all__ = ["Switch", "continuity_factor", "continuity_term"]
 
 
 @dataclass(frozen=True)
@@ -41,8 +41,14 @@ class Switch:
     task_velocities: Mapping[str, np.ndarray] = field(default_factory=dict)
 
 
-def continuity_term(switch: Switch | None, t: float, mu: float | None) -> np.ndarray | None:
-    """e^{−μ(t−τ)} δ (nc,), or None without a switch or smoothing (μ = None or 0)."""
+def continuity_factor(switch: Switch | None, t: float, mu: float | None) -> float | None:
+    """e^{−μ(t−τ)} (τ the switch's time), or None without a switch or smoothing (μ = None or 0)."""
     if switch is None or not mu:
         return None
-    return math.exp(-mu * max(0.0, t - switch.time)) * switch.jump
+    return math.exp(-mu * max(0.0, t - switch.time))
+
+
+def continuity_term(switch: Switch | None, t: float, mu: float | None) -> np.ndarray | None:
+    """e^{−μ(t−τ)} δ (nc,), or None without a switch or smoothing (μ = None or 0)."""
+    factor = continuity_factor(switch, t, mu)
+    return None if factor is None or switch is None else factor * switch.jump

@@ -6,7 +6,9 @@ q̇ₙ solves the stack's levels (Jᵢ, ė*ᵢ) with ``nullspace_solve`` (eq. (1
 ``hqp_solve`` (strict levels plus joint velocity and position bounds at the control rate); the
 middle term is the continuity term of :mod:`runtime.stack.continuity` (τ the last change of the
 stack or of its gains); the last one is the joint-limit gradient of eq. (26) projected into the
-null space Pₙ left by every task, with gain κ.
+null space Pₙ left by every task, with gain κ. With the null-space solver the whole of eq. (4)
+(and the velocity saturation below the top level) is one compiled call,
+:func:`~runtime.stack.eq4_kernel.eq4`, the same formulas as the numpy functions named here.
 
 With the QP solver, q̇ₙ is the hierarchy's solution with the joint-limit gradient as a last level
 (I, −κg) (the same as −κPₙg when no bound binds) and the velocity bounds; the continuity term is
@@ -27,19 +29,21 @@ from typing import Literal
 import numpy as np
 
 from runtime.limits.joint_limits import JointLimits, controlled_limits
-from runtime.limits.saturation import saturate_below_top
 from runtime.limits.velocity_bounds import velocity_bounds
 from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState, group_q
 from runtime.solvers.hqp import hqp_solve
 from runtime.solvers.levels import Level
 from runtime.solvers.nullspace import (
+    RCOND,
     FactorCache,
     NullspaceSolution,
+    eq1_arguments,
+    explain_failure,
     nullspace_decompose,
-    prepare_kernel,
 )
-from runtime.stack.continuity import Switch, continuity_term
+from runtime.stack.continuity import Switch, continuity_factor, continuity_term
+from runtime.stack.eq4_kernel import eq4
 from runtime.stack.stack import Stack, StackError
 from runtime.tasks.base import Task
 from runtime.tasks.world import TaskWorld
@@ -47,6 +51,7 @@ from runtime.tasks.world import TaskWorld
 __all__ = ["ControllerConfig", "StackController", "TickResult"]
 
 SolverName = Literal["nullspace", "hqp"]
+_Key = tuple[tuple[str, ...], tuple[float, ...]]  # a stack and its tasks' gains
 
 
 @dataclass(frozen=True)
@@ -68,8 +73,9 @@ class ControllerConfig:
 
 class _Decomposition:
     """Eq. (1) of one tick's levels in detail (:class:`NullspaceSolution`) and the joint-limit
-    term −κPₙg, computed when first asked for: the QP path needs them only for ``pop best of``
-    and the log of the null-space formula, not for its q̇."""
+    term −κPₙg, built when first asked for: the null-space path hands the kernel's arrays (the
+    solution object is made only for ``pop best of`` and the tests), the QP path computes them
+    only for ``pop best of`` and the log of the null-space formula, not for its q̇."""
 
     def __init__(
         self,
@@ -77,20 +83,31 @@ class _Decomposition:
         damping: float,
         n: int,
         g: np.ndarray | None,
-        solution: NullspaceSolution | None = None,
+        raw: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
+        limit_term: np.ndarray | None = None,
     ) -> None:
         self._levels = levels
         self._damping = damping
         self._n = n
         self._g = g
-        self._solution = solution
-        self._limit_term: np.ndarray | None = None
+        self._raw = raw  # eq. (1)'s (q̇ₙ, parts, ranks, Zₙ) from the kernel
+        self._solution: NullspaceSolution | None = None
+        self._limit_term = limit_term
 
     @property
     def solution(self) -> NullspaceSolution:
         if self._solution is None:
-            self._solution = nullspace_decompose(self._levels, self._damping, n=self._n)
+            if self._raw is not None:
+                qdot, parts, ranks, Z = self._raw
+                self._solution = NullspaceSolution(qdot, parts, tuple(ranks.tolist()), Z)
+            else:
+                self._solution = nullspace_decompose(self._levels, self._damping, n=self._n)
         return self._solution
+
+    @property
+    def parts(self) -> np.ndarray:
+        """Δq̇ᵢ (L, n) of each level (without building the solution when the kernel gave it)."""
+        return self._raw[1] if self._raw is not None else self.solution.parts
 
     @property
     def limit_term(self) -> np.ndarray:
@@ -121,7 +138,7 @@ class TickResult:
     @property
     def contributions(self) -> Mapping[str, np.ndarray]:
         """Δq̇ᵢ (nc,) of each task of the stack in eq. (1)."""
-        return dict(zip(self.stack, self.decomposition.solution.parts, strict=True))
+        return dict(zip(self.stack, self.decomposition.parts, strict=True))
 
     @property
     def ranks(self) -> Mapping[str, int]:
@@ -156,12 +173,31 @@ class StackController:
         self._zeros = np.zeros(self._nc)
         self._zeros.setflags(write=False)
         self._factors = FactorCache()  # SVDs of the unchanged leading levels, checked each tick
-        prepare_kernel(self._nc)  # eq. (1)'s compiled code loaded now, not at the first tick
+        # eq. (4)'s kernel reads these (writable, contiguous: one compiled specialisation)
+        low, high = self.limits.thresholds
+        self._eq26 = (
+            np.array(self._q_index, dtype=np.int64),
+            np.array(low, dtype=float),
+            np.array(high, dtype=float),
+            np.array(self.limits.span, dtype=float),
+        )
+        self._vmax = np.array(self.limits.velocity, dtype=float)
+        self._no_jump = np.zeros(self._nc)  # δ before the first switch (never read)
         self.last_qdot = np.zeros(self._nc)  # q̇(τ⁻) of the next switch; the robot starts at rest
         self.last_switch: Switch | None = None
-        self._last_key: tuple[tuple[str, ...], tuple[float, ...]] | None = None
+        self._last_key: _Key | None = None
         self._known: tuple[str, ...] | None = None  # the last stack whose names were checked
         self._gains_set = False  # a gain was set since the last switch check
+        if self.config.solver == "nullspace":
+            self._prepare()
+
+    def _prepare(self) -> None:
+        """Load (or compile, the first time on a machine) eq. (4)'s kernel now, not at the first
+        tick: one tick of a one-level stack on a read-only q (as KinematicState's), state
+        left as it was."""
+        q = np.zeros(int(self._q_index.max()) + 1 if self._nc else 0)
+        q.setflags(write=False)
+        self._eq4([(np.ones((1, self._nc)), np.ones(1))], q, 0.0, None, False, FactorCache())
 
     def set_gain(self, task: str, gain: float) -> None:
         """`set gain task = λ` (1/s); the change is smoothed like a change of stack."""
@@ -182,33 +218,112 @@ class StackController:
                 )
             self._known = names
         t = float(world.time)
-        config = self.config
         errors, levels = self._levels(names, state, world)
-        g = self._gradient(state)
-        hqp = config.solver == "hqp"
-        if hqp:
-            decomposition = _Decomposition(levels, config.damping, self._nc, g)
-            lower, upper = velocity_bounds(state.q[self._q_index], self.limits, config.dt)
-            null_level = [] if g is None else [(np.eye(self._nc), -g)]
-            qdot_n = hqp_solve([*levels, *null_level], lower, upper, config.qp_solver, n=self._nc)
-        else:
-            # the levels are the tasks' float arrays J (m, nc), ė* (m,): not checked again
-            sol = nullspace_decompose(
-                levels, config.damping, n=self._nc, cache=self._factors, trusted=True
-            )
-            decomposition = _Decomposition(levels, config.damping, self._nc, g, sol)
-            qdot_n = sol.qdot + decomposition.limit_term
+        key = self._changed(names)
+        if self.config.solver == "hqp":
+            return self._step_hqp(t, names, errors, levels, state, key)
+        return self._step_nullspace(t, names, errors, levels, state, key)
 
-        switch = self._switch(t, names, errors, levels, qdot_n)
+    def _step_nullspace(
+        self,
+        t: float,
+        names: tuple[str, ...],
+        errors: dict[str, np.ndarray],
+        levels: list[Level],
+        state: KinematicState,
+        key: _Key | None,
+    ) -> TickResult:
+        """Eq. (4) and the saturation in one compiled call (:func:`eq4`)."""
+        switching = key is not None
+        last = None if switching else self.last_switch
+        factor = continuity_factor(last, t, self.config.smooth_rate)
+        if switching and self.config.smooth_rate:
+            factor = 1.0  # e^{−μ·0}: at τ = t the continuity term is the whole jump
+        jump = np.empty(self._nc) if switching else last.jump if last else self._no_jump
+        qdot, raw, limit, continuity, alpha = self._eq4(
+            levels, state.q, t, factor, switching, self._factors, jump
+        )
+        switch = self._record(t, key, names, errors, levels, jump) if key is not None else None
+        self.last_qdot = qdot
+        decomposition = _Decomposition(levels, self.config.damping, self._nc, None, raw, limit)
+        return TickResult(
+            qdot=qdot,
+            stack=names,
+            errors=errors,
+            continuity=self._zeros if factor is None else continuity,
+            decomposition=decomposition,
+            switch=switch,
+            velocity_scale=alpha,
+        )
+
+    def _eq4(
+        self,
+        levels: list[Level],
+        q: np.ndarray,
+        t: float,
+        factor: float | None,
+        switching: bool,
+        cache: FactorCache,
+        jump: np.ndarray | None = None,
+    ) -> tuple[
+        np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray, np.ndarray,
+        float,
+    ]:  # fmt: skip
+        """(q̇, eq. (1)'s (q̇ₙ, parts, ranks, Zₙ), −κPₙg, e^{−μ(t−τ)}δ, α) of the kernel; a
+        non-finite eq. (1) or a failed SVD raises the SolverError that names the cause."""
+        config = self.config
+        # the levels are the tasks' float arrays J (m, nc), ė* (m,): not checked again
+        args = eq1_arguments(levels, config.damping, RCOND, self._nc, cache)
+        failure = None
+        try:
+            out = eq4(*args, *self._eq4_arguments(q, factor, switching, jump))
+            if out[-1]:
+                qdot, qdot_n, parts, ranks, Z, limit, continuity, alpha, _ = out
+                return qdot, (qdot_n, parts, ranks, Z), limit, continuity, alpha
+        except np.linalg.LinAlgError as exc:  # a NaN or an infinity, or an SVD that failed
+            failure = exc
+        raise explain_failure(levels, failure)
+
+    def _eq4_arguments(
+        self, q: np.ndarray, factor: float | None, switching: bool, jump: np.ndarray | None
+    ) -> tuple:
+        """eq4's arguments after eq1's: κg(q)'s, the continuity term's, the saturation's."""
+        config = self.config
+        return (
+            q,
+            *self._eq26,
+            float(config.joint_limit_gain),
+            self.last_qdot,
+            self._no_jump if jump is None else jump,
+            switching,
+            factor is not None,
+            1.0 if factor is None else factor,
+            self._vmax,
+            bool(config.velocity_limits),
+        )
+
+    def _step_hqp(
+        self,
+        t: float,
+        names: tuple[str, ...],
+        errors: dict[str, np.ndarray],
+        levels: list[Level],
+        state: KinematicState,
+        key: _Key | None,
+    ) -> TickResult:
+        """The hierarchy of QPs with the joint-limit gradient as a last level, the bounds, then
+        the continuity term clipped to the bounds."""
+        config = self.config
+        g = self._gradient(state)
+        decomposition = _Decomposition(levels, config.damping, self._nc, g)
+        lower, upper = velocity_bounds(state.q[self._q_index], self.limits, config.dt)
+        null_level = [] if g is None else [(np.eye(self._nc), -g)]
+        qdot_n = hqp_solve([*levels, *null_level], lower, upper, config.qp_solver, n=self._nc)
+        switch = None
+        if key is not None:
+            switch = self._record(t, key, names, errors, levels, self.last_qdot - qdot_n)
         d = continuity_term(self.last_switch, t, config.smooth_rate)
-        qdot = qdot_n if d is None else qdot_n + d
-        alpha = 1.0
-        if hqp and d is not None:
-            qdot = np.clip(qdot, lower, upper)
-        elif not hqp and config.velocity_limits:
-            parts = decomposition.solution.parts
-            top = parts[0] if len(parts) else self._zeros
-            qdot, alpha = saturate_below_top(qdot, top, self.limits.velocity)
+        qdot = qdot_n if d is None else np.clip(qdot_n + d, lower, upper)
         self.last_qdot = np.array(qdot)
         return TickResult(
             qdot=self.last_qdot,
@@ -217,7 +332,6 @@ class StackController:
             continuity=self._zeros if d is None else d,
             decomposition=decomposition,
             switch=switch,
-            velocity_scale=alpha,
         )
 
     def _levels(
@@ -242,32 +356,39 @@ class StackController:
             levels.append((J, task.reference(state, world, gains[name], e)))
         return errors, levels
 
-    def _switch(
-        self,
-        t: float,
-        names: tuple[str, ...],
-        errors: dict[str, np.ndarray],
-        levels: list[Level],
-        qdot_n: np.ndarray,
-    ) -> Switch | None:
-        """Record a switch at τ = t if the stack or its gains changed since the last tick."""
+    def _changed(self, names: tuple[str, ...]) -> _Key | None:
+        """The new (stack, gains) if the stack or its gains changed since the last tick (the
+        switch is recorded by :meth:`_record` once the tick's q̇ is known), else None."""
         last = self._last_key
         if last is not None and names == last[0] and not self._gains_set:
             return None  # the usual tick: same stack, no gain set (so the same gains)
-        self._gains_set = False
         key = (names, tuple(self.gains[n] for n in names))
         if key == last:
+            self._gains_set = False
             return None
+        return key
+
+    def _record(
+        self,
+        t: float,
+        key: _Key,
+        names: tuple[str, ...],
+        errors: dict[str, np.ndarray],
+        levels: list[Level],
+        jump: np.ndarray,
+    ) -> Switch:
+        """The switch at τ = t to the stack ``key``, with its jump δ = q̇(τ⁻) − q̇ₙ(τ)."""
         switch = Switch(
             t,
             self._last_key[0] if self._last_key else (),
             names,
-            self.last_qdot - qdot_n,
+            jump,
             errors,
             {n: J @ self.last_qdot for n, (J, _) in zip(names, levels, strict=True)},
         )
         self.last_switch = switch
         self._last_key = key
+        self._gains_set = False
         return switch
 
     def _gradient(self, state: KinematicState) -> np.ndarray | None:

@@ -1,0 +1,146 @@
+"""Eq. (4) of the paper compiled (numba): one control tick's q̇ from its stacked levels.
+
+    q̇ = q̇ₙ + e^{−μ(t−τ)} δ − κ Pₙ g(q)                                              (4)
+
+In one call, as :mod:`runtime.stack.controller` composes it with numpy (each step is the same
+floating-point formula as the numpy function it replaces, which the tests check):
+
+1. q̇ₙ, the parts Δq̇ᵢ, the ranks and the last null basis Zₙ of eq. (1)
+   (:func:`~runtime.solvers.eq1_kernel.eq1`, with its factor cache);
+2. the joint-limit gradient κg(q) = κ (q − clip(q, q̄ℓᵐⁱⁿ, q̄ℓᵐᵃˣ))/Δq̄ of eq. (26)
+   (:meth:`~runtime.limits.joint_limits.JointLimits.gradient`) and its projection −κPₙg =
+   −Zₙ(Zₙᵀκg) (:func:`~runtime.solvers.eq1_kernel.project`);
+3. at a switch (τ = t), the jump δ = q̇(τ⁻) − (q̇ₙ − κPₙg) (:mod:`runtime.stack.continuity`),
+   and the continuity term e^{−μ(t−τ)}δ (the factor comes from the caller, ``math.exp``);
+4. the velocity saturation below the top level (:func:`~runtime.limits.saturation.
+   saturate_below_top`): q̇ = p + α(q̇ − p) with p the top level's part.
+
+At this size (n ≈ 30) each numpy call costs more than its arithmetic: the tick's composition
+cost some twenty of them, now one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from runtime.solvers.eq1_kernel import eq1, project
+
+__all__ = ["eq4", "joint_limit_gradient", "saturate"]
+
+
+@njit(cache=True)
+def joint_limit_gradient(  # pragma: no cover - compiled; tests/runtime/stack checks it
+    q_all: np.ndarray,  # (nq,) the robot's configuration
+    q_index: np.ndarray,  # (n,) int64 the controlled joints' positions in it
+    low: np.ndarray,  # (n,) q̄ℓᵐⁱⁿ rad
+    high: np.ndarray,  # (n,) q̄ℓᵐᵃˣ rad
+    span: np.ndarray,  # (n,) Δq̄ rad
+    kappa: float,  # κ 1/s
+) -> np.ndarray:
+    """κ g(q) (n,) of eq. (26), 1/s · rad/rad: κ (q − clip(q, low, high))/span (NaN kept)."""
+    n = q_index.size
+    g = np.empty(n)
+    for j in range(n):
+        qj = q_all[q_index[j]]
+        c = qj
+        if c < low[j]:
+            c = low[j]
+        elif c > high[j]:
+            c = high[j]
+        g[j] = kappa * ((qj - c) / span[j])
+    return g
+
+
+@njit(cache=True)
+def saturate(  # pragma: no cover - compiled; tests/runtime/stack checks it
+    qdot: np.ndarray,  # (n,) rad/s, overwritten
+    top: np.ndarray,  # (n,) rad/s, the top level's part
+    vmax: np.ndarray,  # (n,) rad/s
+) -> float:
+    """saturate_below_top in place: q̇ ← clip(p + α(q̇ − p), −q̇ᵐᵃˣ, q̇ᵐᵃˣ); returns α."""
+    n = qdot.size
+    inside = True
+    for j in range(n):
+        if not abs(qdot[j]) <= vmax[j]:  # NaN is not inside
+            inside = False
+            break
+    if inside:
+        return 1.0
+    alpha = 1.0
+    for j in range(n):
+        dj = qdot[j] - top[j]
+        if abs(dj) > 1e-12:
+            ratio = (vmax[j] - np.sign(dj) * top[j]) / abs(dj)
+            if not ratio > 0.0:  # 0 for NaN, as saturate_below_top
+                ratio = 0.0
+            alpha = min(alpha, ratio)
+    for j in range(n):
+        x = top[j] + alpha * (qdot[j] - top[j])
+        if x < -vmax[j]:
+            x = -vmax[j]
+        elif x > vmax[j]:
+            x = vmax[j]
+        qdot[j] = x
+    return alpha
+
+
+@njit(cache=True)
+def eq4(  # pragma: no cover - compiled; tests/runtime/stack/test_eq4_kernel.py checks it
+    J_all: np.ndarray,  # eq1's arguments: the stacked levels (M, n), (M,), offsets (L + 1,)
+    v_all: np.ndarray,
+    offsets: np.ndarray,
+    d2: float,
+    rcond: float,
+    use_cache: bool,
+    c_count: np.ndarray,  # the factor cache's arrays (FactorCache.arrays())
+    c_J: np.ndarray,
+    c_m: np.ndarray,
+    c_rank: np.ndarray,
+    c_k: np.ndarray,
+    c_U: np.ndarray,
+    c_scale: np.ndarray,
+    c_W: np.ndarray,
+    q_all: np.ndarray,  # (nq,) configuration; q_index (n,) int64 the controlled joints in it
+    q_index: np.ndarray,
+    low: np.ndarray,  # (n,) thresholds q̄ℓᵐⁱⁿ, q̄ℓᵐᵃˣ and span Δq̄ of eq. (26), rad
+    high: np.ndarray,
+    span: np.ndarray,
+    kappa: float,  # κ 1/s; 0: no joint-limit term
+    last_qdot: np.ndarray,  # (n,) q̇(τ⁻) rad/s, read when ``switching``
+    jump: np.ndarray,  # (n,) δ rad/s: written when ``switching``, else read
+    switching: bool,  # τ = t: δ is computed now
+    smooth: bool,  # the continuity term is on (a switch happened and μ > 0)
+    factor: float,  # e^{−μ(t−τ)}
+    vmax: np.ndarray,  # (n,) rad/s
+    saturating: bool,  # scale the levels below the top one to respect vmax
+) -> tuple[
+    np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, bool
+]:
+    """(q̇, eq. (1)'s q̇ₙ, parts, ranks, Zₙ, −κPₙg, e^{−μ(t−τ)}δ, α, ok), vectors (n,) rad/s.
+
+    ``ok`` is False (and nothing after eq. (1) computed) when eq. (1)'s q̇ₙ is not finite; the
+    caller names the culprit. A non-finite SVD input raises as in eq1."""
+    qdot, parts, ranks, Z = eq1(
+        J_all, v_all, offsets, d2, rcond, use_cache, c_count, c_J, c_m, c_rank, c_k, c_U,
+        c_scale, c_W,
+    )  # fmt: skip
+    n = qdot.size
+    limit = np.zeros(n)
+    continuity = np.zeros(n)
+    if not np.isfinite(qdot.sum()):
+        return qdot, qdot, parts, ranks, Z, limit, continuity, 1.0, False
+    out = qdot + limit  # q̇ₙ − κPₙg (the limit term 0 when off), a new array
+    if kappa != 0.0:
+        g = joint_limit_gradient(q_all, q_index, low, high, span, kappa)
+        limit = -project(Z, g)
+        out = qdot + limit
+    if switching:
+        jump[:] = last_qdot - out
+    if smooth:
+        continuity = factor * jump
+        out = out + continuity
+    alpha = 1.0
+    if saturating:
+        alpha = saturate(out, parts[0] if parts.shape[0] else np.zeros(n), vmax)
+    return out, qdot, parts, ranks, Z, limit, continuity, alpha, True

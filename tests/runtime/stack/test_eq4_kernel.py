@@ -1,0 +1,144 @@
+"""The compiled eq. (4) is the numpy composition it replaces: eq. (1), −κPₙg, e^{−μ(t−τ)}δ and
+the saturation below the top level, formula for formula."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from runtime.limits.joint_limits import JointLimits
+from runtime.limits.saturation import saturate_below_top
+from runtime.solvers.eq1_kernel import project
+from runtime.solvers.nullspace import RCOND, FactorCache, eq1_arguments, nullspace_decompose
+from runtime.stack.eq4_kernel import eq4, joint_limit_gradient, saturate
+
+N = 8
+
+
+def limits(rng):
+    lower = -rng.uniform(0.5, 2.0, N)
+    upper = rng.uniform(0.5, 2.0, N)
+    return JointLimits(tuple(f"j{i}" for i in range(N)), lower, upper, rng.uniform(0.5, 2, N), 0.1)
+
+
+def kernel_limits(lim, q_index):
+    low, high = lim.thresholds
+    return q_index.astype(np.int64), low.copy(), high.copy(), lim.span.copy()
+
+
+@given(st.integers(0, 2**31))
+@settings(max_examples=50, deadline=None)
+def test_joint_limit_gradient_is_kappa_times_eq26s_gradient(seed):
+    rng = np.random.default_rng(seed)
+    lim = limits(rng)
+    q_all = rng.uniform(-2.5, 2.5, N + 3)  # some joints beyond their thresholds, some inside
+    q_index = rng.permutation(N + 3)[:N]
+    got = joint_limit_gradient(q_all, *kernel_limits(lim, q_index), 3.0)
+    assert got.tobytes() == (3.0 * lim.gradient(q_all[q_index])).tobytes()
+
+
+@given(
+    st.lists(st.floats(-5, 5), min_size=4, max_size=4),
+    st.lists(st.floats(-1.5, 1.5), min_size=4, max_size=4),
+)
+@settings(max_examples=200, deadline=None)
+def test_saturate_is_saturate_below_top(qdot, top):
+    qdot, top, vmax = np.array(qdot), np.array(top), np.array([1.0, 0.5, 2.0, 1.0])
+    ref, alpha = saturate_below_top(qdot, top, vmax)
+    out = qdot.copy()
+    assert saturate(out, top, vmax) == alpha
+    assert out.tobytes() == np.asarray(ref, float).tobytes()
+
+
+def test_saturate_keeps_a_nan():  # the engine must see it to name the joint
+    out = np.array([np.nan, 3.0])
+    saturate(out, np.zeros(2), np.ones(2))
+    assert math.isnan(out[0]) and out[1] == 1.0
+
+
+def test_project_is_the_null_space_projector():
+    rng = np.random.default_rng(1)
+    Z = np.linalg.qr(rng.normal(size=(N, 3)))[0]
+    g = rng.normal(size=N)
+    np.testing.assert_allclose(project(Z, g), Z @ Z.T @ g, atol=1e-15)
+    assert not project(np.zeros((N, 0)), g).any()
+
+
+def numpy_eq4(levels, damping, g, last_qdot, jump, switching, factor, vmax, saturating):
+    """Eq. (4) with the numpy functions the controller used before the kernel."""
+    sol = nullspace_decompose(levels, damping)
+    qdot_n = sol.qdot + (-sol.project(g) if g is not None else np.zeros(N))
+    if switching:
+        jump = last_qdot - qdot_n
+    qdot = qdot_n if factor is None else qdot_n + factor * jump
+    alpha = 1.0
+    if saturating:
+        qdot, alpha = saturate_below_top(qdot, sol.parts[0], vmax)
+    return sol, qdot, alpha, jump
+
+
+@pytest.mark.parametrize("speed", [0.02, 3.0])  # q̇ within the limits, far beyond them
+@pytest.mark.parametrize("kappa", [0.0, 3.0])
+@pytest.mark.parametrize(("switching", "factor"), [(False, None), (True, 1.0), (False, 0.3)])
+@pytest.mark.parametrize("seed", range(4))
+def test_eq4_is_the_numpy_composition(seed, kappa, switching, factor, speed):
+    rng = np.random.default_rng(seed)
+    lim = limits(rng)
+    levels = [(rng.normal(size=(m, N)), speed * rng.normal(size=m)) for m in (2, 3, 2)]
+    q_all = rng.uniform(-1.0, 1.0, N) * (1.0 if speed > 1 else 0.1)  # beyond thresholds or not
+    q_all.setflags(write=False)  # as KinematicState's q
+    q_index = np.arange(N)
+    last_qdot, old_jump = speed * rng.normal(size=N), speed * rng.normal(size=N)
+    g = kappa * lim.gradient(q_all) if kappa else None
+    sol, ref, ref_alpha, ref_jump = numpy_eq4(
+        levels, 1e-3, g, last_qdot, old_jump, switching, factor, lim.velocity, True
+    )
+    jump = old_jump.copy()
+    out = eq4(
+        *eq1_arguments(levels, 1e-3, RCOND, N, FactorCache()),
+        q_all,
+        *kernel_limits(lim, q_index),
+        kappa,
+        last_qdot,
+        jump,
+        switching,
+        factor is not None,
+        1.0 if factor is None else factor,
+        lim.velocity,
+        True,
+    )
+    qdot, qdot_n, parts, ranks, Z, limit, continuity, alpha, ok = out
+    assert ok and alpha == ref_alpha
+    assert (alpha == 1.0) == (speed < 1)  # both branches of the saturation
+    np.testing.assert_allclose(qdot, ref, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(qdot_n, sol.qdot, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(parts, sol.parts, rtol=0, atol=1e-12)
+    assert tuple(ranks) == sol.ranks and Z.shape == sol.null_basis.shape
+    np.testing.assert_allclose(jump, ref_jump, rtol=0, atol=1e-12)
+    expected_limit = -sol.project(g) if g is not None else np.zeros(N)
+    np.testing.assert_allclose(limit, expected_limit, rtol=0, atol=1e-12)
+    if factor is not None:
+        np.testing.assert_allclose(continuity, factor * ref_jump, rtol=0, atol=1e-12)
+
+
+def test_eq4_stops_at_a_non_finite_eq1():
+    levels = [(np.ones((1, N)), np.array([np.inf]))]
+    out = eq4(
+        *eq1_arguments(levels, 0.0, RCOND, N, FactorCache()),
+        np.zeros(N),
+        np.arange(N),
+        -np.ones(N),
+        np.ones(N),
+        2 * np.ones(N),
+        1.0,
+        np.zeros(N),
+        np.zeros(N),
+        False,
+        False,
+        1.0,
+        np.ones(N),
+        True,
+    )
+    assert not out[-1]
