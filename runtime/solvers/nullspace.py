@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import accumulate
 
 import numpy as np
 from scipy.linalg import lapack
@@ -97,7 +98,7 @@ class FactorCache:
         self._settings: tuple[float, float] | None = None  # (rcond, δ²) of the entries
         self._shape = (0, 0, 0)  # (levels, rows of the largest, n) the arrays hold
         self.count = np.zeros(1, np.int64)  # leading levels stored
-        self.stacked = _Stacked()  # the levels of each call, stacked in buffers kept here
+        self.stacked = _Stacked()  # stacks the levels of each call (its layouts kept here)
         self._allocate(0, 0, 0)
 
     def _allocate(self, levels: int, rows: int, n: int) -> None:
@@ -127,31 +128,28 @@ class FactorCache:
 
 
 class _Stacked:
-    """The levels' rows stacked for the kernel: J (M, n), v (M,), offsets (L + 1,), in
-    buffers kept from call to call (they grow to the largest stack seen)."""
+    """The levels' rows stacked for the kernel: J (M, n), v (M,), offsets (L + 1,); the offsets
+    (and the rows of the largest level) are kept per shape of stack: it changes seldom."""
 
     def __init__(self) -> None:
-        self.J = np.zeros((0, 0))
-        self.v = np.zeros(0)
+        self._layouts: dict[tuple[int, ...], tuple[np.ndarray, int]] = {}
 
     def fill(
         self, levels: Sequence[Level], n: int
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
         """J (M, n), v (M,) and offsets (L + 1,) of ``levels``, and the rows of the largest."""
-        offsets, rows, widest = [0], 0, 0
-        for J, _ in levels:
-            m = J.shape[0]
-            rows += m
-            offsets.append(rows)
-            widest = max(widest, m)
-        if rows > self.J.shape[0] or self.J.shape[1] != n:
-            self.J = np.zeros((max(rows, 2 * self.J.shape[0]), n))
-            self.v = np.zeros(self.J.shape[0])
-        J_all, v_all = self.J[:rows], self.v[:rows]
-        if levels:
-            np.concatenate([J for J, _ in levels], out=J_all)
-            np.concatenate([v for _, v in levels], out=v_all)
-        return J_all, v_all, np.array(offsets), widest
+        if not levels:
+            return np.zeros((0, n)), np.zeros(0), np.zeros(1, np.int64), 0
+        Js, vs = zip(*levels, strict=True)
+        sizes = tuple([J.shape[0] for J in Js])
+        layout = self._layouts.get(sizes)
+        if layout is None:
+            offsets = np.array([0, *accumulate(sizes)], np.int64)
+            layout = self._layouts[sizes] = (offsets, max(sizes))
+        J_all, v_all = np.concatenate(Js), np.concatenate(vs)
+        if J_all.shape != (v_all.shape[0], n):  # the kernel reads J and v by these offsets
+            raise SolverError(f"levels stack to J {J_all.shape} and v {v_all.shape}; n = {n}")
+        return J_all, v_all, *layout
 
 
 _NO_CACHE = FactorCache()  # never used (use_cache False): the kernel's arguments
