@@ -111,6 +111,7 @@ class FactorCache:
         self.U = np.zeros((levels, rows, rows))  # (L, m_max, m_max)
         self.scale = np.zeros((levels, rows))  # (L, m_max)
         self.W = np.zeros((levels, n, n))  # (L, n, n)
+        self._arrays = (self.count, self.J, self.m, self.rank, self.k, self.U, self.scale, self.W)
 
     def use(self, rcond: float, d2: float, levels: int, rows: int, n: int) -> None:
         """Start a solve with these settings and sizes (the entries are dropped if the
@@ -124,7 +125,7 @@ class FactorCache:
 
     def arrays(self) -> tuple[np.ndarray, ...]:
         """What the kernel reads and updates, in its argument order."""
-        return self.count, self.J, self.m, self.rank, self.k, self.U, self.scale, self.W
+        return self._arrays
 
 
 class _Stacked:

@@ -173,15 +173,18 @@ class StackController:
         self._zeros = np.zeros(self._nc)
         self._zeros.setflags(write=False)
         self._factors = FactorCache()  # SVDs of the unchanged leading levels, checked each tick
-        # eq. (4)'s kernel reads these (writable, contiguous: one compiled specialisation)
+        # eq. (4)'s kernel reads these (writable, contiguous: one compiled specialisation):
+        # eq. (26)'s indices, thresholds, spans and gain, the velocity limits, the saturation
         low, high = self.limits.thresholds
-        self._eq26 = (
+        self._eq4_constants = (
             np.array(self._q_index, dtype=np.int64),
             np.array(low, dtype=float),
             np.array(high, dtype=float),
             np.array(self.limits.span, dtype=float),
+            float(self.config.joint_limit_gain),
+            np.array(self.limits.velocity, dtype=float),
+            bool(self.config.velocity_limits),
         )
-        self._vmax = np.array(self.limits.velocity, dtype=float)
         self._no_jump = np.zeros(self._nc)  # δ before the first switch (never read)
         self.last_qdot = np.zeros(self._nc)  # q̇(τ⁻) of the next switch; the robot starts at rest
         self.last_switch: Switch | None = None
@@ -197,7 +200,8 @@ class StackController:
         left as it was."""
         q = np.zeros(int(self._q_index.max()) + 1 if self._nc else 0)
         q.setflags(write=False)
-        self._eq4([(np.ones((1, self._nc)), np.ones(1))], q, 0.0, None, False, FactorCache())
+        level = (np.ones((1, self._nc)), np.ones(1))
+        self._eq4([level], q, None, False, FactorCache(), self._no_jump)
 
     def set_gain(self, task: str, gain: float) -> None:
         """`set gain task = λ` (1/s); the change is smoothed like a change of stack."""
@@ -241,7 +245,7 @@ class StackController:
             factor = 1.0  # e^{−μ·0}: at τ = t the continuity term is the whole jump
         jump = np.empty(self._nc) if switching else last.jump if last else self._no_jump
         qdot, raw, limit, continuity, alpha = self._eq4(
-            levels, state.q, t, factor, switching, self._factors, jump
+            levels, state.q, factor, switching, self._factors, jump
         )
         switch = self._record(t, key, names, errors, levels, jump) if key is not None else None
         self.last_qdot = qdot
@@ -260,47 +264,29 @@ class StackController:
         self,
         levels: list[Level],
         q: np.ndarray,
-        t: float,
         factor: float | None,
         switching: bool,
         cache: FactorCache,
-        jump: np.ndarray | None = None,
+        jump: np.ndarray,
     ) -> tuple[
         np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray, np.ndarray,
         float,
     ]:  # fmt: skip
         """(q̇, eq. (1)'s (q̇ₙ, parts, ranks, Zₙ), −κPₙg, e^{−μ(t−τ)}δ, α) of the kernel; a
         non-finite eq. (1) or a failed SVD raises the SolverError that names the cause."""
-        config = self.config
         # the levels are the tasks' float arrays J (m, nc), ė* (m,): not checked again
-        args = eq1_arguments(levels, config.damping, RCOND, self._nc, cache)
+        args = eq1_arguments(levels, self.config.damping, RCOND, self._nc, cache)
+        smooth = factor is not None
+        tick = (q, self.last_qdot, jump, switching, smooth, factor if smooth else 1.0)
         failure = None
         try:
-            out = eq4(*args, *self._eq4_arguments(q, factor, switching, jump))
+            out = eq4(*(args + tick + self._eq4_constants))
             if out[-1]:
                 qdot, qdot_n, parts, ranks, Z, limit, continuity, alpha, _ = out
                 return qdot, (qdot_n, parts, ranks, Z), limit, continuity, alpha
         except np.linalg.LinAlgError as exc:  # a NaN or an infinity, or an SVD that failed
             failure = exc
         raise explain_failure(levels, failure)
-
-    def _eq4_arguments(
-        self, q: np.ndarray, factor: float | None, switching: bool, jump: np.ndarray | None
-    ) -> tuple:
-        """eq4's arguments after eq1's: κg(q)'s, the continuity term's, the saturation's."""
-        config = self.config
-        return (
-            q,
-            *self._eq26,
-            float(config.joint_limit_gain),
-            self.last_qdot,
-            self._no_jump if jump is None else jump,
-            switching,
-            factor is not None,
-            1.0 if factor is None else factor,
-            self._vmax,
-            bool(config.velocity_limits),
-        )
 
     def _step_hqp(
         self,

@@ -101,17 +101,17 @@ def eq4(  # pragma: no cover - compiled; tests/runtime/stack/test_eq4_kernel.py 
     c_U: np.ndarray,
     c_scale: np.ndarray,
     c_W: np.ndarray,
-    q_all: np.ndarray,  # (nq,) configuration; q_index (n,) int64 the controlled joints in it
-    q_index: np.ndarray,
-    low: np.ndarray,  # (n,) thresholds q̄ℓᵐⁱⁿ, q̄ℓᵐᵃˣ and span Δq̄ of eq. (26), rad
-    high: np.ndarray,
-    span: np.ndarray,
-    kappa: float,  # κ 1/s; 0: no joint-limit term
+    q_all: np.ndarray,  # (nq,) configuration
     last_qdot: np.ndarray,  # (n,) q̇(τ⁻) rad/s, read when ``switching``
     jump: np.ndarray,  # (n,) δ rad/s: written when ``switching``, else read
     switching: bool,  # τ = t: δ is computed now
     smooth: bool,  # the continuity term is on (a switch happened and μ > 0)
     factor: float,  # e^{−μ(t−τ)}
+    q_index: np.ndarray,  # (n,) int64 the controlled joints' positions in q_all
+    low: np.ndarray,  # (n,) thresholds q̄ℓᵐⁱⁿ, q̄ℓᵐᵃˣ and span Δq̄ of eq. (26), rad
+    high: np.ndarray,
+    span: np.ndarray,
+    kappa: float,  # κ 1/s; 0: no joint-limit term
     vmax: np.ndarray,  # (n,) rad/s
     saturating: bool,  # scale the levels below the top one to respect vmax
 ) -> tuple[

@@ -99,13 +99,13 @@ def test_eq4_is_the_numpy_composition(seed, kappa, switching, factor, speed):
     out = eq4(
         *eq1_arguments(levels, 1e-3, RCOND, N, FactorCache()),
         q_all,
-        *kernel_limits(lim, q_index),
-        kappa,
         last_qdot,
         jump,
         switching,
         factor is not None,
         1.0 if factor is None else factor,
+        *kernel_limits(lim, q_index),
+        kappa,
         lim.velocity,
         True,
     )
@@ -127,17 +127,17 @@ def test_eq4_stops_at_a_non_finite_eq1():
     levels = [(np.ones((1, N)), np.array([np.inf]))]
     out = eq4(
         *eq1_arguments(levels, 0.0, RCOND, N, FactorCache()),
-        np.zeros(N),
+        np.zeros(N),  # q
+        np.zeros(N),  # q̇(τ⁻)
+        np.zeros(N),  # δ
+        False,
+        False,
+        1.0,
         np.arange(N),
         -np.ones(N),
         np.ones(N),
         2 * np.ones(N),
-        1.0,
-        np.zeros(N),
-        np.zeros(N),
-        False,
-        False,
-        1.0,
+        1.0,  # κ
         np.ones(N),
         True,
     )
