@@ -41,6 +41,7 @@ from runtime.solvers.nullspace import (
     eq1_arguments,
     explain_failure,
     nullspace_decompose,
+    prepare_kernel,
 )
 from runtime.stack.continuity import Switch, continuity_factor, continuity_term
 from runtime.stack.eq4_kernel import eq4
@@ -193,6 +194,8 @@ class StackController:
         self._gains_set = False  # a gain was set since the last switch check
         if self.config.solver == "nullspace":
             self._prepare()
+        else:  # eq. (1)'s kernel, for the decomposition that `pop best of` may read
+            prepare_kernel(self._nc)
 
     def _prepare(self) -> None:
         """Load (or compile, the first time on a machine) eq. (4)'s kernel now, not at the first

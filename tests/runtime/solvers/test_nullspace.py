@@ -247,3 +247,10 @@ def test_a_stack_that_grows_and_shrinks_reuses_one_cache():
         assert _bits(nullspace_decompose(levels, 1e-3, cache=cache)) == _bits(
             nullspace_decompose(levels, 1e-3)
         )
+
+
+def test_trusted_levels_whose_rows_disagree_are_refused():
+    """The kernel reads J and v by the same offsets: a v shorter than its J never reaches it."""
+    levels = [(np.ones((2, 3)), np.ones(2)), (np.ones((2, 3)), np.ones(1))]
+    with pytest.raises(SolverError, match=r"levels stack to J \(4, 3\) and v \(3,\)"):
+        nullspace_decompose(levels, n=3, trusted=True)

@@ -3,9 +3,12 @@
 import numpy as np
 import pytest
 
-from runtime.limits import controlled_limits, velocity_bounds
+from runtime.limits import controlled_limits, saturate_below_top, velocity_bounds
 from runtime.robots.state import KinematicState
+from runtime.robots.support import integrate_support_fixed
+from runtime.solvers import nullspace_decompose
 from runtime.stack import ControllerConfig, Stack, StackController, StackError
+from runtime.stack.continuity import Switch, continuity_term
 from runtime.tasks.paper import PAPER_GAINS, PAPER_STACK, paper_tasks, paper_world
 
 
@@ -127,3 +130,47 @@ def test_a_gain_set_to_its_value_is_no_switch_and_another_is(robot, scene):
     ctrl.set_gain("e_3D", 2.0 * PAPER_GAINS["e_3D"])
     assert ctrl.step(stack, state, world).switch is not None
     assert ctrl.step(stack, state, world).switch is None
+
+
+def test_each_tick_is_eq4_written_with_numpy(robot):
+    """The compiled tick (eq. (1), −κPₙg, e^{−μ(t−τ)}δ, the saturation below the top level)
+    against the numpy functions, over ticks with a switch, joint limits and saturation."""
+    tasks = paper_tasks(robot)
+    mu, kappa = 10.0, 3.0
+    config = ControllerConfig(smooth_rate=mu, joint_limit_gain=kappa, velocity_limits=True)
+    ctrl = StackController(robot, tasks, PAPER_GAINS, config)
+    stack = Stack(("e_walk", "e_chest", "e_G", "e_theta", "e_vert"))
+    q = robot.q_reference.copy()
+    state0 = KinematicState(robot, q, "right")
+    ball = state0.position("right_gripper") + np.array([3.0, -2.0, 1.0])  # far: saturates late
+    world = paper_world(state0, ball=ball)
+    index = robot.group_q("controlled")
+    last, switch, scaled = np.zeros(ctrl.limits.velocity.size), None, 0
+    for k in range(6):
+        if k == 3:
+            stack = stack.push("e_3D", after="e_theta").stack
+        state = KinematicState(robot, q, "right")
+        t = k * 0.005
+        w = type(world)(world.objects, world.legs, time=t)
+        out = ctrl.step(stack, state, w)
+        levels = []
+        for n in stack:
+            e, J = tasks[n].evaluate(state, w)
+            levels.append((J, tasks[n].reference(state, w, PAPER_GAINS[n], e)))
+        sol = nullspace_decompose(levels, config.damping)
+        g = kappa * ctrl.limits.gradient(state.q[index])
+        qdot_n = sol.qdot - sol.project(g)
+        if k in (0, 3):
+            switch = Switch(t, (), tuple(stack), last - qdot_n)
+            np.testing.assert_allclose(out.switch.jump, switch.jump, rtol=0, atol=1e-9)
+        d = continuity_term(switch, t, mu)
+        ref, alpha = saturate_below_top(qdot_n + d, sol.parts[0], ctrl.limits.velocity)
+        np.testing.assert_allclose(out.qdot, ref, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(out.continuity, d, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(out.joint_limits, -sol.project(g), rtol=0, atol=1e-12)
+        assert out.velocity_scale == pytest.approx(alpha, abs=1e-9)
+        assert out.ranks == dict(zip(stack, sol.ranks, strict=True))
+        scaled += alpha < 1.0
+        last = out.qdot
+        q = integrate_support_fixed(robot, q, out.qdot, 0.005, "right")
+    assert 0 < scaled < 6  # saturated ticks and free ones
