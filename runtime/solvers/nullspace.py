@@ -142,7 +142,7 @@ class _Stacked:
         if not levels:
             return np.zeros((0, n)), np.zeros(0), np.zeros(1, np.int64), 0
         Js, vs = zip(*levels, strict=True)
-        sizes = tuple([J.shape[0] for J in Js])
+        sizes = tuple(map(len, Js))  # rows of each J (m, n)
         layout = self._layouts.get(sizes)
         if layout is None:
             offsets = np.array([0, *accumulate(sizes)], np.int64)

@@ -284,9 +284,9 @@ class StackController:
         failure = None
         try:
             out = eq4(*(args + tick + self._eq4_constants))
-            if out[-1]:
-                qdot, qdot_n, parts, ranks, Z, limit, continuity, alpha, _ = out
-                return qdot, (qdot_n, parts, ranks, Z), limit, continuity, alpha
+            rows, ranks, Z, alpha, ok = out
+            if ok:
+                return rows[0], (rows[1], rows[4:], ranks, Z), rows[2], rows[3], alpha
         except np.linalg.LinAlgError as exc:  # a NaN or an infinity, or an SVD that failed
             failure = exc
         raise explain_failure(levels, failure)

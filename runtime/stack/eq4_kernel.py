@@ -114,10 +114,10 @@ def eq4(  # pragma: no cover - compiled; tests/runtime/stack/test_eq4_kernel.py 
     kappa: float,  # κ 1/s; 0: no joint-limit term
     vmax: np.ndarray,  # (n,) rad/s
     saturating: bool,  # scale the levels below the top one to respect vmax
-) -> tuple[
-    np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, bool
-]:
-    """(q̇, eq. (1)'s q̇ₙ, parts, ranks, Zₙ, −κPₙg, e^{−μ(t−τ)}δ, α, ok), vectors (n,) rad/s.
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, bool]:
+    """(rows, ranks (L,), Zₙ (n, k), α, ok). ``rows`` (4 + L, n) rad/s stacks q̇, eq. (1)'s
+    q̇ₙ, −κPₙg, e^{−μ(t−τ)}δ and the parts Δq̇ᵢ (one array: each array returned to Python
+    costs a conversion).
 
     ``ok`` is False (and nothing after eq. (1) computed) when eq. (1)'s q̇ₙ is not finite; the
     caller names the culprit. A non-finite SVD input raises as in eq1."""
@@ -126,21 +126,24 @@ def eq4(  # pragma: no cover - compiled; tests/runtime/stack/test_eq4_kernel.py 
         c_scale, c_W,
     )  # fmt: skip
     n = qdot.size
-    limit = np.zeros(n)
-    continuity = np.zeros(n)
+    rows = np.zeros((4 + parts.shape[0], n))
+    rows[1] = qdot
+    rows[4:] = parts
     if not np.isfinite(qdot.sum()):
-        return qdot, qdot, parts, ranks, Z, limit, continuity, 1.0, False
-    out = qdot + limit  # q̇ₙ − κPₙg (the limit term 0 when off), a new array
+        return rows, ranks, Z, 1.0, False
+    limit = rows[2]  # stays 0 when joint-limit avoidance is off
     if kappa != 0.0:
         g = joint_limit_gradient(q_all, q_index, low, high, span, kappa)
-        limit = -project(Z, g)
-        out = qdot + limit
+        limit[:] = -project(Z, g)
+    out = qdot + limit  # q̇ₙ − κPₙg
     if switching:
         jump[:] = last_qdot - out
     if smooth:
-        continuity = factor * jump
+        continuity = rows[3]
+        continuity[:] = factor * jump
         out = out + continuity
     alpha = 1.0
     if saturating:
         alpha = saturate(out, parts[0] if parts.shape[0] else np.zeros(n), vmax)
-    return out, qdot, parts, ranks, Z, limit, continuity, alpha, True
+    rows[0] = out
+    return rows, ranks, Z, alpha, True

@@ -109,7 +109,8 @@ def test_eq4_is_the_numpy_composition(seed, kappa, switching, factor, speed):
         lim.velocity,
         True,
     )
-    qdot, qdot_n, parts, ranks, Z, limit, continuity, alpha, ok = out
+    rows, ranks, Z, alpha, ok = out
+    qdot, qdot_n, limit, continuity, parts = rows[0], rows[1], rows[2], rows[3], rows[4:]
     assert ok and alpha == ref_alpha
     assert (alpha == 1.0) == (speed < 1)  # both branches of the saturation
     np.testing.assert_allclose(qdot, ref, rtol=0, atol=1e-12)
@@ -119,8 +120,8 @@ def test_eq4_is_the_numpy_composition(seed, kappa, switching, factor, speed):
     np.testing.assert_allclose(jump, ref_jump, rtol=0, atol=1e-12)
     expected_limit = -sol.project(g) if g is not None else np.zeros(N)
     np.testing.assert_allclose(limit, expected_limit, rtol=0, atol=1e-12)
-    if factor is not None:
-        np.testing.assert_allclose(continuity, factor * ref_jump, rtol=0, atol=1e-12)
+    expected_continuity = factor * ref_jump if factor is not None else np.zeros(N)
+    np.testing.assert_allclose(continuity, expected_continuity, rtol=0, atol=1e-12)
 
 
 def test_eq4_stops_at_a_non_finite_eq1():
