@@ -163,8 +163,9 @@ def eq1_arguments(
     n: int,
     cache: FactorCache | None = None,
 ) -> tuple:
-    """The arguments of :func:`~runtime.solvers.eq1_kernel.eq1` for ``levels`` (stacked in
-    the cache's buffers), in its order; the factor cache is readied for this solve."""
+    """The arguments of :func:`~runtime.solvers.eq1_kernel.eq1` for ``levels`` (stacked), in
+    its order; the factor cache is readied for this solve (the first arguments of
+    :func:`~runtime.stack.eq4_kernel.eq4` too)."""
     stacked = cache.stacked if cache is not None else _Stacked()
     J_all, v_all, offsets, widest = stacked.fill(levels, n)
     d2 = damping * damping
