@@ -30,16 +30,19 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import accumulate
 
 import numpy as np
 from scipy.linalg import lapack
 
-from runtime.solvers.eq1_kernel import eq1
+from runtime.solvers.eq1_kernel import eq1, project
 from runtime.solvers.levels import Level, SolverError, check_levels
 
 __all__ = [
     "FactorCache",
     "NullspaceSolution",
+    "eq1_arguments",
+    "explain_failure",
     "nullspace_decompose",
     "nullspace_solve",
     "prepare_kernel",
@@ -64,8 +67,7 @@ class NullspaceSolution:
 
     def project(self, g: np.ndarray) -> np.ndarray:
         """P_n g (n,): a joint-space vector projected into the last null space."""
-        Z = self.null_basis
-        return Z @ (Z.T @ g)  # not ndarray.dot: on these views it rounds otherwise (test)
+        return project(self.null_basis, g)  # compiled, as the controller's eq. (4)
 
 
 def _svd(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -96,7 +98,7 @@ class FactorCache:
         self._settings: tuple[float, float] | None = None  # (rcond, δ²) of the entries
         self._shape = (0, 0, 0)  # (levels, rows of the largest, n) the arrays hold
         self.count = np.zeros(1, np.int64)  # leading levels stored
-        self.stacked = _Stacked()  # the levels of each call, stacked in buffers kept here
+        self.stacked = _Stacked()  # stacks the levels of each call (its layouts kept here)
         self._allocate(0, 0, 0)
 
     def _allocate(self, levels: int, rows: int, n: int) -> None:
@@ -109,6 +111,7 @@ class FactorCache:
         self.U = np.zeros((levels, rows, rows))  # (L, m_max, m_max)
         self.scale = np.zeros((levels, rows))  # (L, m_max)
         self.W = np.zeros((levels, n, n))  # (L, n, n)
+        self._arrays = (self.count, self.J, self.m, self.rank, self.k, self.U, self.scale, self.W)
 
     def use(self, rcond: float, d2: float, levels: int, rows: int, n: int) -> None:
         """Start a solve with these settings and sizes (the entries are dropped if the
@@ -122,54 +125,65 @@ class FactorCache:
 
     def arrays(self) -> tuple[np.ndarray, ...]:
         """What the kernel reads and updates, in its argument order."""
-        return self.count, self.J, self.m, self.rank, self.k, self.U, self.scale, self.W
+        return self._arrays
 
 
 class _Stacked:
-    """The levels' rows stacked for the kernel: J (M, n), v (M,), offsets (L + 1,), in
-    buffers kept from call to call (they grow to the largest stack seen)."""
+    """The levels' rows stacked for the kernel: J (M, n), v (M,), offsets (L + 1,); the offsets
+    (and the rows of the largest level) are kept per shape of stack: it changes seldom."""
 
     def __init__(self) -> None:
-        self.J = np.zeros((0, 0))
-        self.v = np.zeros(0)
+        self._layouts: dict[tuple[int, ...], tuple[np.ndarray, int]] = {}
 
     def fill(
         self, levels: Sequence[Level], n: int
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
         """J (M, n), v (M,) and offsets (L + 1,) of ``levels``, and the rows of the largest."""
-        offsets, rows, widest = [0], 0, 0
-        for J, _ in levels:
-            m = J.shape[0]
-            rows += m
-            offsets.append(rows)
-            widest = max(widest, m)
-        if rows > self.J.shape[0] or self.J.shape[1] != n:
-            self.J = np.zeros((max(rows, 2 * self.J.shape[0]), n))
-            self.v = np.zeros(self.J.shape[0])
-        J_all, v_all = self.J[:rows], self.v[:rows]
-        if levels:
-            np.concatenate([J for J, _ in levels], out=J_all)
-            np.concatenate([v for _, v in levels], out=v_all)
-        return J_all, v_all, np.array(offsets), widest
+        if not levels:
+            return np.zeros((0, n)), np.zeros(0), np.zeros(1, np.int64), 0
+        Js, vs = zip(*levels, strict=True)
+        sizes = tuple(map(len, Js))  # rows of each J (m, n)
+        layout = self._layouts.get(sizes)
+        if layout is None:
+            offsets = np.array([0, *accumulate(sizes)], np.int64)
+            layout = self._layouts[sizes] = (offsets, max(sizes))
+        J_all, v_all = np.concatenate(Js), np.concatenate(vs)
+        if J_all.shape != (v_all.shape[0], n):  # the kernel reads J and v by these offsets
+            raise SolverError(f"levels stack to J {J_all.shape} and v {v_all.shape}; n = {n}")
+        return J_all, v_all, *layout
 
 
 _NO_CACHE = FactorCache()  # never used (use_cache False): the kernel's arguments
 
 
-def _solve(
+def eq1_arguments(
     levels: Sequence[Level],
     damping: float,
     rcond: float,
     n: int,
     cache: FactorCache | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple:
+    """The arguments of :func:`~runtime.solvers.eq1_kernel.eq1` for ``levels`` (stacked), in
+    its order; the factor cache is readied for this solve (the first arguments of
+    :func:`~runtime.stack.eq4_kernel.eq4` too)."""
     stacked = cache.stacked if cache is not None else _Stacked()
     J_all, v_all, offsets, widest = stacked.fill(levels, n)
     d2 = damping * damping
     if cache is not None:
         cache.use(rcond, d2, len(levels), widest, n)
     store = cache if cache is not None else _NO_CACHE
-    return eq1(J_all, v_all, offsets, d2, rcond, cache is not None, *store.arrays())
+    return (J_all, v_all, offsets, d2, rcond, cache is not None, *store.arrays())
+
+
+def explain_failure(levels: Sequence[Level], failure: Exception | None) -> SolverError:
+    """The error of an eq. (1) whose q̇ is not finite or whose SVD raised ``failure``: the
+    first level with a NaN or an infinity, else the failed SVD, else the non-finite q̇."""
+    for i, (J, v) in enumerate(levels):
+        if not (np.isfinite(J).all() and np.isfinite(v).all()):
+            return SolverError(f"level {i}: J or v has a NaN or an infinity")
+    if failure is not None:
+        return SolverError(f"eq. (1): the SVD of a projected Jacobian failed ({failure})")
+    return SolverError("eq. (1) produced a non-finite q̇; raise `damping` or `rcond`")
 
 
 def _checked_solve(
@@ -179,21 +193,16 @@ def _checked_solve(
     n: int,
     cache: FactorCache | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """_solve, checking finiteness once at the end (cheap) and naming the culprit level only if
+    """eq1, checking finiteness once at the end (cheap) and naming the culprit level only if
     something is not finite (LAPACK refuses a NaN on the way) or the SVD failed."""
     failure = None
     try:
-        out = _solve(levels, damping, rcond, n, cache)
+        out = eq1(*eq1_arguments(levels, damping, rcond, n, cache))
         if math.isfinite(out[0].sum()):
             return out
     except np.linalg.LinAlgError as exc:  # a NaN or an infinity, or an SVD that did not converge
         failure = exc
-    for i, (J, v) in enumerate(levels):
-        if not (np.isfinite(J).all() and np.isfinite(v).all()):
-            raise SolverError(f"level {i}: J or v has a NaN or an infinity")
-    if failure is not None:
-        raise SolverError(f"eq. (1): the SVD of a projected Jacobian failed ({failure})")
-    raise SolverError("eq. (1) produced a non-finite q̇; raise `damping` or `rcond`")
+    raise explain_failure(levels, failure)
 
 
 def nullspace_solve(
