@@ -45,25 +45,19 @@ __all__ = ["Vertical", "vertical_reference"]
 
 _PARALLEL = 1e-9
 _FADE = 0.5  # sin 30°: below this ‖z_rh × a‖ the task fades out
+# C (3, 3): −R (e_y × ω) = (R·C) ω for any R (columns e_z, 0, −e_x)
+_TURN = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+_TURN.setflags(write=False)
 
 
 def vertical_reference(y_rh: np.ndarray, z_rh: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """y_ref (3,): unit normal of the plane (axis, z_rh), with the sign nearest to y_rh."""
     n = pin.skew(z_rh).dot(axis)  # z_rh × a (np.cross is slow on 3-vectors)
-    return _reference(y_rh, n, _norm(n))
-
-
-def _reference(y_rh: np.ndarray, n: np.ndarray, norm: float) -> np.ndarray:
-    """:func:`vertical_reference` from n = z_rh × a (3,) and its norm (n is divided in place)."""
+    norm = math.sqrt(float(n.dot(n)))
     if norm < _PARALLEL:
         return np.array(y_rh, dtype=float)
     n /= norm
     return n if float(n.dot(y_rh)) >= 0.0 else -n
-
-
-def _norm(v: np.ndarray) -> float:
-    """‖v‖ with ``np.linalg.norm``'s arithmetic (√(v·v)), without its call overhead."""
-    return math.sqrt(float(v.dot(v)))
 
 
 @register
@@ -79,6 +73,7 @@ class Vertical(Task):
     _frame: str = field(init=False, repr=False, compare=False)
     _axis: np.ndarray = field(init=False, repr=False, compare=False)
     _ref: np.ndarray | None = field(init=False, repr=False, compare=False)
+    _axis_floats: tuple[float, float, float] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         a = as_vector(f"vertical({self.gripper}) axis", self.axis, 3)
@@ -89,19 +84,28 @@ class Vertical(Task):
             ref = as_vector(f"vertical({self.gripper}) normal", self.normal, 3)
         object.__setattr__(self, "_frame", gripper_frame(self.robot, self.gripper))
         object.__setattr__(self, "_axis", a / np.linalg.norm(a))
+        object.__setattr__(self, "_axis_floats", tuple(self._axis.tolist()))
         object.__setattr__(self, "_ref", ref)
 
     @property
     def dim(self) -> int:
         return 3
 
-    def _y_ref(self, R: np.ndarray) -> np.ndarray:
-        return (
-            self._ref if self._ref is not None else vertical_reference(R[:, 1], R[:, 2], self._axis)
-        )
-
-    def _weight(self, R: np.ndarray) -> float:
-        return self._fade(_norm(pin.skew(R[:, 2]).dot(self._axis)))
+    def _error(self, R: np.ndarray) -> tuple[np.ndarray, float]:
+        """(y_rh − y_ref (3,), w), on floats: at this size numpy's calls cost more than the
+        arithmetic (z_rh × a, its norm, the sign of y_ref are a dozen products)."""
+        (_, y0, z0), (_, y1, z1), (_, y2, z2) = R.tolist()  # rows: (x, y, z)_rh components
+        a0, a1, a2 = self._axis_floats
+        n0, n1, n2 = z1 * a2 - z2 * a1, z2 * a0 - z0 * a2, z0 * a1 - z1 * a0  # z_rh × a
+        norm = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+        w = self._fade(norm)
+        if self._ref is not None:
+            return R[:, 1] - self._ref, w
+        if norm < _PARALLEL:  # y_ref = y_rh
+            return np.zeros(3), w
+        if n0 * y0 + n1 * y1 + n2 * y2 < 0.0:  # the sign of the normal nearest to y_rh
+            norm = -norm
+        return np.array([y0 - n0 / norm, y1 - n1 / norm, y2 - n2 / norm]), w
 
     def _fade(self, norm: float) -> float:
         """w from ‖z_rh × a‖ (the fixed weight if the task has one)."""
@@ -110,32 +114,30 @@ class Vertical(Task):
         return min(1.0, norm / _FADE) ** 2
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        R = state.pose(self._frame)[0]
-        return self._weight(R) * (R[:, 1] - self._y_ref(R))
+        e, w = self._error(state.pose(self._frame)[0])
+        return e if w == 1.0 else w * e
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        R = state.pose(self._frame)[0]
-        return self._weight(R) * self._jacobian(R, state)
+        return self.evaluate(state, world)[1]
 
     def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
         R = state.pose(self._frame)[0]
-        y_rh = R[:, 1]
-        n = pin.skew(R[:, 2]).dot(self._axis)  # z_rh × a, for both w and y_ref
-        norm = _norm(n)
-        w = self._fade(norm)
-        y_ref = self._ref if self._ref is not None else _reference(y_rh, n, norm)
+        e, w = self._error(R)
         if w == 1.0:  # away from the singularity: 1·x is x, bit for bit (two products fewer)
-            return y_rh - y_ref, self._jacobian(R, state)
-        return w * (y_rh - y_ref), w * self._jacobian(R, state)
+            return e, self._jacobian(R, state)
+        return w * e, w * self._jacobian(R, state)
 
     def _jacobian(self, R: np.ndarray, state: KinematicState) -> np.ndarray:
-        # −[y]× R ω_l = −R (e_y × ω_l) = −R (ω_z, 0, −ω_x): from the local Jacobian, which the
-        # gripper's other tasks already asked for
+        # −[y]× R ω_l = −R (e_y × ω_l) = −R (ω_z, 0, −ω_x) = (R·C) ω_l, C's columns (e_z, 0, −e_x):
+        # from the local Jacobian, which the gripper's other tasks already asked for
         w = state.jacobian(self._frame, "local")  # (6, nc)
-        return R[:, 2, None] * w[3] - R[:, 0, None] * w[5]  # np.outer's products, fewer calls
+        return R.dot(_TURN).dot(w[3:])  # (3, nc)
 
     def frozen(self, state: KinematicState, world: TaskWorld) -> Task:
         R = state.pose(self._frame)[0]
+        y_ref = (
+            self._ref if self._ref is not None else vertical_reference(R[:, 1], R[:, 2], self._axis)
+        )
         return Vertical(
-            self.robot, self.gripper, tuple(self._axis), tuple(self._y_ref(R)), self._weight(R)
+            self.robot, self.gripper, tuple(self._axis), tuple(y_ref), self._error(R)[1]
         )

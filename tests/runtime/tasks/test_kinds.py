@@ -124,6 +124,32 @@ def test_vertical_fades_out_as_the_opening_axis_nears_the_vertical(robot, state)
     assert task.frozen(state, StaticWorld()).weight == pytest.approx(1.0)
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_vertical_float_arithmetic_is_the_vector_formula(robot, seed):
+    """evaluate's e and J (floats, R·C·ω) are eq. (24)-(25) written with vectors: e = w(y_rh −
+    y_ref), J = −w[y_rh]× J_ω^world, for any axis, either sign of y_ref and a fixed normal."""
+    import pinocchio as pin
+
+    from runtime.robots.sampling import random_configuration
+    from runtime.tasks.vertical import vertical_reference
+
+    rng = np.random.default_rng(seed)
+    state = KinematicState(robot, random_configuration(robot, seed), "left")
+    R = state.rotation("right_gripper")
+    axis = rng.normal(size=3)
+    normal = (None, tuple(rng.normal(size=3)))[seed % 2]
+    task = make_task("vertical", robot, gripper="right_gripper", axis=tuple(axis), normal=normal)
+    a = axis / np.linalg.norm(axis)
+    s = np.linalg.norm(np.cross(R[:, 2], a))
+    w = min(1.0, s / 0.5) ** 2
+    y_ref = vertical_reference(R[:, 1], R[:, 2], a) if normal is None else np.asarray(normal)
+    e, J = task.evaluate(state, StaticWorld())
+    np.testing.assert_allclose(e, w * (R[:, 1] - y_ref), rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(task.error(state, StaticWorld()), e)
+    J_world = -w * pin.skew(R[:, 1]) @ state.jacobian("right_gripper", "world")[3:]
+    np.testing.assert_allclose(J, J_world, rtol=0, atol=1e-14)
+
+
 def test_walk_reference_has_the_pattern_feed_forward(robot, state):
     q_ref = state.group_positions("legs") + 0.01
     qdot_ref = np.linspace(-1, 1, 12)
