@@ -192,16 +192,20 @@ class KinematicState:
     def _velocity_map(self) -> np.ndarray:
         """T (nv, nc): full velocity v = T q̇_c (base from K, controlled joints, others 0).
 
+        In world axes (Pinocchio's ``WORLD`` Jacobians, spatial twists at the world origin) the
+        base block of every frame's Jacobian is the same, Ad(oMb), so the sole's constraint reads
+        ``Ad(oMb) ν_b + J^W_sc q̇_c = 0`` and ``K = −Ad(oMb)⁻¹ J^W_sc = −Ad(oMb⁻¹) J^W_sc``: the
+        same K as ``−J_sb⁻¹ J_sc`` in the sole's axes, without the base-to-sole placement.
         K is written into T's first rows by the product itself (``out=``: the same BLAS call).
         The base placement oMi[1] is read through the free flyer's JOINT frame, whose placement
         is the identity (oMi[1]·I: the same bits), a copy instead of ``data.oMi``'s proxy."""
         facts = self._facts
-        sole = self.robot.profile.feet[self.support_foot].frame
-        Js = self._full_jacobian(sole, "local")  # (6, nv)
-        base_in_world = pin.updateFramePlacement(self.robot.model, self.data, facts.base_frame)
-        sole_to_base = (base_in_world.inverse() * self.placement(sole)).action  # (6, 6)
+        model, data = self.robot.model, self.data
+        sole = facts.soles[self.support_foot]
+        Js = pin.getFrameJacobian(model, data, sole, pin.WORLD)  # (6, nv)
+        base_in_world = pin.updateFramePlacement(model, data, facts.base_frame)
         T = facts.selection.copy()  # (nv, nc)
-        np.dot(-sole_to_base, Js.take(facts.controlled, axis=1), out=T[:6])
+        np.dot(base_in_world.actionInverse, -Js.take(facts.controlled, axis=1), out=T[:6])
         T.setflags(write=False)
         return T
 
@@ -269,6 +273,7 @@ class _Facts(NamedTuple):
     controlled: np.ndarray  # (nc,) controlled_v(robot)
     selection: np.ndarray  # (nv, nc) _selection(robot)
     base_frame: int  # the JOINT frame of the free flyer (joint 1): its placement is oMi[1]
+    soles: dict[str, int]  # foot -> frame index of its sole
 
 
 _LAST: list[_Facts] = []  # the facts of the robot last built a state (a loop has one robot)
@@ -286,6 +291,7 @@ def _facts(robot: RobotModel) -> _Facts:
         controlled_v(robot),
         _selection(robot),
         robot.model.getFrameId(robot.model.names[1], pin.JOINT),
+        {foot: frame_index(robot, spec.frame) for foot, spec in robot.profile.feet.items()},
     )
     _LAST[:] = [facts]
     return facts

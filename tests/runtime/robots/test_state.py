@@ -119,18 +119,21 @@ def test_placements_and_jacobians_on_a_borrowed_data_are_those_of_a_fresh_one(ro
 
 
 @pytest.mark.parametrize("foot", ["left", "right"])
-def test_base_map_is_the_adjoint_formula_bit_for_bit(robot, foot):
-    """K = −Ad(base⁻¹·sole)·J_sc with the base read through its JOINT frame: the bits of the
-    formula on data.oMi[1], and T's other rows the selection of the controlled joints."""
+def test_base_map_is_the_adjoint_formula(robot, foot):
+    """K = −Ad(oMb⁻¹)·J^W_sc (world axes, the base read through its JOINT frame) bit for bit,
+    which is −J_sb⁻¹ J_sc = −Ad(base⁻¹·sole)·J_sc in the sole's axes to rounding; T's other rows
+    are the selection of the controlled joints."""
     rng = np.random.default_rng(11)
     for _ in range(20):
         q = random_configuration(robot, rng)
         state = KinematicState(robot, q, foot)
-        sole = robot.profile.feet[foot].frame
-        Js = pin.getFrameJacobian(robot.model, state.data, robot.frame_id(sole), pin.LOCAL)
-        A = (state.data.oMi[1].inverse() * state.placement(sole)).action
-        K = (-A).dot(Js[:, state.controlled_v])
+        sole = robot.frame_id(robot.profile.feet[foot].frame)
+        Jw = pin.getFrameJacobian(robot.model, state.data, sole, pin.WORLD)
+        K = state.data.oMi[1].actionInverse.dot(-Jw[:, state.controlled_v])
         assert state.base_map.tobytes() == K.tobytes()
+        Js = pin.getFrameJacobian(robot.model, state.data, sole, pin.LOCAL)
+        A = (state.data.oMi[1].inverse() * state.placement(robot.profile.feet[foot].frame)).action
+        np.testing.assert_allclose(state.base_map, (-A).dot(Js[:, state.controlled_v]), atol=1e-13)
         T = state._velocity_map
         assert not T.flags.writeable
         expected = np.zeros((robot.nv, 30))

@@ -272,4 +272,4 @@ def test_ndarray_dot_rounds_as_matmul_for_the_tasks_products():
         Jf, T = rng.normal(size=(6, 38)), rng.normal(size=(38, 30))
         assert (Jf @ T).tobytes() == Jf.dot(T).tobytes()  # support_fixed
         A, B = np.asfortranarray(rng.normal(size=(6, 6))), rng.normal(size=(6, 30))
-        assert (-A @ B).tobytes() == (-A).dot(B).tobytes()  # base_map
+        assert (A @ -B).tobytes() == A.dot(-B).tobytes()  # base_map
