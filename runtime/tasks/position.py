@@ -35,9 +35,10 @@ __all__ = ["Position", "object_in_frame"]
 
 
 def object_in_frame(state: KinematicState, frame: str, p_world: np.ndarray) -> np.ndarray:
-    """ᶠp_o (3,): a world point expressed in a frame, ``Rᵀ(p_o − p_f)``, m."""
+    """ᶠp_o (3,): a world point expressed in a frame, ``Rᵀ(p_o − p_f)``, m (written
+    (p_o − p_f)ᵀR: one product on the arrays as they are; ``p_world`` may be any sequence)."""
     R, p = state.pose(frame)
-    return R.T.dot(np.asarray(p_world, dtype=float) - p)
+    return (p_world - p).dot(R)
 
 
 @register
@@ -73,16 +74,21 @@ class Position(Task):
     def _target(self, world: TaskWorld) -> np.ndarray:
         if self._point is not None:
             return self._point
-        p = np.asarray(world.object_position(str(self.target)), dtype=float)
-        if p.shape != (3,):
-            raise TaskError(f"position({self.frame}, {self.target}): estimate has shape {p.shape}")
+        p = world.object_position(self.target)
+        if type(p) is not np.ndarray or p.dtype != np.float64 or p.shape != (3,):
+            p = np.asarray(p, dtype=float)  # checked: not the estimate's float (3,) as it comes
+            if p.shape != (3,):
+                raise TaskError(
+                    f"position({self.frame}, {self.target}): estimate has shape {p.shape}"
+                )
         return p
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
         p_o = self._target(world)
-        if self._in_gripper:
-            return -object_in_frame(state, self._frame, p_o)
-        return state.position(self._frame) - p_o
+        if self._in_gripper:  # −ʳʰp_o = (p − p_o)ᵀR: object_in_frame negated, exactly
+            R, p = state.pose(self._frame)
+            return (p - p_o).dot(R)
+        return state.pose(self._frame)[1] - p_o
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
         return self.evaluate(state, world)[1]

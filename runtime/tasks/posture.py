@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from runtime.robots.state import KinematicState, group_columns
+from runtime.robots.state import KinematicState, group_columns, group_q_selector
 from runtime.tasks.base import Task, as_vector, check_name, register
 from runtime.tasks.world import TaskWorld
 
@@ -30,6 +30,7 @@ class Posture(Task):
     _cols: np.ndarray = field(init=False, repr=False, compare=False)
     _target: np.ndarray = field(init=False, repr=False, compare=False)
     _J: np.ndarray = field(init=False, repr=False, compare=False)
+    _q: slice | np.ndarray = field(init=False, repr=False, compare=False)  # the group's q_g in q
 
     def __post_init__(self) -> None:
         check_name("joint group", self.group, self.robot.profile.joint_groups)
@@ -42,13 +43,20 @@ class Posture(Task):
             self, "_target", as_vector(f"posture({self.group}) target", self.target, cols.size)
         )
         object.__setattr__(self, "_J", J)
+        object.__setattr__(self, "_q", group_q_selector(self.robot, self.group))
 
     @property
     def dim(self) -> int:
         return int(self._cols.size)
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        return state.group_positions(self.group) - self._target
+        return state.q[self._q] - self._target  # state.group_positions(group), its selector kept
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        return self._J
+
+    def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
+        return state.q[self._q] - self._target, self._J  # error, jacobian: two calls fewer
+
+    def jacobian_at(self, state: KinematicState, world: TaskWorld, error: np.ndarray) -> np.ndarray:
         return self._J

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runtime.robots.state import KinematicState, group_columns
+from runtime.robots.state import KinematicState, group_columns, group_q_selector
 from runtime.tasks.base import Task, TaskError, negated_gain, register
 from runtime.tasks.world import TaskWorld
 
@@ -31,6 +31,7 @@ class Walk(Task):
     kind = "walk"
     plan: str
     _J: np.ndarray = field(init=False, repr=False, compare=False)
+    _q: slice | np.ndarray = field(init=False, repr=False, compare=False)  # q_leg's place in q
     # the last leg reference checked and its arrays: error and reference read the same one
     _checked: list[object] = field(init=False, repr=False, compare=False)
 
@@ -40,6 +41,7 @@ class Walk(Task):
         J[np.arange(cols.size), cols] = 1.0
         J.setflags(write=False)
         object.__setattr__(self, "_J", J)
+        object.__setattr__(self, "_q", group_q_selector(self.robot, LEGS_GROUP))
         object.__setattr__(self, "_checked", [None, None, None])
 
     @property
@@ -62,10 +64,15 @@ class Walk(Task):
         return q, qd
 
     def error(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
-        q_ref, _ = self._leg_reference(world)
-        return state.group_positions(LEGS_GROUP) - q_ref
+        return state.q[self._q] - self._leg_reference(world)[0]  # q_leg: group_positions(legs)
 
     def jacobian(self, state: KinematicState, world: TaskWorld) -> np.ndarray:
+        return self._J
+
+    def evaluate(self, state: KinematicState, world: TaskWorld) -> tuple[np.ndarray, np.ndarray]:
+        return self.error(state, world), self._J
+
+    def jacobian_at(self, state: KinematicState, world: TaskWorld, error: np.ndarray) -> np.ndarray:
         return self._J
 
     def reference(

@@ -265,7 +265,7 @@ def test_ndarray_dot_rounds_as_matmul_for_the_tasks_products():
         assert (S @ J6[3:]).tobytes() == S.dot(J6[3:]).tobytes()  # position, grip frame
         R = pin.SE3.Random().rotation  # column-major, as placements give it
         p, a = rng.normal(size=3), rng.normal(size=3)
-        assert (R.T @ p).tobytes() == R.T.dot(p).tobytes()  # object_in_frame
+        assert (p @ R).tobytes() == p.dot(R).tobytes()  # object_in_frame, position
         Sz = pin.skew(R[:, 2])
         assert (Sz @ a).tobytes() == Sz.dot(a).tobytes()  # vertical: z_rh × a
         assert float(a @ R[:, 1]) == float(a.dot(R[:, 1]))
