@@ -214,7 +214,7 @@ class KinematicState:
         key = (frame, reference)
         J = self._jac.get(key)
         if J is None:
-            J = self.support_fixed(self._full_jacobian(frame, reference))
+            J = self._full_jacobian(frame, reference).dot(self._velocity_map)  # support_fixed
             J.setflags(write=False)
             self._jac[key] = J
         return J
