@@ -184,7 +184,8 @@ class KinematicState:
 
         ``K = −J_sb⁻¹ J_sc`` where ``J_sb``, the sole's base block, is the adjoint of the
         base-to-sole transform, so its inverse is the adjoint of the sole-to-base one. A
-        read-only view of the first rows of :attr:`_velocity_map`, where it is computed.
+        read-only view of the first rows of :attr:`_velocity_map`, where it is computed (in
+        world axes, where the base-to-sole transform drops out).
         """
         return self._velocity_map[:6]
 

@@ -267,7 +267,9 @@ def test_ndarray_dot_rounds_as_matmul_for_the_tasks_products():
         p, a = rng.normal(size=3), rng.normal(size=3)
         assert (p @ R).tobytes() == p.dot(R).tobytes()  # object_in_frame, position
         Sz = pin.skew(R[:, 2])
-        assert (Sz @ a).tobytes() == Sz.dot(a).tobytes()  # vertical: z_rh × a
+        assert (Sz @ a).tobytes() == Sz.dot(a).tobytes()  # vertical_reference: z_rh × a
+        C = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+        assert (R @ C @ J6[3:]).tobytes() == R.dot(C).dot(J6[3:]).tobytes()  # vertical's J
         assert float(a @ R[:, 1]) == float(a.dot(R[:, 1]))
         Jf, T = rng.normal(size=(6, 38)), rng.normal(size=(38, 30))
         assert (Jf @ T).tobytes() == Jf.dot(T).tobytes()  # support_fixed
