@@ -38,6 +38,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from runtime.perception import kalman_kernel, stereo_kernel
 from runtime.perception.deferred import construct, deferred_key
 from runtime.perception.detection import Detection
 from runtime.perception.errors import PerceptionError
@@ -54,7 +55,6 @@ from runtime.perception.stereo import (
     covariance_function,
     triangulate,
 )
-from runtime.perception.stereo_kernel import prepare_kernel
 from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
 
 __all__ = ["Perception", "Views"]
@@ -105,7 +105,9 @@ class Perception(ABC):
         self._last_capture = -math.inf
         self._delivered: float | None = None
         self.counts = FrameCounts(names)  # for the summary
-        prepare_kernel()  # the compiled triangulation loaded now, not at the first camera tick
+        # the compiled triangulation and Kalman update loaded now, not at the first camera tick
+        stereo_kernel.prepare_kernel()
+        kalman_kernel.prepare_kernel()
 
     # --- what a subclass provides ----------------------------------------------------------
     @abstractmethod

@@ -39,9 +39,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runtime.perception import small_linalg
 from runtime.perception.deferred import construct, deferred_key
 from runtime.perception.kalman import GaussianState
+from runtime.perception.kalman_kernel import joseph_update
 from runtime.perception.pinhole import CameraView
 
 __all__ = ["HELD_OUTCOMES", "HeldConfig", "HeldObject", "Pose"]
@@ -52,6 +52,7 @@ Pose = tuple[np.ndarray, np.ndarray]  # (rotation (3, 3), position (3,)) of the 
 
 _EYE3 = np.eye(3)
 _EYE3.setflags(write=False)
+_H_POINT = np.eye(3)  # H = I of a stereo point (writable: the kernel's one signature)
 
 
 @dataclass(frozen=True)
@@ -171,7 +172,7 @@ class HeldObject:
             return self._count(pose)
         Rg, o = pose
         nu = Rg.T @ (z - o) - self.p_g  # z_g − p_g
-        return self._update(t, nu, _EYE3, Rg.T @ R @ Rg, self.config.gate_d2_point)
+        return self._update(t, nu, _H_POINT, Rg.T @ R @ Rg, self.config.gate_d2_point)
 
     def pixel(self, t: float, view: CameraView, uv: np.ndarray, sigma_px: float, r: float) -> str:
         """The image point uv (2,) (px) of the sphere of radius ``r`` (m) in ``view`` alone."""
@@ -193,17 +194,14 @@ class HeldObject:
         return "no_pose" if pose is None else pose
 
     def _update(self, t: float, nu: np.ndarray, H: np.ndarray, R: np.ndarray, gate: float) -> str:
-        """Kalman update of p_g (Joseph form) with innovation ν (k,), Jacobian H (k, 3) and
-        noise R (k, k), gated at d² = νᵀS⁻¹ν > ``gate``."""
-        P = self._grown(t)
-        S = H @ P @ H.T + R
-        if float(nu @ small_linalg.solve(S, nu)) > gate:
+        """Kalman update of p_g (Joseph form, :func:`~runtime.perception.kalman_kernel.
+        joseph_update`) with innovation ν (k,), Jacobian H (k, 3) and noise R (k, k), gated at
+        d² = νᵀS⁻¹ν > ``gate``."""
+        out = joseph_update(self._grown(t), H, R, nu, gate)  # (d², K ν, P⁺) compiled
+        if float(out[0]) > gate:
             return self._count("gated")
-        K = small_linalg.solve(S, H @ P).T  # (3, k); S symmetric
-        IKH = np.eye(3) - K @ H
-        P_new = IKH @ P @ IKH.T + K @ R @ K.T
-        self.p_g = self.p_g + K @ nu
-        self.P_g, self._t = 0.5 * (P_new + P_new.T), max(t, self._t)
+        self.p_g = self.p_g + out[1:4]
+        self.P_g, self._t = out[4:].reshape(3, 3), max(t, self._t)
         self.last_seen = max(self.last_seen, t)
         return self._count("stereo" if H.shape[0] == 3 else "monocular")
 

@@ -26,10 +26,11 @@ the object was going instead of extrapolating a velocity, perhaps a biased one, 
 
 which tends to the constant-velocity model as τ → ∞; its stationary speed is √(qτ/2) per axis.
 
-Measurement z = p + w, w ~ N(0, R) (H = [I 0]), with R the
-triangulation covariance. Update in Joseph form, P⁺ = (I − KH)P(I − KH)ᵀ + KRKᵀ, which stays
-symmetric positive definite. The innovation ν = z − Hx̂ and its covariance S = HPHᵀ + R give the
-squared Mahalanobis distance d² = νᵀS⁻¹ν used for gating (χ² with 3 degrees of freedom).
+Measurement z = p + w, w ~ N(0, R) (H = [I 0]), with R the triangulation covariance. Update
+in Joseph form, P⁺ = (I − KH)P(I − KH)ᵀ + KRKᵀ, which stays symmetric positive definite,
+compiled with its gate (:mod:`runtime.perception.kalman_kernel`). The innovation ν = z − Hx̂ and
+its covariance S = HPHᵀ + R give the squared Mahalanobis distance d² = νᵀS⁻¹ν
+used for gating (χ² with 3 degrees of freedom).
 """
 
 from __future__ import annotations
@@ -42,10 +43,12 @@ import numpy as np
 from runtime.perception import small_linalg
 from runtime.perception.deferred import construct, deferrable, deferred_key
 from runtime.perception.errors import PerceptionError
+from runtime.perception.kalman_kernel import joseph_update
 
 __all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
 
 _I3 = np.eye(3)
+_H = np.eye(3, 6)  # (3, 6) H = [I 0]: the position measured (writable: the kernel's signature)
 _MEMO_SIZE = 256  # distinct dt whose F(dt), Q(dt) a model keeps
 
 
@@ -185,18 +188,21 @@ class ConstantVelocityModel:
         return Innovation(nu, S, float(nu @ small_linalg.solve(S, nu)))
 
     @staticmethod
-    def update(
-        s: GaussianState, z: np.ndarray, R: np.ndarray, innovation: Innovation | None = None
-    ) -> GaussianState:
-        """Posterior after a position measurement z (3,) with covariance R (3, 3); with the
-        ``innovation`` of z against s already computed (:meth:`innovation`), its ν and S."""
-        if innovation is None:
-            nu = z - s.x[:3]
-            S = s.P[:3, :3] + R
-        else:
-            nu, S = innovation.nu, innovation.S
-        K = small_linalg.solve(S, s.P[:3, :]).T  # (6, 3) = P Hᵀ S⁻¹
-        IKH = np.eye(6)
-        IKH[:, :3] -= K
-        P = IKH @ s.P @ IKH.T + K @ R @ K.T
-        return GaussianState(s.t, s.x + K @ nu, 0.5 * (P + P.T))
+    def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:
+        """Posterior after a position measurement z (3,) with covariance R (3, 3)."""
+        post = ConstantVelocityModel.gated_update(s, z, R, math.inf)[1]
+        assert post is not None  # no gate: always updated
+        return post
+
+    @staticmethod
+    def gated_update(
+        s: GaussianState, z: np.ndarray, R: np.ndarray, gate: float
+    ) -> tuple[float, GaussianState | None]:
+        """(d² = νᵀS⁻¹ν of z (3,), R (3, 3) against s, the posterior or None when d² > ``gate``):
+        the innovation and the Joseph update in one compiled call
+        (:func:`runtime.perception.kalman_kernel.joseph_update`, H = [I 0])."""
+        out = joseph_update(s.P, _H, np.ascontiguousarray(R, dtype=float), z - s.x[:3], gate)
+        d2 = float(out[0])
+        if d2 > gate:
+            return d2, None
+        return d2, GaussianState(s.t, s.x + out[1:7], out[7:].reshape(6, 6))

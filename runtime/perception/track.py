@@ -206,12 +206,11 @@ class ObjectTrack:
             return self._restart(m, "init")
         pred = self.model.predict_to(s.filter, m.t)
         R = m.covariance_near(pred.x[:3])
-        innovation = self.model.innovation(pred, m.z, R)
-        if innovation.d2 > c.gate_d2:
+        post = self.model.gated_update(pred, m.z, R, c.gate_d2)[1]
+        if post is None:  # d² above the gate
             if s.rejections + 1 >= c.max_rejections:
                 return self._restart(m, "reinit")
             return _Entry(m, _State(pred, True, s.last_seen, s.rejections + 1), "gated")
-        post = self.model.update(pred, m.z, R, innovation)
         return _Entry(m, _State(post, True, m.t, 0), "accepted")
 
     def _restart(self, m: Measurement, outcome: str) -> _Entry:

@@ -152,12 +152,15 @@ def test_a_prediction_computes_its_covariance_when_first_read():
     assert got.P is got.P and "P" in vars(got)
 
 
-def test_update_with_its_innovation_is_the_same_update():
-    """update(..., innovation) reuses ν and S of innovation(): the same posterior, bit for bit."""
+def test_gated_update_is_the_update_below_the_gate_and_none_above():
+    """gated_update gives innovation()'s d² and, below the gate, update()'s posterior."""
     rng = np.random.default_rng(11)
     A = rng.normal(size=(6, 6))
     s = GaussianState(0.0, rng.normal(size=6), A @ A.T + np.eye(6))
     z, R = rng.normal(size=3), np.diag([0.01, 0.02, 0.03])
+    d2 = MODEL.innovation(s, z, R).d2
     plain = MODEL.update(s, z, R)
-    reused = MODEL.update(s, z, R, MODEL.innovation(s, z, R))
-    assert plain.x.tobytes() == reused.x.tobytes() and plain.P.tobytes() == reused.P.tobytes()
+    got, post = MODEL.gated_update(s, z, R, d2 * 1.01)
+    assert got == pytest.approx(d2, rel=1e-12) and post is not None
+    assert post.x.tobytes() == plain.x.tobytes() and post.P.tobytes() == plain.P.tobytes()
+    assert MODEL.gated_update(s, z, R, d2 * 0.99) == (pytest.approx(d2, rel=1e-12), None)
