@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cached_property
 
 import numpy as np
 
@@ -147,7 +147,6 @@ class CameraView:
     image: np.ndarray | None = None  # (h, w, 3) uint8 RGB
     K: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     K_inv: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
-    P: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 4) K [Rᵀ | −Rᵀc]
     _f_cx_cy: tuple[float, float, float] = field(init=False, repr=False, compare=False)  # K's
     # (15,) R row-major (9), position (3), f, cx, cy: the view as the compiled triangulation
     # (runtime.perception.stereo_kernel) takes it
@@ -173,12 +172,8 @@ class CameraView:
         object.__setattr__(self, "rotation", R)
         object.__setattr__(self, "position", p)
         K, K_inv = _intrinsics_and_inverse(self.spec)
-        extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
-        extrinsics[:, :3] = R.T
-        extrinsics[:, 3] = -R.T.dot(p)  # ndarray.dot: @'s BLAS products, the same bits
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "K_inv", K_inv)
-        object.__setattr__(self, "P", K.dot(extrinsics))
         object.__setattr__(self, "_f_cx_cy", _f_cx_cy(self.spec))
         object.__setattr__(self, "packed", np.concatenate((R.ravel(), p, self._f_cx_cy)))
 
@@ -189,6 +184,15 @@ class CameraView:
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
         """The world point ``p_world`` (3,) in the optical frame (3,): Rᵀ(p − c)."""
         return self.rotation.T.dot(np.asarray(p_world, dtype=float) - self.position)
+
+    @cached_property
+    def P(self) -> np.ndarray:  # noqa: N802 (the matrix's name)
+        """P (3, 4) = K [Rᵀ | −Rᵀc], made when first read (the compiled triangulation takes
+        :attr:`packed`; a frame's views never need it)."""
+        extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
+        extrinsics[:, :3] = self.rotation.T
+        extrinsics[:, 3] = -self.rotation.T.dot(self.position)  # ndarray.dot: @'s BLAS products
+        return self.K.dot(extrinsics)
 
     def projection_matrix(self) -> np.ndarray:
         """P (3, 4) = K [Rᵀ | −Rᵀc]: homogeneous world point -> homogeneous pixel."""
