@@ -319,6 +319,10 @@ class Perception(ABC):
 
     # --- the shared pipeline ---------------------------------------------------------------
     def _ordered(self, views: Views) -> tuple[CameraView, ...]:
+        if isinstance(views, list | tuple):  # the usual call, in order: no Mapping ABC check
+            ordered = tuple(views)
+            if tuple([v.name for v in ordered]) == self.cameras:
+                return ordered
         by_name = dict(views) if isinstance(views, Mapping) else {v.name: v for v in views}
         missing = [c for c in self.cameras if c not in by_name]
         if missing:

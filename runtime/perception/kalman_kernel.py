@@ -5,7 +5,7 @@ innovation ν = z − h(x) (k,) (Bar-Shalom, Li and Kirubarajan, *Estimation wit
 Tracking and Navigation*, §5.2):
 
     S = H P Hᵀ + R,   d² = νᵀS⁻¹ν   (the gate: χ²ₖ),
-    K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ   (S symmetric),
+    K = P Hᵀ S⁻¹ = (S⁻¹ H P)ᵀ   (S symmetric; S⁻¹ν and S⁻¹HP from one solve),
     x⁺ = x + K ν,   P⁺ = (I − K H) P (I − K H)ᵀ + K R Kᵀ   (Joseph form, then symmetrised),
 
 the solves by LAPACK ``gesv`` (``np.linalg.solve``) and the products by BLAS (``np.dot``), as
@@ -39,15 +39,19 @@ def joseph_update(
 ) -> np.ndarray:  # pragma: no cover - compiled
     """(d², K ν (n,), P⁺ (n², row-major)) in one array (1 + n + n²,); only d² (the rest NaN)
     when d² > ``gate``."""
-    n = P.shape[0]
+    n, k = P.shape[0], nu.size
     out = np.full(1 + n + n * n, np.nan)
-    PHt = np.dot(P, H.T)  # (n, k)
-    S = np.dot(H, PHt) + R  # (k, k)
-    d2 = np.dot(nu, np.linalg.solve(S, nu))
+    HP = np.dot(H, P)  # (k, n)
+    S = np.dot(HP, H.T) + R  # (k, k)
+    rhs = np.empty((k, n + 1))  # [H P | ν]: S⁻¹ν and S⁻¹HP = Kᵀ from one LAPACK solve
+    rhs[:, :n] = HP
+    rhs[:, n] = nu
+    solved = np.linalg.solve(S, rhs)  # (k, n + 1)
+    d2 = np.dot(nu, np.ascontiguousarray(solved[:, n]))
     out[0] = d2
     if d2 > gate:
         return out
-    K = np.linalg.solve(S, np.ascontiguousarray(PHt.T)).T  # (n, k)
+    K = np.ascontiguousarray(solved[:, :n].T)  # (n, k) = P Hᵀ S⁻¹ (P, S symmetric)
     IKH = np.eye(n) - np.dot(K, H)  # (n, n)
     P_new = np.dot(np.dot(IKH, P), IKH.T) + np.dot(np.dot(K, R), K.T)
     out[1 : 1 + n] = np.dot(K, nu)

@@ -125,10 +125,17 @@ def _intrinsics_and_inverse(spec: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
 
 
 @cache
-def _f_cx_cy(spec: CameraSpec) -> tuple[float, float, float]:
-    """K's f, cx, cy (px) as Python floats (K[0, 0], K[0, 2], K[1, 2])."""
-    K = _intrinsics_and_inverse(spec)[0]
-    return float(K[0, 0]), float(K[0, 2]), float(K[1, 2])
+def _camera_constants(
+    spec: CameraSpec,
+) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float], np.ndarray]:
+    """K, K⁻¹ (3, 3), K's f, cx, cy (px) as Python floats (K[0, 0], K[0, 2], K[1, 2]) and as
+    an array (3,) (the tail of :attr:`CameraView.packed`): what every view of a camera shares,
+    looked up once per view."""
+    K, K_inv = _intrinsics_and_inverse(spec)
+    f_cx_cy = float(K[0, 0]), float(K[0, 2]), float(K[1, 2])
+    tail = np.array(f_cx_cy)
+    tail.setflags(write=False)
+    return K, K_inv, f_cx_cy, tail
 
 
 @dataclass(frozen=True)
@@ -171,11 +178,11 @@ class CameraView:
                 )
         object.__setattr__(self, "rotation", R)
         object.__setattr__(self, "position", p)
-        K, K_inv = _intrinsics_and_inverse(self.spec)
+        K, K_inv, f_cx_cy, tail = _camera_constants(self.spec)
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "K_inv", K_inv)
-        object.__setattr__(self, "_f_cx_cy", _f_cx_cy(self.spec))
-        object.__setattr__(self, "packed", np.concatenate((R.ravel(), p, self._f_cx_cy)))
+        object.__setattr__(self, "_f_cx_cy", f_cx_cy)
+        object.__setattr__(self, "packed", np.concatenate((R.ravel(), p, tail)))
 
     @property
     def focal_px(self) -> float:
