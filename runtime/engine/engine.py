@@ -244,9 +244,8 @@ class Engine:
             for obj in self.plan.objects:
                 key = (gripper, obj.name)
                 now = self.sim.holding(gripper, obj.name)
-                if now:
-                    M = state.placement(spec.frame)
-                    perception.hold(obj.name, gripper, t, (M.rotation, M.translation))
+                if now:  # the tick's read-only pose arrays (kept by the held object as they are)
+                    perception.hold(obj.name, gripper, t, state.pose(spec.frame))
                 if now != self.grippers_held.get(key, False):
                     self.grippers_held[key] = now
                     if not now:

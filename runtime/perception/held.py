@@ -103,9 +103,14 @@ class HeldObject:
 
     # --- the hand's motion -------------------------------------------------------------------
     def carry(self, t: float, pose: Pose) -> None:
-        """The gripper's world pose at control time ``t`` (s)."""
+        """The gripper's world pose at control time ``t`` (s); read-only arrays (a
+        :meth:`~runtime.robots.state.KinematicState.pose`) are kept as they are, writable ones
+        copied."""
         self._times.append(t)
-        self._poses.append((np.array(pose[0], dtype=float), np.array(pose[1], dtype=float)))
+        R, o = pose
+        if R.flags.writeable or o.flags.writeable:  # the caller may write them later
+            R, o = np.array(R, dtype=float), np.array(o, dtype=float)
+        self._poses.append((R, o))
         cut = bisect.bisect_left(self._times, t - self.config.history) - 1
         if cut > 0:
             del self._times[:cut], self._poses[:cut]
