@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, cached_property
 
 import numpy as np
 
@@ -125,10 +125,17 @@ def _intrinsics_and_inverse(spec: CameraSpec) -> tuple[np.ndarray, np.ndarray]:
 
 
 @cache
-def _f_cx_cy(spec: CameraSpec) -> tuple[float, float, float]:
-    """K's f, cx, cy (px) as Python floats (K[0, 0], K[0, 2], K[1, 2])."""
-    K = _intrinsics_and_inverse(spec)[0]
-    return float(K[0, 0]), float(K[0, 2]), float(K[1, 2])
+def _camera_constants(
+    spec: CameraSpec,
+) -> tuple[np.ndarray, np.ndarray, tuple[float, float, float], np.ndarray]:
+    """K, K⁻¹ (3, 3), K's f, cx, cy (px) as Python floats (K[0, 0], K[0, 2], K[1, 2]) and as
+    an array (3,) (the tail of :attr:`CameraView.packed`): what every view of a camera shares,
+    looked up once per view."""
+    K, K_inv = _intrinsics_and_inverse(spec)
+    f_cx_cy = float(K[0, 0]), float(K[0, 2]), float(K[1, 2])
+    tail = np.array(f_cx_cy)
+    tail.setflags(write=False)
+    return K, K_inv, f_cx_cy, tail
 
 
 @dataclass(frozen=True)
@@ -147,7 +154,6 @@ class CameraView:
     image: np.ndarray | None = None  # (h, w, 3) uint8 RGB
     K: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
     K_inv: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 3)
-    P: np.ndarray = field(init=False, repr=False, compare=False)  # (3, 4) K [Rᵀ | −Rᵀc]
     _f_cx_cy: tuple[float, float, float] = field(init=False, repr=False, compare=False)  # K's
     # (15,) R row-major (9), position (3), f, cx, cy: the view as the compiled triangulation
     # (runtime.perception.stereo_kernel) takes it
@@ -172,15 +178,11 @@ class CameraView:
                 )
         object.__setattr__(self, "rotation", R)
         object.__setattr__(self, "position", p)
-        K, K_inv = _intrinsics_and_inverse(self.spec)
-        extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
-        extrinsics[:, :3] = R.T
-        extrinsics[:, 3] = -R.T.dot(p)  # ndarray.dot: @'s BLAS products, the same bits
+        K, K_inv, f_cx_cy, tail = _camera_constants(self.spec)
         object.__setattr__(self, "K", K)
         object.__setattr__(self, "K_inv", K_inv)
-        object.__setattr__(self, "P", K.dot(extrinsics))
-        object.__setattr__(self, "_f_cx_cy", _f_cx_cy(self.spec))
-        object.__setattr__(self, "packed", np.concatenate((R.ravel(), p, self._f_cx_cy)))
+        object.__setattr__(self, "_f_cx_cy", f_cx_cy)
+        object.__setattr__(self, "packed", np.concatenate((R.ravel(), p, tail)))
 
     @property
     def focal_px(self) -> float:
@@ -189,6 +191,15 @@ class CameraView:
     def to_camera(self, p_world: np.ndarray) -> np.ndarray:
         """The world point ``p_world`` (3,) in the optical frame (3,): Rᵀ(p − c)."""
         return self.rotation.T.dot(np.asarray(p_world, dtype=float) - self.position)
+
+    @cached_property
+    def P(self) -> np.ndarray:  # noqa: N802 (the matrix's name)
+        """P (3, 4) = K [Rᵀ | −Rᵀc], made when first read (the compiled triangulation takes
+        :attr:`packed`; a frame's views never need it)."""
+        extrinsics = np.empty((3, 4))  # [Rᵀ | −Rᵀc]
+        extrinsics[:, :3] = self.rotation.T
+        extrinsics[:, 3] = -self.rotation.T.dot(self.position)  # ndarray.dot: @'s BLAS products
+        return self.K.dot(extrinsics)
 
     def projection_matrix(self) -> np.ndarray:
         """P (3, 4) = K [Rᵀ | −Rᵀc]: homogeneous world point -> homogeneous pixel."""
