@@ -22,6 +22,10 @@ operations in the same order as the per-tick code did, so the values are the sam
   (u, v) = (cx + f·X/Z, cy + f·Y/Z); NaN when Z ≤ 1 mm or (u, v) is far outside the image
   (u ∉ [−w, 2w] or v ∉ [−h, 2h]).
 
+* ``zmp`` (N, 3) m of a kinematic run: the ZMP the motion needs, from the inverse dynamics at
+  each row's (q, v, a) (:func:`runtime.sim.kinematic.needed_zmp`, row by row: the same call the
+  tick made). It costs ~15 µs a row (RNEA), paid when the log is read or saved, not in the tick.
+
 * ``object/<name>/in/<frame>`` (N, 3) m: an estimate p in a gripper frame of placement
   (R, o): Rᵀ(p − o), as :meth:`ObjectEstimate.position_in
   <runtime.perception.estimate.ObjectEstimate.position_in>` computes it.
@@ -36,10 +40,20 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+import pinocchio as pin
 
 from runtime.sim.cameras import OPTICAL_TO_MUJOCO
+from runtime.sim.kinematic import needed_zmp
 
-__all__ = ["Pinhole", "base_from_q", "in_frame", "optical_rotations", "project", "quaternion_of"]
+__all__ = [
+    "Pinhole",
+    "base_from_q",
+    "in_frame",
+    "kinematic_zmp",
+    "optical_rotations",
+    "project",
+    "quaternion_of",
+]
 
 
 @dataclass(frozen=True)
@@ -130,4 +144,15 @@ def project(pinhole: Pinhole, xmat: np.ndarray, position: np.ndarray, p: np.ndar
     out = np.full((len(p), 2), np.nan)
     out[seen, 0] = u[seen]
     out[seen, 1] = v[seen]
+    return out
+
+
+def kinematic_zmp(
+    model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, a: np.ndarray
+) -> np.ndarray:
+    """The ZMPs (N, 3) m a kinematic motion needs at the rows (q (N, nq), v (N, nv), a (N, nv)),
+    each as :func:`~runtime.sim.kinematic.needed_zmp` computes it (``data``: RNEA's workspace)."""
+    out = np.empty((len(q), 3))
+    for n in range(len(q)):
+        out[n] = needed_zmp(model, data, q[n], v[n], a[n])
     return out

@@ -7,13 +7,15 @@ per camera the measured image point (written at the tick its frame reached the f
 estimate projected in the real camera; the solver's and the tick's wall times.
 
 A tick gathers only the row's *raw* values (:meth:`LogRow.values`): ``base`` is derived from
-``q``, each ``pixel_estimate/<camera>/<object>`` from the cameras' MuJoCo frames and each
-``object/<name>/in/<gripper frame>`` from the gripper's placement (kept in private channels, not
-saved) and the estimate, over all rows at once when the log is read or
-saved (:mod:`runtime.engine.derived`, :meth:`TickLog.derive <runtime.io.ticklog.TickLog.derive>`).
-The values go straight into the column buffers of the engine's ``log`` (a
-:class:`~runtime.io.ticklog.TickLog`, the recorder's: no dict); a listener (``on_tick``) gets
-the row as a dict.
+``q``, a kinematic run's ``zmp`` from ``q`` and the mode's velocity and acceleration (private
+channels: the inverse dynamics it needs costs ~15 µs, a third of the row; a dynamic run's ZMP,
+from the contact forces, is a raw value), each ``pixel_estimate/<camera>/<object>`` from the
+cameras' MuJoCo frames and each ``object/<name>/in/<gripper frame>`` from the gripper's
+placement (kept in private channels, not saved) and the estimate, over all rows at once when
+the log is read or saved (:mod:`runtime.engine.derived`,
+:meth:`TickLog.derive <runtime.io.ticklog.TickLog.derive>`). The values go straight into the
+column buffers of the engine's ``log`` (a :class:`~runtime.io.ticklog.TickLog`, the
+recorder's: no dict); a listener (``on_tick``) gets the row as a dict.
 """
 
 from __future__ import annotations
@@ -29,19 +31,24 @@ from runtime.engine import derived
 from runtime.io.ticklog import TickLog
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
+from runtime.sim.kinematic import KinematicMode
 from runtime.stack.controller import TickResult
 from runtime.walking.reference import LegReference
 
 if TYPE_CHECKING:
     from runtime.engine.engine import Engine
 
-__all__ = ["CAMERA_POSITIONS", "CAMERA_XMATS", "NAN2", "LogRow"]
+__all__ = ["CAMERA_POSITIONS", "CAMERA_XMATS", "KINEMATIC_A", "KINEMATIC_V", "NAN2", "LogRow"]
 
 SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
 # private channels (not saved): the MuJoCo frames of all cameras, (n_cam, 9) and (n_cam, 3) m,
 # as data.cam_xmat and data.cam_xpos hold them; each logged gripper's placement (4, 4)
 CAMERA_XMATS = "private/cameras/xmat"
 CAMERA_POSITIONS = "private/cameras/position"
+# private channels of a kinematic run: the velocity v and acceleration a (nv,) of its motion
+# (the finite differences of KinematicMode), with q the inputs of the ZMP it needs
+KINEMATIC_V = "private/kinematic/v"
+KINEMATIC_A = "private/kinematic/a"
 
 
 def gripper_channel(gripper: str) -> str:
@@ -112,12 +119,20 @@ class LogRow:
         }
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
+        mode = engine.sim.mode
+        self._kinematic = mode if isinstance(mode, KinematicMode) else None
         self.private = (CAMERA_XMATS, CAMERA_POSITIONS, *(gripper_channel(g) for g in grippers))
+        if self._kinematic is not None:
+            self.private += (KINEMATIC_V, KINEMATIC_A)
         self.names = self._raw_names()  # the order of values()
         # derived channel -> (its inputs, the function of their rows)
         self.derived: dict[str, tuple[tuple[str, ...], Callable[..., np.ndarray]]] = {
             "base": (("q",), derived.base_from_q)
         }
+        if self._kinematic is not None:
+            model = engine.robot.model
+            zmp = partial(derived.kinematic_zmp, model, model.createData())
+            self.derived["zmp"] = (("q", KINEMATIC_V, KINEMATIC_A), zmp)
         for names in self.object_channels:
             for g, channel in zip(grippers, names.in_grippers, strict=True):
                 self.derived[channel] = ((gripper_channel(g), names.estimate), derived.in_frame)
@@ -129,6 +144,8 @@ class LogRow:
 
     def _raw_names(self) -> tuple[str, ...]:
         names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "support", "active"]
+        if self._kinematic is not None:
+            names.remove("zmp")  # derived
         names += ["velocity_scale", "solve_ms", "tick_ms"]
         names += [channel for _, channel, _ in self.error_channels]
         for o in self.object_channels:
@@ -181,13 +198,11 @@ class LogRow:
         """The raw values of the tick at ``t`` (s), in the order of :attr:`names`."""
         engine = self.engine
         sim = engine.sim
-        values = [
-            t,
-            sim.q,
-            engine.q_ref,
-            result.qdot,
-            sim.com(),
-            sim.zmp(),
+        values = [t, sim.q, engine.q_ref, result.qdot, sim.com()]
+        kinematic = self._kinematic
+        if kinematic is None:
+            values.append(sim.zmp())
+        values += [
             engine.c.zmp_reference(t),
             SUPPORT_CODES[gait.support],
             self._active(tuple(engine.stack)),
@@ -209,6 +224,8 @@ class LogRow:
         values += self._cameras  # copied by the log (values are not kept)
         for _, frame in self.grip_frames:
             values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
+        if kinematic is not None:
+            values += (kinematic.v, kinematic.a)  # new arrays each step, copied by the log
         return values
 
     def row(self, values: list[Any]) -> dict[str, Any]:

@@ -30,7 +30,7 @@ from runtime.sim.hand import HandPath
 from runtime.sim.truth import FootContact
 from runtime.sim.world import World
 
-__all__ = ["KinematicMode"]
+__all__ = ["KinematicMode", "needed_zmp"]
 
 _BASE_AT_ORIGIN = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])  # position, quaternion (x, y, z, w)
 _BASE_AT_ORIGIN.setflags(write=False)
@@ -206,20 +206,27 @@ class KinematicMode:
 
     def zmp(self) -> np.ndarray:
         """The ZMP (3,) the commanded motion needs (see the module docstring)."""
-        model = self.world.robot.model
-        wrench = pin.rnea(model, self.pin_data, self.q, self.v, self.a)  # (nv,): [:6] base
-        base = pin.XYZQUATToSE3(self.q[:7])
-        R = base.rotation  # (3, 3), read once: every read is a new array
-        # f = R f_b, n = R n_b + p × f: the rotations with ndarray.dot (@'s BLAS product, the
-        # same bits), the cross product and the sum on floats as _cross and numpy make them
-        f0, f1, fz = R.dot(wrench[:3]).tolist()
-        if fz <= 1e-6:
-            return np.full(3, np.nan)
-        m0, m1, _ = R.dot(wrench[3:6]).tolist()
-        p0, p1, p2 = base.translation.tolist()
-        n0 = m0 + (p1 * fz - p2 * f1)
-        n1 = m1 + (p2 * f0 - p0 * fz)
-        return np.array([-n1 / fz, n0 / fz, 0.0])
+        return needed_zmp(self.world.robot.model, self.pin_data, self.q, self.v, self.a)
+
+
+def needed_zmp(
+    model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, a: np.ndarray
+) -> np.ndarray:
+    """The ZMP (3,) m on the floor that the motion (q, v, a) needs (see the module docstring),
+    NaN when the floor would have to pull (f_z ≤ 1e-6 N); ``data`` is RNEA's workspace."""
+    wrench = pin.rnea(model, data, q, v, a)  # (nv,): [:6] base
+    base = pin.XYZQUATToSE3(q[:7])
+    R = base.rotation  # (3, 3), read once: every read is a new array
+    # f = R f_b, n = R n_b + p × f: the rotations with ndarray.dot (@'s BLAS product, the
+    # same bits), the cross product and the sum on floats as np.cross makes them
+    f0, f1, fz = R.dot(wrench[:3]).tolist()
+    if fz <= 1e-6:
+        return np.full(3, np.nan)
+    m0, m1, _ = R.dot(wrench[3:6]).tolist()
+    p0, p1, p2 = base.translation.tolist()
+    n0 = m0 + (p1 * fz - p2 * f1)
+    n1 = m1 + (p2 * f0 - p0 * fz)
+    return np.array([-n1 / fz, n0 / fz, 0.0])
 
 
 class FingerCoupling:
@@ -255,10 +262,3 @@ def _q_indices(q_of_qpos: np.ndarray, addresses: np.ndarray) -> np.ndarray | Non
     if any(a not in where for a in distinct):
         return None
     return np.array([where[a] for a in distinct], dtype=int)
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a × b (3,) with ``np.cross``'s arithmetic (a₁b₂ − a₂b₁, ...), without its 50 µs overhead."""
-    a0, a1, a2 = a.tolist()
-    b0, b1, b2 = b.tolist()
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])

@@ -7,7 +7,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from runtime.engine.derived import Pinhole, base_from_q, in_frame, project, quaternion_of
+from runtime.engine.derived import (
+    Pinhole,
+    base_from_q,
+    in_frame,
+    kinematic_zmp,
+    project,
+    quaternion_of,
+)
 from runtime.sim.cameras import OPTICAL_TO_MUJOCO
 
 RNG = np.random.default_rng(3)
@@ -78,3 +85,26 @@ def test_project_is_the_per_tick_pinhole_with_its_nans():
 def test_pinhole_is_a_value():
     with pytest.raises(AttributeError):
         Pinhole(1.0, 0.0, 0.0, 1, 1).f = 2.0  # type: ignore[misc]
+
+
+def test_kinematic_zmp_is_the_per_tick_one_row_by_row():
+    """Each row is needed_zmp of that row's (q, v, a), bit for bit; NaN where the floor would
+    have to pull (the robot falling faster than gravity)."""
+    from runtime.robots.model import load_robot
+    from runtime.sim.kinematic import needed_zmp
+
+    robot = load_robot("talos")
+    model = robot.model
+    q = np.array(
+        [pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq)) for _ in range(20)]
+    )
+    q[:, :3] = RNG.normal(size=(20, 3))
+    v, a = RNG.normal(size=(2, 20, model.nv))
+    a[-1, :3] = 0.0
+    a[-1, 2] = -30.0  # downwards at 30 m/s², the base frame upright
+    q[-1, 3:7] = [0.0, 0.0, 0.0, 1.0]
+    v[-1] = 0.0
+    got = kinematic_zmp(model, model.createData(), q, v, a)
+    expected = [needed_zmp(model, robot.create_data(), *row) for row in zip(q, v, a, strict=True)]
+    assert got.tobytes() == np.array(expected).tobytes()
+    assert np.isnan(got[-1]).all() and np.isfinite(got[:-1]).all()

@@ -60,8 +60,9 @@ def runs(tmp_path_factory):
 
 def _per_tick(engine: Engine, row: dict) -> bool:
     """The derived channels of a row as the tick computed them: ``base`` from the base pose,
-    the estimate projected in the left camera (the listener runs before anything moves) and in
-    the right gripper's frame of the tick's kinematic state (the engine's Pinocchio data)."""
+    ``zmp`` the one the simulation's kinematic mode needs now, the estimate projected in the left
+    camera (the listener runs before anything moves) and in the right gripper's frame of the
+    tick's kinematic state (the engine's Pinocchio data)."""
     p = row["object/ball/estimate"]
     frame = engine.robot.profile.grippers["right_gripper"].frame
     M = engine._data.oMf[engine.robot.frame_id(frame)]
@@ -75,6 +76,7 @@ def _per_tick(engine: Engine, row: dict) -> bool:
     v = 0.5 * spec.height + spec.focal_px * Y / Z
     return (
         np.array_equal(row["base"], base)
+        and row["zmp"].tobytes() == engine.sim.zmp().tobytes()
         and row["pixel_estimate/left/ball"].tolist() == [u, v]
         and np.array_equal(row["object/ball/in/right_gripper"], in_gripper)
     )

@@ -7,7 +7,7 @@ import pytest
 from sim_helpers import grasp_point, half_sitting
 
 from runtime.sim import Simulation, sphere
-from runtime.sim.kinematic import FingerCoupling, _cross
+from runtime.sim.kinematic import FingerCoupling
 
 
 @pytest.fixture
@@ -191,13 +191,6 @@ def test_objects_move_with_their_hand_unrotated_and_at_rest(sim):
         assert not np.any(w.data.qvel[v : v + 6])
     w.move_object("ball", np.array([0.1, 0.2, 0.3]))
     assert w.object_position("ball").tolist() == [0.1, 0.2, 0.3]
-
-
-def test_cross_product_rounds_like_numpy():
-    rng = np.random.default_rng(1)
-    for _ in range(2000):
-        a, b = rng.normal(size=3) * 10.0 ** rng.uniform(-4, 4), rng.normal(size=3)
-        assert _cross(a, b).tobytes() == np.cross(a, b).tobytes()
 
 
 def test_world_q_is_the_joint_maps_conversion(sim):
