@@ -35,15 +35,34 @@ class HandPath:
     rate: np.ndarray  # (K, 3) rad/s
     phase: np.ndarray  # (K, 3) rad
     origin: np.ndarray = field(init=False, repr=False)  # (3,) start − Σ a ⊙ sin φ
+    # origin and the K terms (a, ω, φ) of each axis as Python floats, for position()
+    _floats: tuple[tuple[float, ...], ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         origin = self.start - (self.amplitude * np.sin(self.phase)).sum(axis=0)
         object.__setattr__(self, "origin", origin)  # x(t) = origin + Σ a ⊙ sin(ω t + φ)
+        terms = np.stack([self.amplitude, self.rate, self.phase], axis=2).reshape(-1, 9)
+        floats = (tuple(origin.tolist()), *(tuple(row) for row in terms.tolist()))
+        object.__setattr__(self, "_floats", floats)
 
     def position(self, t: float) -> np.ndarray:
-        """Hand position (3,) at time ``t`` (s), world frame (m)."""
-        # np.add.reduce over the terms: what ndarray.sum(axis=0) calls, without its wrapper
-        return self.origin + np.add.reduce(self.amplitude * np.sin(self.rate * t + self.phase), 0)
+        """Hand position (3,) at time ``t`` (s), world frame (m).
+
+        origin + Σ_k a_k ⊙ sin(ω_k t + φ_k) on Python floats (2 µs; numpy's calls on (K, 3)
+        arrays cost 7), in numpy's order: each product and sine as the ufuncs make them
+        (math.sin and np.sin give the same values here, tested), the terms summed first to
+        last as ``np.add.reduce(·, 0)`` does, then added to the origin."""
+        sin = math.sin
+        (o0, o1, o2), *terms = self._floats
+        if not terms:
+            return np.array([o0 + 0.0, o1 + 0.0, o2 + 0.0])  # an empty sum is 0.0
+        (a0, w0, p0, a1, w1, p1, a2, w2, p2), *rest = terms
+        s0, s1, s2 = a0 * sin(w0 * t + p0), a1 * sin(w1 * t + p1), a2 * sin(w2 * t + p2)
+        for a0, w0, p0, a1, w1, p1, a2, w2, p2 in rest:
+            s0 += a0 * sin(w0 * t + p0)
+            s1 += a1 * sin(w1 * t + p1)
+            s2 += a2 * sin(w2 * t + p2)
+        return np.array([o0 + s0, o1 + s1, o2 + s2])
 
     def velocity(self, t: float) -> np.ndarray:
         """Hand velocity (3,) at time ``t`` (s), m/s."""

@@ -55,3 +55,18 @@ def test_position_is_the_formula_bit_for_bit():
         terms = path.amplitude * np.sin(path.rate * t + path.phase)  # (K, 3)
         expected = path.origin + terms.sum(axis=0)
         assert path.position(float(t)).tobytes() == expected.tobytes()
+
+
+@pytest.mark.parametrize("terms", [3, 1, 0])
+def test_position_is_the_numpy_formula_bit_for_bit(terms):
+    """position() on floats gives the numbers of origin + Σ a ⊙ sin(ω t + φ) made with numpy
+    (np.sin, the terms summed by np.add.reduce), at many times, for K terms."""
+    rng = np.random.default_rng(terms)
+    path = hand_path(START, DriftSpec(0.02, 0.05), 3, "ball")
+    if terms != 3:
+        k = slice(0, terms)
+        path = type(path)(START, path.amplitude[k], path.rate[k], path.phase[k])
+    for t in [*rng.uniform(0.0, 1000.0, 20000).tolist(), 0.0, 0.005, 30.0]:
+        sines = path.amplitude * np.sin(path.rate * t + path.phase)
+        expected = path.origin + np.add.reduce(sines, 0)
+        assert path.position(t).tobytes() == expected.tobytes(), t
