@@ -69,6 +69,8 @@ class Engine:
         seed = plan.seed if options.seed is None else options.seed
         self._rng = np.random.default_rng([seed, 0xAC7])  # torque noise, apart from the rest
         f = options.faults
+        self._disturbed = bool(f.pushes or f.actuator_noise > 0.0)  # _disturb has work to do
+        self._end_time = options.max_time - 1e-9  # _judge's time limit (s)
         if (f.pushes or f.actuator_noise) and options.mode != "dynamic":
             raise EngineFault(
                 "push and actuator_noise faults need the dynamic mode: "
@@ -129,11 +131,18 @@ class Engine:
         solve_ms = 1e3 * (time.perf_counter() - solve_start)
         self.world.remember_errors(result.errors)
 
-        self.q_ref = (self.q_ref + self.dt * result.qdot).clip(*self.c.joint_range)  # np.clip's
+        # q_ref + dt·q̇ clipped to the joint range: np.clip's numbers (max with lo, then min with
+        # hi) in place on one new array, without ndarray.clip's Python wrapper (2 µs)
+        q_ref = result.qdot * self.dt
+        q_ref += self.q_ref
+        lo, hi = self.c.joint_range
+        self.q_ref = np.minimum(np.maximum(q_ref, lo, out=q_ref), hi, out=q_ref)
         self.qdot = result.qdot
         self.last_result = result
-        self._video(t)
-        self._disturb(t)
+        if self.options.video:
+            self._video(t)
+        if self._disturbed:
+            self._disturb(t)
         self.sim.step(
             self.q_ref,
             grippers=effects.grippers,
@@ -314,7 +323,7 @@ class Engine:
             self.outcome = effects.outcome
         elif self.sim.fell():
             self.outcome = Outcome("failure", f"the robot fell at t = {self.t:.2f} s")
-        elif self.t >= self.options.max_time - 1e-9:
+        elif self.k * self.dt >= self._end_time:  # self.t
             self.outcome = Outcome(
                 "failure", f"no rule ended the mission within {self.options.max_time:g} s"
             )

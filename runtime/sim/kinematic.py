@@ -140,7 +140,8 @@ class KinematicMode:
         if drivers is None or drivers != self._mimic_last:
             self._mimic.apply(w.qpos)
             self._mimic_last = drivers
-        held = {obj: (g, offset) for g, (obj, offset, _) in self.attached.items()}
+        attached = self.attached
+        held = {obj: (g, offset) for g, (obj, offset, _) in attached.items()} if attached else {}
         # placed unrotated and at rest once (reset); nothing here rotates them or sets a speed
         place = w.move_object if self._objects_placed else w.place_object
         self._objects_placed = True

@@ -197,12 +197,13 @@ class Simulation(CameraViews):
         rates = None
         if velocities is not None:
             rates = self._controlled(velocities, "velocities", self.controlled_v, self._nv)
-        for name, command in (grippers or {}).items():
-            self.open(name) if command == "open" else self.close(name)
+        if grippers:
+            for name, command in grippers.items():
+                self.open(name) if command == "open" else self.close(name)
         if not self.mode.feeds_forward:  # the kinematic mode applies references, not rates
             rates = None
         previous = None if rates is None else [d.reference for d in self.grippers.values()]
-        gripper_refs = np.array([d.advance(duration) for d in self.grippers.values()])
+        gripper_refs = [d.advance(duration) for d in self.grippers.values()]
         if support is None:
             support = self._measured_support()
         self.support = support
@@ -211,7 +212,8 @@ class Simulation(CameraViews):
             controlled = self.stabilizer.correct(self, controlled)
         actuated = np.concatenate([controlled, gripper_refs])
         if rates is not None:
-            rates = np.concatenate([rates, (gripper_refs - np.array(previous)) / duration])
+            change = np.array(gripper_refs) - np.array(previous)
+            rates = np.concatenate([rates, change / duration])
         if isinstance(self.mode, KinematicMode):
             self.mode.anchor(self.support_foot)
         self.t += self.mode.advance(actuated, rates, duration, self.t)
@@ -231,9 +233,11 @@ class Simulation(CameraViews):
     def _controlled(
         self, x: np.ndarray, label: str, full_idx: np.ndarray, full: int | None = None
     ) -> np.ndarray:
+        """``x`` of the controlled joints, checked: as it is (not copied: :meth:`step` and the
+        stabiliser only read it, and make new arrays), or gathered from a full vector."""
         x = np.asarray(x, dtype=float)
         if x.shape == self._controlled_shape:
-            return x.copy()
+            return x
         full = self._nq if full is None else full
         if x.shape == (full,):
             return x[full_idx]
