@@ -56,6 +56,7 @@ class World:
         self.q_of_qpos = np.concatenate([b + np.array([0, 1, 2, 4, 5, 6, 3]), jm.qpos_of_q])
         self.q_of_qpos.setflags(write=False)
         self.base_body = model.body(robot.profile.model.base).id
+        self._com = self.data.subtree_com[self.base_body]  # (3,) a view, kept like qpos's
         self._height_quaternion = slice(jm.base_qpos + 2, jm.base_qpos + 7)  # qpos: z, (w, x, y, z)
         self.sole_geoms = {side: model.geom(f"sole:{side}").id for side in robot.profile.feet}
         self.frame_sites = {f: model.site(f"frame:{f}").id for f in robot.profile.frames}
@@ -137,7 +138,7 @@ class World:
 
     def com(self) -> np.ndarray:
         """Robot centre of mass (3,), world frame (m); excludes the objects."""
-        return self.data.subtree_com[self.base_body].copy()
+        return self._com.copy()
 
     def frame_pose(self, frame: str) -> pin.SE3:
         """World pose of a profile frame (its site)."""
