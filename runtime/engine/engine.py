@@ -123,7 +123,7 @@ class Engine:
         self._sense(t, state)
         self._observe_grasps(t, state)
         self.world.refresh(
-            t, state, self.c.perception.estimates(), tuple(self.stack), self.q_ref, self.qdot, legs
+            t, state, self.c.perception.estimates(), self.stack.tasks, self.q_ref, self.qdot, legs
         )
         effects = self._rules(t)
         solve_start = time.perf_counter()

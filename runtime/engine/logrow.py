@@ -205,7 +205,7 @@ class LogRow:
         values += [
             engine.c.zmp_reference(t),
             SUPPORT_CODES[gait.support],
-            self._active(tuple(engine.stack)),
+            self._active(engine.stack.tasks),
             result.velocity_scale,
             solve_ms,
             tick_ms,
