@@ -24,7 +24,7 @@ operations in the same order as the per-tick code did, so the values are the sam
 
 * ``zmp`` (N, 3) m of a kinematic run: the ZMP the motion needs, from the inverse dynamics at
   each row's (q, v, a) (:func:`runtime.sim.kinematic.needed_zmp`, row by row: the same call the
-  tick made). It costs ~15 µs a row (RNEA), paid when the log is read or saved, not in the tick.
+  tick made). It costs ~13 µs a row (RNEA), paid when the log is read or saved, not in the tick.
 
 * ``object/<name>/in/<frame>`` (N, 3) m: an estimate p in a gripper frame of placement
   (R, o): Rᵀ(p − o), as :meth:`ObjectEstimate.position_in

@@ -8,7 +8,7 @@ estimate projected in the real camera; the solver's and the tick's wall times.
 
 A tick gathers only the row's *raw* values (:meth:`LogRow.values`): ``base`` is derived from
 ``q``, a kinematic run's ``zmp`` from ``q`` and the mode's velocity and acceleration (private
-channels: the inverse dynamics it needs costs ~15 µs, a third of the row; a dynamic run's ZMP,
+channels: the inverse dynamics it needs costs ~17 µs, a third of the row; a dynamic run's ZMP,
 from the contact forces, is a raw value), each ``pixel_estimate/<camera>/<object>`` from the
 cameras' MuJoCo frames and each ``object/<name>/in/<gripper frame>`` from the gripper's
 placement (kept in private channels, not saved) and the estimate, over all rows at once when
