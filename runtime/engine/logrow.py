@@ -103,14 +103,16 @@ class LogRow:
         self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
         grippers = [g for g, _ in self.grip_frames]
         cameras = engine.plan.cameras
-        self.object_channels = [
-            _ObjectChannels.of(obj.name, grippers, cameras) for obj in engine.plan.objects
-        ]
+        objects = [obj.name for obj in engine.plan.objects]
+        self.object_channels = [_ObjectChannels.of(name, grippers, cameras) for name in objects]
         for cam in cameras:
             engine.sim.camera_frame(cam)  # raises on a camera the robot does not have
         camera_ids = [engine.sim.world.cameras[cam] for cam in cameras]  # MuJoCo camera ids
-        data = engine.sim.world.data
+        world = engine.sim.world
+        data = world.data
         self._cameras = (data.cam_xmat, data.cam_xpos)  # (n_cam, 9), (n_cam, 3): live views
+        # each object's true position (3,) m: a live view of its qpos (what object_position copies)
+        self._positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
         pinholes = {
             cam: derived.Pinhole(
                 spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height
@@ -195,7 +197,8 @@ class LogRow:
         solve_ms: float,
         tick_ms: float,
     ) -> list[Any]:
-        """The raw values of the tick at ``t`` (s), in the order of :attr:`names`."""
+        """The raw values of the tick at ``t`` (s), in the order of :attr:`names` (the objects'
+        positions and the cameras' frames as live views of MuJoCo's data: copy to keep)."""
         engine = self.engine
         sim = engine.sim
         values = [t, sim.q, engine.q_ref, result.qdot, sim.com()]
@@ -210,14 +213,15 @@ class LogRow:
             solve_ms,
             tick_ms,
         ]
-        errors = result.errors
-        for name, _, no_error in self.error_channels:
-            e = errors.get(name)
-            values.append(e if e is not None else no_error)
+        get = result.errors.get
+        values += [
+            e if (e := get(name)) is not None else no_error
+            for name, _, no_error in self.error_channels
+        ]
         pixels = engine.pixels
         estimates = engine.world.estimates
-        for names in self.object_channels:
-            values.append(sim.object_position(names.object))
+        for names, position in zip(self.object_channels, self._positions, strict=True):
+            values.append(position)  # a live view, copied by the log
             values.append(estimates[names.object].position)  # (3,) m, world
             for pixel in names.pixels:
                 values.append(pixels.get(pixel, NAN2))
@@ -229,8 +233,12 @@ class LogRow:
         return values
 
     def row(self, values: list[Any]) -> dict[str, Any]:
-        """The row dict of :meth:`values` (public channels, the derived ones computed on it)."""
-        raw = dict(zip(self.names, values, strict=True))
+        """The row dict of :meth:`values` (public channels, the derived ones computed on it),
+        holding its own arrays (some values are live views of the simulation's data)."""
+        raw = {
+            name: value.copy() if isinstance(value, np.ndarray) else value
+            for name, value in zip(self.names, values, strict=True)
+        }
         for channel, (inputs, function) in self.derived.items():
             raw[channel] = function(*(np.array(raw[i])[None] for i in inputs))[0]
         return {name: raw[name] for name in self.order}

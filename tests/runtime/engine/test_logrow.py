@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 from engine_plans import look_plan
 
-from runtime.engine import RunOptions, TaskPlan
+from runtime.engine import MotionPlan, RunOptions, TaskPlan
 from runtime.engine.engine import Engine
 from runtime.engine.recorder import Recorder
 
@@ -20,10 +20,11 @@ TIMINGS = ("solve_ms", "tick_ms")
 
 def _plan():
     """The look plan with a right-hand reach declared (not stacked): the log shows the ball in
-    the right gripper's frame."""
+    the right gripper's frame; the ball drifts (its logged position changes every tick)."""
     plan = look_plan()
     reach = TaskPlan("e_3D", "position", {"frame": "right_gripper", "target": "ball"}, 1.0)
-    return dataclasses.replace(plan, tasks={**plan.tasks, "e_3D": reach})
+    drift = MotionPlan("drift", speed=0.05, within=0.05)
+    return dataclasses.replace(plan, tasks={**plan.tasks, "e_3D": reach}, motions={"ball": drift})
 
 
 def _engine(out):
@@ -107,6 +108,11 @@ def test_in_place_and_dict_logs_are_the_same_bit_for_bit(runs, tmp_path):
         if name not in TIMINGS:
             assert a[name].dtype == b[name].dtype, name
             assert np.array_equal(a[name], b[name], equal_nan=True), name
+    for name in a:  # the row dicts kept hold their own arrays: still the values of their tick
+        if name not in TIMINGS and name in rows[0]:
+            kept = np.array([row[name] for row in rows])
+            assert np.array_equal(kept, b[name], equal_nan=True), name
+    assert len(np.unique(a["object/ball/world"], axis=0)) == TICKS  # the ball moved every tick
     in_place.finish()
     saved = np.load(in_place.out / "log.npz")
     assert set(saved.files) == set(a)
