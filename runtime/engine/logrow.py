@@ -7,13 +7,15 @@ per camera the measured image point (written at the tick its frame reached the f
 estimate projected in the real camera; the solver's and the tick's wall times.
 
 A tick gathers only the row's *raw* values (:meth:`LogRow.values`): ``base`` is derived from
-``q``, each ``pixel_estimate/<camera>/<object>`` from the cameras' MuJoCo frames and each
-``object/<name>/in/<gripper frame>`` from the gripper's placement (kept in private channels, not
-saved) and the estimate, over all rows at once when the log is read or
-saved (:mod:`runtime.engine.derived`, :meth:`TickLog.derive <runtime.io.ticklog.TickLog.derive>`).
-The values go straight into the column buffers of the engine's ``log`` (a
-:class:`~runtime.io.ticklog.TickLog`, the recorder's: no dict); a listener (``on_tick``) gets
-the row as a dict.
+``q``, a kinematic run's ``zmp`` from ``q`` and the mode's velocity and acceleration (private
+channels: the inverse dynamics it needs costs ~17 µs, a third of the row; a dynamic run's ZMP,
+from the contact forces, is a raw value), each ``pixel_estimate/<camera>/<object>`` from the
+cameras' MuJoCo frames and each ``object/<name>/in/<gripper frame>`` from the gripper's
+placement (kept in private channels, not saved) and the estimate, over all rows at once when
+the log is read or saved (:mod:`runtime.engine.derived`,
+:meth:`TickLog.derive <runtime.io.ticklog.TickLog.derive>`). The values go straight into the
+column buffers of the engine's ``log`` (a :class:`~runtime.io.ticklog.TickLog`, the
+recorder's: no dict); a listener (``on_tick``) gets the row as a dict.
 """
 
 from __future__ import annotations
@@ -29,19 +31,24 @@ from runtime.engine import derived
 from runtime.io.ticklog import TickLog
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
+from runtime.sim.kinematic import KinematicMode
 from runtime.stack.controller import TickResult
 from runtime.walking.reference import LegReference
 
 if TYPE_CHECKING:
     from runtime.engine.engine import Engine
 
-__all__ = ["CAMERA_POSITIONS", "CAMERA_XMATS", "NAN2", "LogRow"]
+__all__ = ["CAMERA_POSITIONS", "CAMERA_XMATS", "KINEMATIC_A", "KINEMATIC_V", "NAN2", "LogRow"]
 
 SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
 # private channels (not saved): the MuJoCo frames of all cameras, (n_cam, 9) and (n_cam, 3) m,
 # as data.cam_xmat and data.cam_xpos hold them; each logged gripper's placement (4, 4)
 CAMERA_XMATS = "private/cameras/xmat"
 CAMERA_POSITIONS = "private/cameras/position"
+# private channels of a kinematic run: the velocity v and acceleration a (nv,) of its motion
+# (the finite differences of KinematicMode), with q the inputs of the ZMP it needs
+KINEMATIC_V = "private/kinematic/v"
+KINEMATIC_A = "private/kinematic/a"
 
 
 def gripper_channel(gripper: str) -> str:
@@ -96,14 +103,16 @@ class LogRow:
         self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
         grippers = [g for g, _ in self.grip_frames]
         cameras = engine.plan.cameras
-        self.object_channels = [
-            _ObjectChannels.of(obj.name, grippers, cameras) for obj in engine.plan.objects
-        ]
+        objects = [obj.name for obj in engine.plan.objects]
+        self.object_channels = [_ObjectChannels.of(name, grippers, cameras) for name in objects]
         for cam in cameras:
             engine.sim.camera_frame(cam)  # raises on a camera the robot does not have
         camera_ids = [engine.sim.world.cameras[cam] for cam in cameras]  # MuJoCo camera ids
-        data = engine.sim.world.data
+        world = engine.sim.world
+        data = world.data
         self._cameras = (data.cam_xmat, data.cam_xpos)  # (n_cam, 9), (n_cam, 3): live views
+        # each object's true position (3,) m: a live view of its qpos (what object_position copies)
+        self._positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
         pinholes = {
             cam: derived.Pinhole(
                 spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height
@@ -112,12 +121,20 @@ class LogRow:
         }
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
+        mode = engine.sim.mode
+        self._kinematic = mode if isinstance(mode, KinematicMode) else None
         self.private = (CAMERA_XMATS, CAMERA_POSITIONS, *(gripper_channel(g) for g in grippers))
+        if self._kinematic is not None:
+            self.private += (KINEMATIC_V, KINEMATIC_A)
         self.names = self._raw_names()  # the order of values()
         # derived channel -> (its inputs, the function of their rows)
         self.derived: dict[str, tuple[tuple[str, ...], Callable[..., np.ndarray]]] = {
             "base": (("q",), derived.base_from_q)
         }
+        if self._kinematic is not None:
+            model = engine.robot.model
+            zmp = partial(derived.kinematic_zmp, model, model.createData())
+            self.derived["zmp"] = (("q", KINEMATIC_V, KINEMATIC_A), zmp)
         for names in self.object_channels:
             for g, channel in zip(grippers, names.in_grippers, strict=True):
                 self.derived[channel] = ((gripper_channel(g), names.estimate), derived.in_frame)
@@ -129,6 +146,8 @@ class LogRow:
 
     def _raw_names(self) -> tuple[str, ...]:
         names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "support", "active"]
+        if self._kinematic is not None:
+            names.remove("zmp")  # derived
         names += ["velocity_scale", "solve_ms", "tick_ms"]
         names += [channel for _, channel, _ in self.error_channels]
         for o in self.object_channels:
@@ -178,42 +197,48 @@ class LogRow:
         solve_ms: float,
         tick_ms: float,
     ) -> list[Any]:
-        """The raw values of the tick at ``t`` (s), in the order of :attr:`names`."""
+        """The raw values of the tick at ``t`` (s), in the order of :attr:`names` (the objects'
+        positions and the cameras' frames as live views of MuJoCo's data: copy to keep)."""
         engine = self.engine
         sim = engine.sim
-        values = [
-            t,
-            sim.q,
-            engine.q_ref,
-            result.qdot,
-            sim.com(),
-            sim.zmp(),
+        values = [t, sim.q, engine.q_ref, result.qdot, sim.com()]
+        kinematic = self._kinematic
+        if kinematic is None:
+            values.append(sim.zmp())
+        values += [
             engine.c.zmp_reference(t),
             SUPPORT_CODES[gait.support],
-            self._active(tuple(engine.stack)),
+            self._active(engine.stack.tasks),
             result.velocity_scale,
             solve_ms,
             tick_ms,
         ]
-        errors = result.errors
-        for name, _, no_error in self.error_channels:
-            e = errors.get(name)
-            values.append(e if e is not None else no_error)
+        get = result.errors.get
+        values += [
+            e if (e := get(name)) is not None else no_error
+            for name, _, no_error in self.error_channels
+        ]
         pixels = engine.pixels
         estimates = engine.world.estimates
-        for names in self.object_channels:
-            values.append(sim.object_position(names.object))
+        for names, position in zip(self.object_channels, self._positions, strict=True):
+            values.append(position)  # a live view, copied by the log
             values.append(estimates[names.object].position)  # (3,) m, world
             for pixel in names.pixels:
                 values.append(pixels.get(pixel, NAN2))
         values += self._cameras  # copied by the log (values are not kept)
         for _, frame in self.grip_frames:
             values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
+        if kinematic is not None:
+            values += (kinematic.v, kinematic.a)  # new arrays each step, copied by the log
         return values
 
     def row(self, values: list[Any]) -> dict[str, Any]:
-        """The row dict of :meth:`values` (public channels, the derived ones computed on it)."""
-        raw = dict(zip(self.names, values, strict=True))
+        """The row dict of :meth:`values` (public channels, the derived ones computed on it),
+        holding its own arrays (some values are live views of the simulation's data)."""
+        raw = {
+            name: value.copy() if isinstance(value, np.ndarray) else value
+            for name, value in zip(self.names, values, strict=True)
+        }
         for channel, (inputs, function) in self.derived.items():
             raw[channel] = function(*(np.array(raw[i])[None] for i in inputs))[0]
         return {name: raw[name] for name in self.order}
