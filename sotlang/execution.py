@@ -84,6 +84,7 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
     import_mujoco()
     from runtime.engine import RunOptions as EngineOptions
     from runtime.engine import run_mission
+    from runtime.kernels import on_compile
     from sotlang.compiler import compile_mission
 
     plan = compile_mission(mission)
@@ -99,10 +100,21 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
         **({"faults": options.faults} if options.faults is not None else {}),
     )
     show = sys.stderr.isatty() if options.progress is None else options.progress
-    if not show:
-        return run_mission(plan, engine_options)
-    with _ProgressDisplay(mission.name, engine_options.mode, engine_options.perception) as bar:
-        return run_mission(plan, engine_options, bar.update)
+    with on_compile(_compiling_notice):
+        if not show:
+            return run_mission(plan, engine_options)
+        with _ProgressDisplay(mission.name, engine_options.mode, engine_options.perception) as bar:
+            return run_mission(plan, engine_options, bar.update)
+
+
+def _compiling_notice() -> None:
+    """Said once, when a first run on this machine compiles the runtime's kernels."""
+    print(
+        "sotlang run: compiling the runtime's numeric kernels (numba) for this machine, once: "
+        "about a minute; later runs load them from the cache in about a second",
+        file=sys.stderr,
+        flush=True,
+    )
 
 
 def _can_view() -> bool:
