@@ -9,8 +9,9 @@ joint angles) and ʷT_s the sole's stored world pose,
 When the support foot changes, the new one is anchored where it is. The finger joints follow
 their gripper joint through the same mimic relations as in the dynamic scene. The objects follow
 their hands; a gripper closing on an object stops when its jaws touch it on both sides, and the
-object is then attached to the grip frame (keeping its pose relative to it) until it opens; the
-hand has let go of it, so from then on it stays where the gripper leaves it (no gravity here).
+object is then attached to the grip frame (its centre kept where it is in that frame) until it
+opens; the hand has let go of it, so from then on it stays where the gripper leaves it (no
+gravity here).
 Velocities are finite differences over the tick, v = (q ⊖ q⁻)/T, and so are accelerations.
 
 There are no contact forces, but the ZMP the commanded motion needs is known: the floating-base
@@ -59,7 +60,8 @@ class KinematicMode:
             for name, g in world.robot.profile.grippers.items()
         }
         self.closing: dict[str, bool] = {}
-        self.attached: dict[str, tuple[str, pin.SE3, float]] = {}  # gripper -> (obj, offset, q)
+        # gripper -> (object, its centre (3,) in the grip frame, the gripper's joint angle)
+        self.attached: dict[str, tuple[str, np.ndarray, float]] = {}
         self.held_by_hand = dict.fromkeys(world.objects, True)
         self.resting: dict[str, np.ndarray] = {}  # object let go by hand and gripper -> position
         self.support_foot = "left"
@@ -73,7 +75,12 @@ class KinematicMode:
         self._mimic_inputs = _q_indices(world.q_of_qpos, self._mimic.driver)
         self._mimic_last: list[float] | None = None  # their angles the last time applied
         self._objects_placed = False  # objects in qpos unrotated and at rest (place_object)
-        self._placed = False  # pin_data.oMi holds the joints of self.q
+        self._contacts = True  # whether data may hold contacts (ncon cleared when it may)
+        # pin_data.oMi: the joints of self.q with the base at the origin (one forward
+        # kinematics per tick, in advance); self._base: the base's world pose ʷT_b at self.q
+        self._base = pin.SE3.Identity()
+        self._sole = self.sole_frames[self.support_foot]  # the support sole's frame id
+        self._rnea_data = world.robot.create_data()  # zmp()'s workspace (pin_data is kept)
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
         self.q = q0.copy()
@@ -82,49 +89,50 @@ class KinematicMode:
         self.attached.clear()
         self.held_by_hand = dict.fromkeys(self.world.objects, True)
         self.resting.clear()
-        self.support_pose = self._sole_pose(self.q, self.support_foot)
+        at_origin = q0.copy()
+        at_origin[:7] = _BASE_AT_ORIGIN
+        pin.forwardKinematics(self.world.robot.model, self.pin_data, at_origin)
+        self._base = pin.XYZQUATToSE3(q0[:7])
+        self._sole = self.sole_frames[self.support_foot]
+        self.support_pose = self._frame(self._sole)
         self._mimic_last = None
         self._objects_placed = False
         self._write(0.0)
 
-    def _sole_pose(self, q: np.ndarray, side: str) -> pin.SE3:
-        """World pose of a sole at ``q``: the joints' placements, then that frame's alone (the
-        same product oMi·placement as framesForwardKinematics makes for every frame)."""
-        model = self.world.robot.model
-        pin.forwardKinematics(model, self.pin_data, q)
-        self._placed = False  # pin_data.oMi holds the joints of q, not self.q
-        return pin.updateFramePlacement(model, self.pin_data, self.sole_frames[side])  # a copy
-
     def _frame(self, frame_id: int) -> pin.SE3:
-        """World pose of a frame at ``self.q``: the joints' placements once per configuration,
-        then that frame's alone (the product framesForwardKinematics makes for every frame)."""
+        """World pose of a frame at ``self.q``: ʷT_b · ᵇT_f, with ᵇT_f its placement in the
+        joints of ``pin_data`` (the base at the origin: the product oMi·placement that
+        framesForwardKinematics makes for every frame, for this frame alone)."""
         model = self.world.robot.model
-        if not self._placed:
-            pin.forwardKinematics(model, self.pin_data, self.q)
-            self._placed = True
-        return pin.updateFramePlacement(model, self.pin_data, frame_id)
+        return self._base * pin.updateFramePlacement(model, self.pin_data, frame_id)
 
     def anchor(self, support_foot: str) -> None:
         """Make ``support_foot`` the fixed foot, where it is now."""
         if support_foot != self.support_foot:
             self.support_foot = support_foot
-            self.support_pose = self._sole_pose(self.q, support_foot)
+            self._sole = self.sole_frames[support_foot]
+            self.support_pose = self._frame(self._sole)
 
     def advance(
         self, actuated: np.ndarray, rates: np.ndarray | None, duration: float, t0: float
     ) -> float:
+        """One forward kinematics at the new joint angles with the base at the origin gives ᵇT_s
+        (and every frame the tick reads later: ʷT_f = ʷT_b · ᵇT_f, see :meth:`_frame`)."""
         q = self.q.copy()
         q[self.actuated_q] = actuated
         for gripper, (_, _, q_stop) in self.attached.items():  # a grasp stops its gripper
             q[self.actuated_q[self.gripper_slot[gripper]]] = q_stop
         q[:7] = _BASE_AT_ORIGIN
-        sole_in_base = self._sole_pose(q, self.support_foot)
-        base = self.support_pose * sole_in_base.inverse()
+        model, data = self.world.robot.model, self.pin_data
+        pin.forwardKinematics(model, data, q)
+        sole_in_base = pin.updateFramePlacement(model, data, self._sole)
+        self._base = base = self.support_pose * sole_in_base.inverse()
         q[:7] = pin.SE3ToXYZQUAT(base)
-        v = pin.difference(self.world.robot.model, self.q, q) / duration
-        self.a = (v - self.v) / duration
-        self.q, self.v = q, v
-        self._placed = False
+        v = pin.difference(model, self.q, q)
+        v /= duration
+        a = v - self.v
+        a /= duration
+        self.q, self.v, self.a = q, v, a
         if self._write(t0 + duration):  # contacts computed: a gripper closes on nothing yet
             self._attach_on_contact()
         return duration
@@ -142,25 +150,33 @@ class KinematicMode:
             self._mimic_last = drivers
         attached = self.attached
         held = {obj: (g, offset) for g, (obj, offset, _) in attached.items()} if attached else {}
-        # placed unrotated and at rest once (reset); nothing here rotates them or sets a speed
-        place = w.move_object if self._objects_placed else w.place_object
+        # placed unrotated and at rest once (reset); then, as nothing here rotates them or sets
+        # a speed, only their positions written, in kept views of qpos
+        place = None if self._objects_placed else w.place_object
         self._objects_placed = True
+        views = w.position_views
         for name in w.objects:
             if name in held:
                 g, offset = held[name]
-                place(name, (self._frame(self.grip_frames[g]) * offset).translation)
+                p = self._frame(self.grip_frames[g]).act(offset)
             elif name in self.resting:
-                place(name, self.resting[name])
+                p = self.resting[name]
             else:
-                place(name, self.hands[name].position(t))
+                p = self.hands[name].position(t)
+            if place is None:
+                views[name][:] = p
+            else:
+                place(name, p)
         # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
         # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
         w.sync()
         grasping = self._grasping()
         if grasping:
             mujoco.mj_collision(m, d)
-        else:
-            d.ncon = 0  # the grasp test is the only reader of contacts: none computed meanwhile
+            self._contacts = True
+        elif self._contacts:  # the grasp test is the only reader of contacts: none meanwhile
+            d.ncon = 0  # (only mj_collision sets ncon: cleared once, it stays 0)
+            self._contacts = False
         return grasping
 
     def _grasping(self) -> bool:
@@ -185,7 +201,7 @@ class KinematicMode:
                         touched.add(sides[other])
                 if touched == {1, -1}:
                     grip = self._frame(self.grip_frames[gripper])
-                    offset = grip.inverse() * pin.SE3(np.eye(3), w.object_position(obj))
+                    offset = grip.actInv(w.object_position(obj))  # the centre in the grip frame
                     q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
                     self.attached[gripper] = (obj, offset, q_stop)
                     self.held_by_hand[obj] = False
@@ -207,7 +223,7 @@ class KinematicMode:
 
     def zmp(self) -> np.ndarray:
         """The ZMP (3,) the commanded motion needs (see the module docstring)."""
-        return needed_zmp(self.world.robot.model, self.pin_data, self.q, self.v, self.a)
+        return needed_zmp(self.world.robot.model, self._rnea_data, self.q, self.v, self.a)
 
 
 def needed_zmp(

@@ -73,6 +73,10 @@ class World:
                 model.equality(f"hand:{obj.name}").id,
                 obj.mass,
             )
+        # each object's position (3,) in qpos, kept views (written in place by the kinematic mode)
+        self.position_views = {
+            name: self.qpos[s.qpos : s.qpos + 3] for name, s in self.objects.items()
+        }
         # Jaw of every finger geom, from the open gripper at the model's reference pose.
         mujoco.mj_kinematics(model, self.data)
         self.jaws = {
@@ -171,10 +175,3 @@ class World:
         qpos[s.qpos : s.qpos + 3] = position
         qpos[s.qpos + 3 : s.qpos + 7] = _UNROTATED
         self.qvel[s.qvel : s.qvel + 6] = 0.0
-
-    def move_object(self, name: str, position: np.ndarray) -> None:
-        """Move an object to ``position`` (3,), its orientation and velocity as they are: what
-        :meth:`place_object` does to an object it placed, where nothing rotates or moves it
-        (a kinematic world), with one write instead of three."""
-        a = self.slots(name).qpos
-        self.qpos[a : a + 3] = position

@@ -189,7 +189,7 @@ def test_objects_move_with_their_hand_unrotated_and_at_rest(sim):
         assert np.array_equal(w.data.qpos[a : a + 3], sim.hands["ball"].position(t))
         assert w.data.qpos[a + 3 : a + 7].tolist() == [1.0, 0.0, 0.0, 0.0]
         assert not np.any(w.data.qvel[v : v + 6])
-    w.move_object("ball", np.array([0.1, 0.2, 0.3]))
+    w.position_views["ball"][:] = [0.1, 0.2, 0.3]  # a view of qpos
     assert w.object_position("ball").tolist() == [0.1, 0.2, 0.3]
 
 
@@ -225,34 +225,29 @@ def test_base_frame_is_the_base_pose(sim):
     assert position.tobytes() == pose.translation.tobytes()
 
 
-def test_sole_pose_is_the_frames_forward_kinematics_one(sim):
-    mode, robot = sim.mode, sim.robot
-    data = robot.create_data()
-    rng = np.random.default_rng(9)
-    for side in ("left", "right"):
-        for _ in range(10):
-            q = pin.integrate(robot.model, robot.q_reference, 0.3 * rng.normal(size=robot.nv))
-            pin.framesForwardKinematics(robot.model, data, q)
-            expected = data.oMf[mode.sole_frames[side]]
-            got = mode._sole_pose(q, side)
-            assert got.homogeneous.tobytes() == expected.homogeneous.tobytes()
-
-
 def test_a_frame_at_the_current_q_is_the_frames_forward_kinematics_one(sim):
-    """_frame: the joints placed once per configuration, then the one frame; after a step
-    (a new q, and _sole_pose's kinematics at another one) it is placed again."""
+    """_frame: ʷT_b · ᵇT_f from the tick's one forward kinematics (the base at the origin) is
+    framesForwardKinematics' placement at q (to rounding), for the soles and the grip frames,
+    after steps on either foot and after a reset."""
     mode, robot = sim.mode, sim.robot
     data = robot.create_data()
     q = half_sitting(sim)
-    knee = sim.controlled.index("leg_right_4_joint")
-    for _step in range(3):
-        q[knee] += 0.05
-        sim.step(q)
+    rng = np.random.default_rng(9)
+    frames = [*mode.sole_frames.values(), *mode.grip_frames.values()]
+
+    def check() -> None:
         pin.framesForwardKinematics(robot.model, data, mode.q)
-        for fid in mode.grip_frames.values():
-            for _ in range(2):  # placed once, read again
-                got = mode._frame(fid).homogeneous
-                assert got.tobytes() == data.oMf[fid].homogeneous.tobytes()
+        for fid in frames:
+            got = mode._frame(fid).homogeneous
+            np.testing.assert_allclose(got, data.oMf[fid].homogeneous, rtol=0, atol=1e-14)
+
+    check()
+    for foot in ("left", "left", "right", "right", "left"):
+        q += 0.05 * rng.normal(size=q.shape)
+        sim.step(q, support=foot, support_foot=foot)
+        check()
+    sim.reset(mode.q)
+    check()
 
 
 def test_the_zmp_is_the_matmul_formula_bit_for_bit(sim):
