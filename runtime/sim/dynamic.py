@@ -77,12 +77,20 @@ class DynamicMode:
                 d.qpos[m.jnt_qposadr[j1]] = c0 + c1 * d.qpos[m.jnt_qposadr[j2]]
 
     def advance(
-        self, actuated: np.ndarray, rates: np.ndarray | None, duration: float, t0: float
+        self,
+        controlled: np.ndarray,
+        grippers: list[float],
+        rates: np.ndarray | None,
+        duration: float,
+        t0: float,
     ) -> float:
-        """Run physics for ``duration`` s from time ``t0`` with servo targets ``actuated`` (nu,).
+        """Run physics for ``duration`` s from time ``t0`` with servo targets ``controlled``
+        (30,) then ``grippers`` (their joints' references, rad): the actuated joints (nu,), and
+        their ``rates`` (nu,) as feed-forward.
 
         Returns the time actually simulated (a whole number of physics steps).
         """
+        actuated = np.concatenate([controlled, grippers])
         w, d = self.world, self.world.data
         n = max(1, round(duration / self.dt))
         self.servos.set_target(actuated, n * self.dt, rates)

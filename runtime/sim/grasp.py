@@ -97,16 +97,14 @@ class GripperDrive:
         self.spec = spec
         self.speed = speed  # rad/s
         self.command: Command = "open"
+        self.goal = spec.open  # rad, where the command drives the joint
         self.reference = spec.open  # rad
 
     def set(self, command: Command, reference: float | None = None) -> None:
         self.command = command
+        self.goal = self.spec.closed if command == "close" else self.spec.open
         if reference is not None:
             self.reference = reference
-
-    @property
-    def goal(self) -> float:
-        return self.spec.closed if self.command == "close" else self.spec.open
 
     def advance(self, duration: float) -> float:
         """Move the reference towards the goal for ``duration`` s; returns it (rad)."""

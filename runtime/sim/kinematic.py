@@ -46,7 +46,6 @@ class KinematicMode:
     def __init__(self, world: World, hands: Mapping[str, HandPath], actuated_q: np.ndarray) -> None:
         self.world = world
         self.hands = dict(hands)
-        self.actuated_q = actuated_q  # (nu,) index in Pinocchio q of each actuated joint
         self.pin_data = world.robot.create_data()
         self.sole_frames = {
             side: world.robot.frame_id(foot.frame)
@@ -55,10 +54,17 @@ class KinematicMode:
         self.grip_frames = {
             name: world.robot.frame_id(g.frame) for name, g in world.robot.profile.grippers.items()
         }
-        self.gripper_slot = {  # gripper -> index in the actuated vector
-            name: list(world.scene.actuated).index(g.joint)
-            for name, g in world.robot.profile.grippers.items()
-        }
+        # the actuated joints (Scene.actuated) are the controlled ones, then the grippers' in
+        # the profile's order: Simulation.step's two lists, written into q as they are
+        actuated = list(world.scene.actuated)
+        grippers = world.robot.profile.grippers
+        slots = [actuated.index(g.joint) for g in grippers.values()]
+        n = len(actuated) - len(grippers)
+        assert slots == list(range(n, len(actuated))), "grippers after the controlled joints"
+        self.controlled_q = actuated_q[:n]  # (30,) index in q of each controlled joint
+        self.gripper_q = [
+            (name, int(actuated_q[s])) for name, s in zip(grippers, slots, strict=True)
+        ]
         self.closing: dict[str, bool] = {}
         # gripper -> (object, its centre (3,) in the grip frame, the gripper's joint angle)
         self.attached: dict[str, tuple[str, np.ndarray, float]] = {}
@@ -114,14 +120,22 @@ class KinematicMode:
             self.support_pose = self._frame(self._sole)
 
     def advance(
-        self, actuated: np.ndarray, rates: np.ndarray | None, duration: float, t0: float
+        self,
+        controlled: np.ndarray,
+        grippers: list[float],
+        rates: np.ndarray | None,
+        duration: float,
+        t0: float,
     ) -> float:
-        """One forward kinematics at the new joint angles with the base at the origin gives ᵇT_s
-        (and every frame the tick reads later: ʷT_f = ʷT_b · ᵇT_f, see :meth:`_frame`)."""
+        """The references of the ``controlled`` joints (30,) and of the ``grippers`` (rad, in
+        the profile's order; a grasp stops its gripper) applied. One forward kinematics at the
+        new joint angles with the base at the origin gives ᵇT_s (and every frame the tick reads
+        later: ʷT_f = ʷT_b · ᵇT_f, see :meth:`_frame`)."""
         q = self.q.copy()
-        q[self.actuated_q] = actuated
-        for gripper, (_, _, q_stop) in self.attached.items():  # a grasp stops its gripper
-            q[self.actuated_q[self.gripper_slot[gripper]]] = q_stop
+        q[self.controlled_q] = controlled
+        attached = self.attached
+        for (gripper, i), reference in zip(self.gripper_q, grippers, strict=True):
+            q[i] = attached[gripper][2] if gripper in attached else reference
         q[:7] = _BASE_AT_ORIGIN
         model, data = self.world.robot.model, self.pin_data
         pin.forwardKinematics(model, data, q)
@@ -202,7 +216,7 @@ class KinematicMode:
                 if touched == {1, -1}:
                     grip = self._frame(self.grip_frames[gripper])
                     offset = grip.actInv(w.object_position(obj))  # the centre in the grip frame
-                    q_stop = float(self.q[self.actuated_q[self.gripper_slot[gripper]]])
+                    q_stop = float(self.q[dict(self.gripper_q)[gripper]])
                     self.attached[gripper] = (obj, offset, q_stop)
                     self.held_by_hand[obj] = False
                     break

@@ -210,13 +210,12 @@ class Simulation(CameraViews):
         self.support_foot = support_foot or (self.support_foot if support == "double" else support)
         if self.stabilizer is not None:
             controlled = self.stabilizer.correct(self, controlled)
-        actuated = np.concatenate([controlled, gripper_refs])
         if rates is not None:
             change = np.array(gripper_refs) - np.array(previous)
             rates = np.concatenate([rates, change / duration])
         if isinstance(self.mode, KinematicMode):
             self.mode.anchor(self.support_foot)
-        self.t += self.mode.advance(actuated, rates, duration, self.t)
+        self.t += self.mode.advance(controlled, gripper_refs, rates, duration, self.t)
 
     def _measured_support(self) -> SupportPhase:
         if isinstance(self.mode, KinematicMode):
