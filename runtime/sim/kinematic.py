@@ -62,9 +62,8 @@ class KinematicMode:
         n = len(actuated) - len(grippers)
         assert slots == list(range(n, len(actuated))), "grippers after the controlled joints"
         self.controlled_q = actuated_q[:n]  # (30,) index in q of each controlled joint
-        self.gripper_q = [
-            (name, int(actuated_q[s])) for name, s in zip(grippers, slots, strict=True)
-        ]
+        self.gripper_q = {name: int(actuated_q[s]) for name, s in zip(grippers, slots, strict=True)}
+        self._grippers_q = actuated_q[n:]  # (n_g,) their indices in q, in that order
         self.closing: dict[str, bool] = {}
         # gripper -> (object, its centre (3,) in the grip frame, the gripper's joint angle)
         self.attached: dict[str, tuple[str, np.ndarray, float]] = {}
@@ -80,7 +79,6 @@ class KinematicMode:
         # is applied again only when their angles changed (the fingers keep theirs in qpos)
         self._mimic_inputs = _q_indices(world.q_of_qpos, self._mimic.driver)
         self._mimic_last: list[float] | None = None  # their angles the last time applied
-        self._objects_placed = False  # objects in qpos unrotated and at rest (place_object)
         self._contacts = True  # whether data may hold contacts (ncon cleared when it may)
         # pin_data.oMi: the joints of self.q with the base at the origin (one forward
         # kinematics per tick, in advance); self._base: the base's world pose ʷT_b at self.q
@@ -102,7 +100,8 @@ class KinematicMode:
         self._sole = self.sole_frames[self.support_foot]
         self.support_pose = self._frame(self._sole)
         self._mimic_last = None
-        self._objects_placed = False
+        for name, hand in self.hands.items():
+            self.world.place_object(name, hand.position(0.0))
         self._write(0.0)
 
     def _frame(self, frame_id: int) -> pin.SE3:
@@ -133,9 +132,9 @@ class KinematicMode:
         later: ʷT_f = ʷT_b · ᵇT_f, see :meth:`_frame`)."""
         q = self.q.copy()
         q[self.controlled_q] = controlled
-        attached = self.attached
-        for (gripper, i), reference in zip(self.gripper_q, grippers, strict=True):
-            q[i] = attached[gripper][2] if gripper in attached else reference
+        q[self._grippers_q] = grippers
+        for gripper, (_, _, q_stop) in self.attached.items():
+            q[self.gripper_q[gripper]] = q_stop
         q[:7] = _BASE_AT_ORIGIN
         model, data = self.world.robot.model, self.pin_data
         pin.forwardKinematics(model, data, q)
@@ -162,25 +161,17 @@ class KinematicMode:
         if drivers is None or drivers != self._mimic_last:
             self._mimic.apply(w.qpos)
             self._mimic_last = drivers
-        attached = self.attached
-        held = {obj: (g, offset) for g, (obj, offset, _) in attached.items()} if attached else {}
-        # placed unrotated and at rest once (reset); then, as nothing here rotates them or sets
-        # a speed, only their positions written, in kept views of qpos
-        place = None if self._objects_placed else w.place_object
-        self._objects_placed = True
-        views = w.position_views
-        for name in w.objects:
-            if name in held:
-                g, offset = held[name]
-                p = self._frame(self.grip_frames[g]).act(offset)
-            elif name in self.resting:
-                p = self.resting[name]
-            else:
-                p = self.hands[name].position(t)
-            if place is None:
-                views[name][:] = p
-            else:
-                place(name, p)
+        # Only the objects' positions, in kept views of qpos: reset placed them unrotated and at
+        # rest, and nothing here rotates them or sets a speed. An object is in its hand, let go
+        # (resting), or in a gripper.
+        views, resting = w.position_views, self.resting
+        for name, by_hand in self.held_by_hand.items():
+            if by_hand:
+                views[name][:] = self.hands[name].position(t)
+            elif name in resting:
+                views[name][:] = resting[name]
+        for g, (obj, offset, _) in self.attached.items():
+            views[obj][:] = self._frame(self.grip_frames[g]).act(offset)
         # What a kinematic world reads: positions, CoM and cameras (sync), and the contacts for
         # the grasp; not the rest of mj_fwdPosition (mass matrix, constraints: no dynamics here)
         w.sync()
@@ -216,7 +207,7 @@ class KinematicMode:
                 if touched == {1, -1}:
                     grip = self._frame(self.grip_frames[gripper])
                     offset = grip.actInv(w.object_position(obj))  # the centre in the grip frame
-                    q_stop = float(self.q[dict(self.gripper_q)[gripper]])
+                    q_stop = float(self.q[self.gripper_q[gripper]])
                     self.attached[gripper] = (obj, offset, q_stop)
                     self.held_by_hand[obj] = False
                     break
