@@ -107,10 +107,13 @@ class GripperDrive:
             self.reference = reference
 
     def advance(self, duration: float) -> float:
-        """Move the reference towards the goal for ``duration`` s; returns it (rad)."""
-        step = self.speed * duration
-        self.reference += _clamp(self.goal - self.reference, -step, step)
-        return self.reference
+        """Move the reference towards the goal for ``duration`` s; returns it (rad). At the goal
+        it stays (the step would add 0.0): nothing computed."""
+        reference, goal = self.reference, self.goal
+        if reference != goal:
+            step = self.speed * duration
+            self.reference = reference = reference + _clamp(goal - reference, -step, step)
+        return reference
 
 
 def _clamp(x: float, lo: float, hi: float) -> float:

@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from sim_helpers import grasp_point, half_sitting
 
+from runtime.robots.profile import GripperSpec
 from runtime.sim import GraspCriteria, Simulation, StillSpec, sphere
-from runtime.sim.grasp import GraspMonitor, _clamp
+from runtime.sim.grasp import GraspMonitor, GripperDrive, _clamp
 
 SWING = {  # joint: (amplitude rad, frequency Hz): shoulder and elbow, out of phase
     "arm_right_1_joint": (0.25, 0.7),
@@ -152,3 +153,21 @@ def test_the_reference_clamp_follows_np_clip_to_the_sign_of_zero():
                     assert math.isnan(got)
                 else:
                     assert (got, math.copysign(1.0, got)) == (want, math.copysign(1.0, want))
+
+
+def test_the_gripper_drive_ramps_to_its_goal_and_stays_as_np_clip_makes_it():
+    """advance(): reference += clip(goal − reference, −v·T, v·T) (np.clip's numbers), the same
+    bits when it skips the step at the goal; a new command ramps from where it is set."""
+    drive = GripperDrive(GripperSpec("g", "j", "f", 0.0, -1.0), 1.0)
+    reference, goal = 0.0, 0.0
+    for k, duration in enumerate([0.005] * 250 + [0.003] * 200):
+        if k == 20:
+            drive.set("close")
+            goal = -1.0
+        if k == 300:
+            drive.set("open", -0.4)
+            reference, goal = -0.4, 0.0
+        step = 1.0 * duration
+        reference += float(np.clip(goal - reference, -step, step))
+        assert drive.advance(duration) == reference
+    assert drive.reference == 0.0 and drive.goal == 0.0  # reopened: back at its goal
