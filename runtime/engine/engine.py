@@ -60,8 +60,18 @@ class Engine:
         self.qdot = np.zeros_like(self.q_ref)  # (nc,) last joint velocity sent, rad/s
         self.last_result: TickResult | None = None
         self.outcome: Outcome | None = None
+        # (gripper, object) -> whether the gripper holds it now, every pair of the profile's
+        # grippers and the plan's objects (refreshed by _observe_grasps, read by the rules)
+        self.grippers_held: dict[tuple[str, str], bool] = {
+            (g, o.name): False for g in self.robot.profile.grippers for o in plan.objects
+        }
         self.world = EngineWorld(
-            self.robot, self.sim, self.c.tasks, self.c.providers, self.c.controller.limits
+            self.robot,
+            self.sim,
+            self.c.tasks,
+            self.c.providers,
+            self.c.controller.limits,
+            self.grippers_held,
         )
         self._data = self.robot.create_data()
         self._providers = tuple(self.c.providers.items())  # (plan, leg reference provider)
@@ -94,7 +104,12 @@ class Engine:
         if self._reports is not None:
             self._reports.start(KEY_VIEWS)
         self._log_row = LogRow(self)  # the log's channels, named once
-        self.grippers_held: dict[tuple[str, str], bool] = {}
+        # (gripper, its frame, object, key of grippers_held): _observe_grasps's loop, made once
+        self._grasp_pairs = tuple(
+            (g, spec.frame, o.name, (g, o.name))
+            for g, spec in self.robot.profile.grippers.items()
+            for o in plan.objects
+        )
         # the last command of each gripper (they start open): a rule repeating it changes nothing
         self.gripper_commands: dict[str, str] = dict.fromkeys(self.robot.profile.grippers, "open")
         self.on_event: Callable[[dict], None] = lambda record: None
@@ -247,31 +262,32 @@ class Engine:
 
     def _observe_grasps(self, t: float, state: KinematicState) -> None:
         """Grasps begun and ended (events), and what the perception must carry with a hand:
-        a held object's estimate follows the gripper's pose from the robot's own kinematics."""
+        a held object's estimate follows the gripper's pose from the robot's own kinematics.
+        :attr:`grippers_held` then holds every pair's grasp of this tick (the rules read it)."""
         perception = self.c.perception
-        for gripper, spec in self.robot.profile.grippers.items():
-            for obj in self.plan.objects:
-                key = (gripper, obj.name)
-                now = self.sim.holding(gripper, obj.name)
-                if now:  # the tick's read-only pose arrays (kept by the held object as they are)
-                    perception.hold(obj.name, gripper, t, state.pose(spec.frame))
-                if now != self.grippers_held.get(key, False):
-                    self.grippers_held[key] = now
-                    if not now:
-                        perception.release(obj.name, t)
-                    self.on_event(
-                        {
-                            "t": t,
-                            "tick": self.k,
-                            "rule": None,
-                            "action": "holding" if now else "released",
-                            "task": None,
-                            "gripper": gripper,
-                            "object": obj.name,
-                            "stack": list(self.stack),
-                            "why": [f"holding({gripper}, {obj.name}) is {str(now).lower()}"],
-                        }
-                    )
+        holding = self.sim.holding
+        held = self.grippers_held
+        for gripper, frame, name, key in self._grasp_pairs:
+            now = holding(gripper, name)
+            if now:  # the tick's read-only pose arrays (kept by the held object as they are)
+                perception.hold(name, gripper, t, state.pose(frame))
+            if now != held[key]:
+                held[key] = now
+                if not now:
+                    perception.release(name, t)
+                self.on_event(
+                    {
+                        "t": t,
+                        "tick": self.k,
+                        "rule": None,
+                        "action": "holding" if now else "released",
+                        "task": None,
+                        "gripper": gripper,
+                        "object": name,
+                        "stack": list(self.stack),
+                        "why": [f"holding({gripper}, {name}) is {str(now).lower()}"],
+                    }
+                )
 
     def _video(self, t: float) -> None:
         """A video frame, due at ``video_fps``: the external view with the left image the

@@ -43,12 +43,16 @@ class EngineWorld:
         tasks: Mapping[str, Task],
         providers: Mapping[str, LegReferenceProvider],
         limits: JointLimits,
+        held: Mapping[tuple[str, str], bool] | None = None,
     ) -> None:
         self.robot = robot
         self.sim = sim
         self.tasks = tasks
         self.providers = providers
         self.limits = limits
+        # (gripper, object) -> holding now, kept current by the engine before the rules read it
+        # (it reads every pair of its grippers and objects each tick: the rules need not again)
+        self.held: Mapping[tuple[str, str], bool] = {} if held is None else held
         self.time = 0.0
         self.state: KinematicState | None = None
         self.estimates: dict[str, ObjectEstimate] = {}
@@ -132,7 +136,12 @@ class EngineWorld:
         return e
 
     def error_norm(self, task: str) -> float:
-        return _norm(self.error(task))
+        """‖e‖ of :meth:`error`: √(e·e), what ``np.linalg.norm`` computes for a vector (the
+        same bits), without its argument checks (a few µs per call)."""
+        e = self._errors.get(task)
+        if e is None:
+            e = self.error(task)
+        return math.sqrt(e.dot(e))
 
     def approaching_limit(self, group: str, within: float) -> bool:
         """Whether q + q̇·T of a joint of ``group`` passes its threshold (the limits'
@@ -152,7 +161,10 @@ class EngineWorld:
         )
 
     def holding(self, gripper: str, obj: str) -> bool:
-        return self.sim.holding(gripper, obj)
+        """This tick's grasp from :attr:`held`; a pair it lacks is asked of the simulation
+        (which names the valid grippers and objects when one is unknown)."""
+        now = self.held.get((gripper, obj))
+        return self.sim.holding(gripper, obj) if now is None else now
 
     def visible(self, obj: str, camera: str) -> bool:
         return self.estimates[obj].detected(camera)
@@ -166,15 +178,9 @@ class EngineWorld:
 
 def _distance(p: np.ndarray, q: np.ndarray) -> float:
     """‖p − q‖ (m) of two points (3,): √(dx² + dy² + dz²) in Python floats, summed left to
-    right — the bits ``_norm(p - q)`` gives (numpy's dot of a 3-vector adds its products in
+    right — the bits ``√((p − q)·(p − q))`` gives (numpy's dot of a 3-vector adds its products in
     that order, without a fused multiply-add: tests compare them), without two array ops."""
     px, py, pz = p.tolist()
     qx, qy, qz = q.tolist()
     dx, dy, dz = px - qx, py - qy, pz - qz
     return math.sqrt(dx * dx + dy * dy + dz * dz)
-
-
-def _norm(x: np.ndarray) -> float:
-    """‖x‖ of a vector (n,): √(x·x), what ``np.linalg.norm`` computes for it (the same bits),
-    without its argument checks (a few µs per call)."""
-    return math.sqrt(x.dot(x))

@@ -65,3 +65,36 @@ def test_distance_has_the_bits_of_the_norm_of_the_difference(robot):
     world.refresh(0.0, None, {"a": a, "b": b}, (), np.zeros(30), np.zeros(30), {})
     assert world.distance("a", "b") == np.linalg.norm(points[0, 0] - points[0, 1])
     assert world.distance("a", "b") == world.distance("b", "a")
+
+
+def test_holding_reads_the_ticks_grasps_and_asks_the_simulation_for_other_pairs(robot):
+    """The engine's grasps of this tick answer ``holding``; a pair it lacks (an unknown name)
+    goes to the simulation, which raises naming the valid ones."""
+    asked = []
+
+    class Sim:
+        def holding(self, gripper, obj):
+            asked.append((gripper, obj))
+            raise KeyError(f"unknown gripper {gripper!r}")
+
+    held = {("right_gripper", "ball"): False}
+    world = EngineWorld(robot, Sim(), {}, {}, controlled_limits(robot), held)
+    assert world.holding("right_gripper", "ball") is False
+    held["right_gripper", "ball"] = True  # the engine's dict, updated in place every tick
+    assert world.holding("right_gripper", "ball") is True
+    assert not asked
+    with pytest.raises(KeyError, match="unknown gripper"):
+        world.holding("left_hand", "ball")
+    assert asked == [("left_hand", "ball")]
+
+
+def test_error_norm_is_numpys_norm_of_the_error(robot):
+    """√(e·e) with the bits of ``np.linalg.norm`` for errors of every size and scale, read from
+    the tick's errors (the controller's or a rule's) before the task is asked."""
+    rng = np.random.default_rng(5)
+    world = EngineWorld(robot, None, {}, {}, controlled_limits(robot))
+    world.refresh(0.0, None, {}, (), np.zeros(30), np.zeros(30), {})
+    for n in (1, 2, 3, 6, 12):
+        e = rng.normal(0.0, 1.0, n) * 10.0 ** rng.integers(-4, 3)
+        world.remember_errors({"e": e})
+        assert world.error_norm("e") == np.linalg.norm(e)
