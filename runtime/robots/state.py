@@ -52,6 +52,10 @@ JacobianFrame = Literal["local", "world"]
 _PIN_FRAMES = {"local": pin.LOCAL, "world": pin.LOCAL_WORLD_ALIGNED}
 
 _T = TypeVar("_T")
+# numpy's float64 descriptor: a native float array's dtype is this very object, found by
+# identity (``dtype != np.float64`` converts the type to a descriptor on every call); any other
+# (a byte-swapped float64, say) is copied, as a wrong dtype is
+_FLOAT64 = np.dtype(np.float64)
 
 
 class _once(Generic[_T]):  # noqa: N801 (used like functools.cached_property)
@@ -103,7 +107,7 @@ class KinematicState:
                 f"feet: {', '.join(facts.feet)}"
             )
         # copy=False: the caller hands over a float array it will not write (made for the state)
-        if copy or type(q) is not np.ndarray or q.dtype != np.float64:
+        if copy or type(q) is not np.ndarray or q.dtype is not _FLOAT64:
             q = np.array(q, dtype=float)
         if q.shape != facts.shape:
             raise ProfileError(
