@@ -112,7 +112,14 @@ class LogRow:
         data = world.data
         self._cameras = (data.cam_xmat, data.cam_xpos)  # (n_cam, 9), (n_cam, 3): live views
         # each object's true position (3,) m: a live view of its qpos (what object_position copies)
-        self._positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
+        positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
+        # per object: its true position (3,) m, a live view of its qpos (what object_position
+        # copies), its name and its pixel channels, with the row's NaNs for a tick without a
+        # frame delivered (most ticks: the pixels are written at the tick a frame arrives)
+        self._object_reads = tuple(
+            (position, o.object, o.pixels, (NAN2,) * len(o.pixels))
+            for position, o in zip(positions, self.object_channels, strict=True)
+        )
         pinholes = {
             cam: derived.Pinhole(
                 spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height
@@ -220,11 +227,9 @@ class LogRow:
         ]
         pixels = engine.pixels
         estimates = engine.world.estimates
-        for names, position in zip(self.object_channels, self._positions, strict=True):
-            values.append(position)  # a live view, copied by the log
-            values.append(estimates[names.object].position)  # (3,) m, world
-            for pixel in names.pixels:
-                values.append(pixels.get(pixel, NAN2))
+        for position, name, channels, no_pixels in self._object_reads:
+            values += (position, estimates[name].position)  # a live view (copied), (3,) m
+            values += [pixels.get(c, NAN2) for c in channels] if pixels else no_pixels
         values += self._cameras  # copied by the log (values are not kept)
         for _, frame in self.grip_frames:
             values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
