@@ -100,6 +100,9 @@ class LogRow:
         self.error_channels = [
             (name, ch.error(name), _nan(task.dim)) for name, task in engine.c.tasks.items()
         ]
+        # the same, as the two argument sequences of errors.get (the tick's error or the NaNs)
+        self._error_names = tuple(name for name, _, _ in self.error_channels)
+        self._no_errors = tuple(no_error for _, _, no_error in self.error_channels)
         self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
         grippers = [g for g, _ in self.grip_frames]
         cameras = engine.plan.cameras
@@ -220,11 +223,8 @@ class LogRow:
             solve_ms,
             tick_ms,
         ]
-        get = result.errors.get
-        values += [
-            e if (e := get(name)) is not None else no_error
-            for name, _, no_error in self.error_channels
-        ]
+        # errors.get(name, NaNs) of each declared task, called by map: no Python loop
+        values += map(result.errors.get, self._error_names, self._no_errors)
         pixels = engine.pixels
         estimates = engine.world.estimates
         for position, name, channels, no_pixels in self._object_reads:

@@ -68,9 +68,10 @@ class LimitWatch(NamedTuple):
         # A Python loop over the few watched joints (2 for the neck) beats a dozen numpy calls;
         # q + T·q̇ is the same multiply and add per joint as numpy's, so the same bits.
         hit: list[tuple[int, float, float]] = []
-        for i, (now, rate, low, high) in enumerate(
-            zip(self.now, self.rates, self.low, self.high, strict=True)
-        ):
+        # a plain zip: watch() gathers the four over the same joints (zip(strict=True) checks
+        # it again on every call, ~1 µs of a 2 µs prediction)
+        joints = zip(self.now, self.rates, self.low, self.high, strict=False)
+        for i, (now, rate, low, high) in enumerate(joints):
             pred = now + horizon * rate
             if pred < low or now < low:
                 hit.append((i, pred, low))
@@ -82,7 +83,7 @@ class LimitWatch(NamedTuple):
         """``bool(hits(horizon))``, stopping at the first joint that crosses."""
         if horizon < 0:
             _bad_horizon(horizon)
-        for now, rate, low, high in zip(self.now, self.rates, self.low, self.high, strict=True):
+        for now, rate, low, high in zip(self.now, self.rates, self.low, self.high, strict=False):
             pred = now + horizon * rate
             if pred < low or now < low or pred > high or now > high:
                 return True
