@@ -12,7 +12,9 @@ from engine_plans import look_plan
 
 from runtime.engine import MotionPlan, RunOptions, TaskPlan
 from runtime.engine.engine import Engine
+from runtime.engine.logrow import NAN2
 from runtime.engine.recorder import Recorder
+from runtime.reports import channels as ch
 
 TICKS = 30
 TIMINGS = ("solve_ms", "tick_ms")
@@ -75,8 +77,10 @@ def _per_tick(engine: Engine, row: dict) -> bool:
     spec = engine.robot.profile.cameras["left"]
     u = 0.5 * spec.width + spec.focal_px * X / Z
     v = 0.5 * spec.height + spec.focal_px * Y / Z
+    pixels = [ch.pixel(cam, "ball") for cam in ("left", "right")]  # written at a frame's tick
     return (
-        np.array_equal(row["base"], base)
+        all(np.array_equal(row[c], engine.pixels.get(c, NAN2), equal_nan=True) for c in pixels)
+        and np.array_equal(row["base"], base)
         and row["zmp"].tobytes() == engine.sim.zmp().tobytes()
         and row["pixel_estimate/left/ball"].tolist() == [u, v]
         and np.array_equal(row["object/ball/in/right_gripper"], in_gripper)
@@ -98,6 +102,8 @@ def test_dict_rows_have_the_contract_channels(runs):
     assert {"object/ball/in/right_gripper", "pixel_estimate/right/ball", "error/e_3D"} <= set(names)
     assert not any(name.startswith("private/") for name in names)
     assert rows[0]["base"].shape == (7,) and rows[0]["pixel_estimate/left/ball"].shape == (2,)
+    seen = [np.isfinite(row[ch.pixel("left", "ball")]).all() for row in rows]
+    assert any(seen) and not all(seen)  # a frame's pixels at its tick, NaN at the others
 
 
 def test_in_place_and_dict_logs_are_the_same_bit_for_bit(runs, tmp_path):
