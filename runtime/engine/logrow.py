@@ -100,6 +100,9 @@ class LogRow:
         self.error_channels = [
             (name, ch.error(name), _nan(task.dim)) for name, task in engine.c.tasks.items()
         ]
+        # the same, as the two argument sequences of errors.get (the tick's error or the NaNs)
+        self._error_names = tuple(name for name, _, _ in self.error_channels)
+        self._no_errors = tuple(no_error for _, _, no_error in self.error_channels)
         self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
         grippers = [g for g, _ in self.grip_frames]
         cameras = engine.plan.cameras
@@ -112,7 +115,14 @@ class LogRow:
         data = world.data
         self._cameras = (data.cam_xmat, data.cam_xpos)  # (n_cam, 9), (n_cam, 3): live views
         # each object's true position (3,) m: a live view of its qpos (what object_position copies)
-        self._positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
+        positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
+        # per object: its true position (3,) m, a live view of its qpos (what object_position
+        # copies), its name and its pixel channels, with the row's NaNs for a tick without a
+        # frame delivered (most ticks: the pixels are written at the tick a frame arrives)
+        self._object_reads = tuple(
+            (position, o.object, o.pixels, (NAN2,) * len(o.pixels))
+            for position, o in zip(positions, self.object_channels, strict=True)
+        )
         pinholes = {
             cam: derived.Pinhole(
                 spec.focal_px, 0.5 * spec.width, 0.5 * spec.height, spec.width, spec.height
@@ -213,18 +223,13 @@ class LogRow:
             solve_ms,
             tick_ms,
         ]
-        get = result.errors.get
-        values += [
-            e if (e := get(name)) is not None else no_error
-            for name, _, no_error in self.error_channels
-        ]
+        # errors.get(name, NaNs) of each declared task, called by map: no Python loop
+        values += map(result.errors.get, self._error_names, self._no_errors)
         pixels = engine.pixels
         estimates = engine.world.estimates
-        for names, position in zip(self.object_channels, self._positions, strict=True):
-            values.append(position)  # a live view, copied by the log
-            values.append(estimates[names.object].position)  # (3,) m, world
-            for pixel in names.pixels:
-                values.append(pixels.get(pixel, NAN2))
+        for position, name, channels, no_pixels in self._object_reads:
+            values += (position, estimates[name].position)  # a live view (copied), (3,) m
+            values += [pixels.get(c, NAN2) for c in channels] if pixels else no_pixels
         values += self._cameras  # copied by the log (values are not kept)
         for _, frame in self.grip_frames:
             values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
