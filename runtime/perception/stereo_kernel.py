@@ -6,15 +6,19 @@ f, cx, cy (px). From them, in one call (:func:`triangulate_core`):
 
 1. **DLT.** P = K[Rᵀ | −Rᵀc] (3, 4); each view gives the rows u·P₃ − P₁, v·P₃ − P₂ of A (2n, 4),
    each normalised to unit length; X̃ is the right singular vector of A of smallest singular
-   value (LAPACK ``gesdd``, as ``numpy.linalg.svd``), X = X̃[:3]/X̃[3] (none if |X̃[3]| < 1e-12).
+   value, the eigenvector of AᵀA (4, 4) of the smallest eigenvalue (LAPACK ``syevd``, as
+   ``numpy.linalg.eigh``), X = X̃[:3]/X̃[3] (none if |X̃[3]| < 1e-12).
 2. **Depths** Z_i = (Rᵢᵀ(X − cᵢ))₃ (m) at the DLT point; the caller's ``near`` stops there.
 3. **Gauss–Newton**, ``iterations`` steps of JᵀJ·δ = Jᵀ(z − h), X += δ, stopping once
    δ·δ < 1e-16 m², with the sphere-centre image h_i(X) = (cx + a·X_c, cy + a·Y_c), a = f·Z_c/D,
    D = Z_c² − r², and its Jacobian f·[[a', 0, c·X_c], [0, a', c·Y_c]]·Rᵀ, a' = Z_c/D,
    c = −(Z_c² + r²)/D² (:mod:`runtime.perception.pinhole`); the 3×3 systems by LAPACK ``gesv``
    (``numpy.linalg.solve``).
-4. **Covariance** σ²(JᵀJ)⁻¹ at the final point, symmetrised, NaN when λ_min(JᵀJ) ≤ 1e-12·λ_max
-   (rays nearly parallel; LAPACK ``syevd``, as ``numpy.linalg.eigvalsh``: :func:`covariance_core`).
+4. **Covariance** σ²(JᵀJ)⁻¹ = σ² V diag(1/λ) Vᵀ at the final point from JᵀJ's eigen-decomposition
+   (LAPACK ``syevd``, as ``numpy.linalg.eigh``), NaN when λ_min ≤ 1e-12·λ_max (rays nearly
+   parallel): :func:`covariance_core`. The DLT and the covariance share that one routine: a
+   frame's code runs cold (3 control ticks in 20), where each distinct LAPACK path costs tens of
+   µs more than its arithmetic.
 5. **Epipolar distance** (px) between the first two views: F = K_b⁻ᵀ[t]ₓR K_a⁻¹ with
    R = R_bᵀR_a, t = R_bᵀ(c_a − c_b); ½|x̃_bᵀFx̃_a|·(1/‖(Fx̃_a)₁,₂‖ + 1/‖(Fᵀx̃_b)₁,₂‖).
 6. **Size ratio**: the mean over views with a finite blob radius ρ > 0 of r·√(1 + (f/ρ)²)/‖X_c‖
@@ -97,7 +101,9 @@ def dlt_core(geo: np.ndarray, z: np.ndarray) -> np.ndarray:  # pragma: no cover 
     X = np.full(3, np.nan)
     if not np.isfinite(A).all():
         return X
-    Xh = np.linalg.svd(A)[2][-1]  # (4,) the right singular vector of the smallest σ
+    # the eigenvector of AᵀA of the smallest eigenvalue σ²: the routine of the covariance (the
+    # squared condition costs digits only Gauss–Newton's first step needs, and it refines them)
+    Xh = np.ascontiguousarray(np.linalg.eigh(np.dot(A.T, A))[1][:, 0])  # (4,)
     if abs(Xh[3]) < 1e-12:
         return X
     X[0], X[1], X[2] = Xh[0] / Xh[3], Xh[1] / Xh[3], Xh[2] / Xh[3]
@@ -144,22 +150,23 @@ def _solve(A: np.ndarray, b: np.ndarray) -> tuple[bool, np.ndarray]:  # pragma: 
 def covariance_core(
     geo: np.ndarray, X: np.ndarray, radius: float, sigma_px: float
 ) -> np.ndarray:  # pragma: no cover - compiled
-    """σ²(JᵀJ)⁻¹ (3, 3) at the world point X (3,), σ = max(σ_px, 1e-3); NaN when the views do
-    not constrain X (λ_min ≤ 1e-12·λ_max, a non-finite or singular JᵀJ)."""
+    """σ²(JᵀJ)⁻¹ (3, 3) at the world point X (3,), σ = max(σ_px, 1e-3), symmetric by
+    construction; NaN when the views do not constrain X (λ_min ≤ 1e-12·λ_max, a non-finite
+    JᵀJ)."""
     JtJ = _normal_equations(geo, X, radius, np.zeros(2 * (geo.size // PACKED)))[0]
     cov = np.full((3, 3), np.nan)
     if not np.isfinite(JtJ).all():
         return cov
-    eig = np.linalg.eigvalsh(JtJ)  # ascending (LAPACK syevd)
+    eig, V = np.linalg.eigh(JtJ)  # ascending (LAPACK syevd), JᵀJ = V diag(λ) Vᵀ
     if not eig[0] > 1e-12 * eig[2]:  # rays (nearly) parallel: depth unobservable
         return cov
-    solved, inv = _solve(JtJ, np.eye(3))
-    if not solved:
-        return cov
+    # (JᵀJ)⁻¹ = V diag(1/λ) Vᵀ from the decomposition the test needed (no second routine)
     s2 = max(sigma_px, 1e-3) ** 2
     for k in range(3):
         for j in range(3):
-            cov[k, j] = 0.5 * s2 * (inv[k, j] + inv[j, k])
+            cov[k, j] = s2 * (
+                V[k, 0] * V[j, 0] / eig[0] + V[k, 1] * V[j, 1] / eig[1] + V[k, 2] * V[j, 2] / eig[2]
+            )
     return cov
 
 
