@@ -52,7 +52,6 @@ from runtime.perception.stats import FrameCounts
 from runtime.perception.stereo import (
     StereoConfig,
     StereoPoint,
-    covariance_function,
     triangulate,
 )
 from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
@@ -367,9 +366,9 @@ class Perception(ABC):
         return Frame(t, False, found, points, monocular_points(ordered, found))
 
     def _measurement(self, name: str, t: float, point: StereoPoint) -> Measurement:
-        views, radius, sigma = point.views, self.objects[name].radius, self.sigma_px
+        views = np.concatenate([v.packed for v in point.views])  # (15n,)
         return Measurement(
-            t, point.position, point.covariance, covariance_function(views, radius, sigma)
+            t, point.position, point.covariance, views, self.objects[name].radius, self.sigma_px
         )
 
     def _triangulate(

@@ -109,7 +109,7 @@ class ConstantVelocityModel:
     velocity_time_constant: float | None = None
     # dt (s) -> (F, Q), read-only: a 200 Hz loop predicting from 30 Hz frames asks for a few
     # dozen distinct dt over and over; the same dt gives the same matrices, bit for bit
-    _matrices: dict[float, tuple[np.ndarray, np.ndarray]] = field(
+    _matrices: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = field(
         default_factory=dict, init=False, repr=False, compare=False
     )
 
@@ -163,19 +163,26 @@ class ConstantVelocityModel:
             raise PerceptionError(f"Kalman filter: cannot predict backwards (dt = {dt!r} s)")
         if dt == 0.0:
             return s
+        F, Q = self.matrices(dt)[:2]
+        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch;
+        # P⁻ when first read (runtime.perception.deferred): s.P, F and Q are never written
+        make_P = lambda: F.dot(s.P).dot(F.T) + Q  # noqa: E731
+        return construct(GaussianState, {"t": s.t + dt, "x": F.dot(s.x), _DEFERRED_P: make_P})
+
+    def matrices(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """F(dt), Q(dt) (6, 6), read-only, and both stacked (2, 6, 6) (a writable copy: the
+        compiled delivery's argument, :func:`runtime.perception.kalman_kernel.track_delivery`),
+        made once per distinct dt (s)."""
         matrices = self._matrices.get(dt)
         if matrices is None:
             if len(self._matrices) >= _MEMO_SIZE:
                 self._matrices.clear()
             F, Q = self.transition(dt), self.process_noise(dt)
+            FQ = np.stack((F, Q))
             F.setflags(write=False)
             Q.setflags(write=False)
-            matrices = self._matrices[dt] = (F, Q)
-        F, Q = matrices
-        # ndarray.dot: the same BLAS products as @ (the same bits), without matmul's dispatch;
-        # P⁻ when first read (runtime.perception.deferred): s.P, F and Q are never written
-        make_P = lambda: F.dot(s.P).dot(F.T) + Q  # noqa: E731
-        return construct(GaussianState, {"t": s.t + dt, "x": F.dot(s.x), _DEFERRED_P: make_P})
+            matrices = self._matrices[dt] = (F, Q, FQ)
+        return matrices
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)

@@ -29,7 +29,7 @@ packs its arguments, names the errors and applies the status rules above.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,7 +42,6 @@ __all__ = [
     "STEREO_STATUSES",
     "StereoConfig",
     "StereoPoint",
-    "covariance_function",
     "epipolar_distance",
     "linear_triangulation",
     "triangulate",
@@ -169,16 +168,8 @@ def triangulation_covariance(
     *predicted* position rather than at the noisy triangulated one: R grows as Z⁴, so weighting
     each frame by R at its own (noisy) depth would favour the frames that came out too close.
     """
-    return covariance_function(views, radius, sigma_px)(X)
-
-
-def covariance_function(
-    views: Sequence[CameraView], radius: float, sigma_px: float
-) -> Callable[[np.ndarray], np.ndarray]:
-    """X (3,) ↦ :func:`triangulation_covariance` (3, 3) of these views, packed once (a
-    measurement's ``covariance_at``)."""
-    geo, r, s = _packed(views), float(radius), float(sigma_px)
-    return lambda X: kernel.covariance_core(geo, np.ascontiguousarray(X, dtype=float), r, s)
+    X = np.ascontiguousarray(X, dtype=float)
+    return kernel.covariance_core(_packed(views), X, float(radius), float(sigma_px))
 
 
 def _packed(views: Sequence[CameraView]) -> np.ndarray:

@@ -277,4 +277,3 @@ def prepare_kernel() -> None:
     )
     obs = np.array([160.0, 120.0, 140.0, 120.0, np.nan, np.nan])
     triangulate_core(geo, obs, 0.04, 0.1, 3, 0.1)
-    covariance_core(geo, np.array([0.0, 0.0, 2.0]), 0.04, 0.1)  # a track's covariance_at

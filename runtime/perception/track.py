@@ -30,14 +30,13 @@ camera-pose errors). On the rendered walking test (2 cm/s drift, 1.3–1.9 m) th
 from __future__ import annotations
 
 import bisect
-import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from runtime.perception.errors import PerceptionError
 from runtime.perception.kalman import ConstantVelocityModel, GaussianState
+from runtime.perception.kalman_kernel import track_delivery
 
 __all__ = ["OUTCOMES", "Measurement", "ObjectTrack", "TrackerConfig"]
 
@@ -81,22 +80,22 @@ class TrackerConfig:
 class Measurement:
     """Object position z (3,) (world, m) with covariance R (3, 3), captured at ``t`` (s).
 
-    ``covariance_at(p)``, when given, is the covariance the measurement would have if the object
-    were at p (3,): the track evaluates it at its prediction (see
-    :func:`runtime.perception.stereo.triangulation_covariance`), R being kept for a (re)start.
+    ``views``, when given, are the views z was triangulated from, packed (15n,)
+    (:attr:`runtime.perception.pinhole.CameraView.packed`), with the object's ``radius`` (m)
+    and the pixel ``sigma_px``: the track then evaluates the triangulation covariance at its
+    prediction instead (see :func:`runtime.perception.stereo.triangulation_covariance`), R
+    being kept for a (re)start and for a prediction where the views do not constrain it.
     """
 
     t: float
     z: np.ndarray
     R: np.ndarray
-    covariance_at: Callable[[np.ndarray], np.ndarray] | None = None
+    views: np.ndarray | None = None
+    radius: float = 0.0
+    sigma_px: float = 0.0
 
-    def covariance_near(self, p: np.ndarray) -> np.ndarray:
-        """R evaluated at p when possible, else the measurement's own R."""
-        if self.covariance_at is None:
-            return self.R
-        R = self.covariance_at(p)
-        return R if all(map(math.isfinite, R.ravel().tolist())) else self.R
+
+_NO_VIEWS = np.empty(0)  # a measurement's views when it has none (the kernel's signature)
 
 
 @dataclass(frozen=True)
@@ -204,13 +203,28 @@ class ObjectTrack:
         c = self.config
         if s.filter is None or not s.measured or m.t - s.last_seen > c.lost_after:
             return self._restart(m, "init")
-        pred = self.model.predict_to(s.filter, m.t)
-        R = m.covariance_near(pred.x[:3])
-        post = self.model.gated_update(pred, m.z, R, c.gate_d2)[1]
-        if post is None:  # d² above the gate
+        f = s.filter
+        dt = m.t - f.t
+        if dt < 0.0:
+            raise PerceptionError(f"Kalman filter: cannot predict backwards (dt = {dt!r} s)")
+        # the prediction to m.t, R at it and the gated update in one compiled call
+        out = track_delivery(
+            f.x,
+            f.P,
+            self.model.matrices(dt)[2],
+            _NO_VIEWS if m.views is None else m.views,
+            np.ascontiguousarray(m.z, dtype=float),
+            np.ascontiguousarray(m.R, dtype=float),
+            m.radius,
+            m.sigma_px,
+            c.gate_d2,
+        )
+        if out[0] > c.gate_d2:  # d² above the gate
             if s.rejections + 1 >= c.max_rejections:
                 return self._restart(m, "reinit")
+            pred = GaussianState(m.t, out[1:7], out[7:43].reshape(6, 6))
             return _Entry(m, _State(pred, True, s.last_seen, s.rejections + 1), "gated")
+        post = GaussianState(m.t, out[43:49], out[49:].reshape(6, 6))
         return _Entry(m, _State(post, True, m.t, 0), "accepted")
 
     def _restart(self, m: Measurement, outcome: str) -> _Entry:

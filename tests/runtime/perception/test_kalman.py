@@ -136,7 +136,7 @@ def test_predict_keeps_its_matrices_per_dt_and_gives_the_same_bits(tau):
         got = model.predict(s, dt)
         assert got.x.tobytes() == fresh.x.tobytes() and got.P.tobytes() == fresh.P.tobytes()
     assert sorted(model._matrices) == [0.005, 0.01, 0.035]
-    F, Q = model._matrices[0.005]
+    F, Q = model._matrices[0.005][:2]
     assert not F.flags.writeable and not Q.flags.writeable
     assert model == ConstantVelocityModel(0.01, tau)  # the memo is not part of the value
 

@@ -2,8 +2,10 @@
 
 import numpy as np
 import pytest
+from stereo_pair import stereo_pair
 
 from runtime.perception.errors import PerceptionError
+from runtime.perception.stereo import triangulation_covariance
 from runtime.perception.track import Measurement, ObjectTrack, TrackerConfig
 
 R = np.eye(3) * 1e-4  # 1 cm per axis
@@ -124,20 +126,27 @@ def test_prior_until_the_first_measurement():
 
 
 def test_covariance_is_evaluated_at_the_prediction():
-    """Measurements built with ``covariance_at`` use R at the predicted position."""
-    seen = []
-
-    def at(p):
-        seen.append(p.copy())
-        return np.eye(3) * 4e-4
-
+    """Measurements that carry their views use R at the predicted position: the posterior is
+    the update with the triangulation covariance there, not with the measurement's own R."""
+    views = list(stereo_pair().values())
+    packed = np.concatenate([v.packed for v in views])
     ms = _measurements(5)
-    track = ObjectTrack()
+    track, plain = ObjectTrack(), ObjectTrack()
     track.deliver(ms[0], 0.0)
-    m = Measurement(ms[1].t, ms[1].z, R, at)
-    track.deliver(m, m.t)
-    assert len(seen) == 1
-    assert seen[0] == pytest.approx(track.model.predict_to(_in_time(ms[:1]).at(0.0), m.t).x[:3])
+    plain.deliver(ms[0], 0.0)
+    m = Measurement(ms[1].t, ms[1].z, R, packed, 0.04, 0.5)
+    assert track.deliver(m, m.t) == "accepted"
+    pred = track.model.predict_to(_in_time(ms[:1]).at(0.0), m.t)
+    R_pred = triangulation_covariance(views, pred.x[:3], 0.04, 0.5)
+    assert not np.allclose(R_pred, R)
+    expected = track.model.update(pred, m.z, R_pred)
+    assert np.allclose(track.at(m.t).x, expected.x, rtol=1e-12, atol=1e-15)
+    assert np.allclose(track.at(m.t).P, expected.P, rtol=1e-10, atol=1e-15)
+    # parallel views (the same camera twice) do not constrain the prediction: R itself is used
+    twice = np.concatenate([views[0].packed, views[0].packed])
+    plain.deliver(Measurement(m.t, m.z, R, twice, 0.04, 0.5), m.t)
+    expected = plain.model.update(pred, m.z, R)
+    assert np.allclose(plain.at(m.t).x, expected.x, rtol=1e-12, atol=1e-15)
 
 
 def test_config_is_checked():
