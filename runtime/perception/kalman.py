@@ -40,12 +40,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runtime.perception import small_linalg
 from runtime.perception.deferred import construct, deferrable, deferred_key
 from runtime.perception.errors import PerceptionError
 from runtime.perception.kalman_kernel import joseph_update
 
-__all__ = ["ConstantVelocityModel", "GaussianState", "Innovation"]
+__all__ = ["ConstantVelocityModel", "GaussianState"]
 
 _I3 = np.eye(3)
 _H = np.eye(3, 6)  # (3, 6) H = [I 0]: the position measured (writable: the kernel's signature)
@@ -89,15 +88,6 @@ class GaussianState:
 
 deferrable(GaussianState, "P")  # a prediction's P⁻ is computed when first read
 _DEFERRED_P = deferred_key("P")
-
-
-@dataclass(frozen=True)
-class Innovation:
-    """ν (3,), S (3, 3) and d² = νᵀS⁻¹ν of a measurement against a prediction."""
-
-    nu: np.ndarray
-    S: np.ndarray
-    d2: float
 
 
 @dataclass(frozen=True)
@@ -186,13 +176,6 @@ class ConstantVelocityModel:
 
     def predict_to(self, s: GaussianState, t: float) -> GaussianState:
         return self.predict(s, t - s.t)
-
-    @staticmethod
-    def innovation(s: GaussianState, z: np.ndarray, R: np.ndarray) -> Innovation:
-        """ν = z − p̂, S = P_pp + R, d² = νᵀS⁻¹ν."""
-        nu = z - s.x[:3]
-        S = s.P[:3, :3] + R
-        return Innovation(nu, S, float(nu @ small_linalg.solve(S, nu)))
 
     @staticmethod
     def update(s: GaussianState, z: np.ndarray, R: np.ndarray) -> GaussianState:

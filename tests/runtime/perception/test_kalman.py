@@ -53,9 +53,8 @@ def test_update_fuses_like_the_information_form():
 
 def test_innovation_distance():
     s = GaussianState(0.0, np.zeros(6), np.eye(6) * 0.01)
-    inn = MODEL.innovation(s, np.array([0.3, 0.0, 0.0]), np.eye(3) * 0.08)
-    assert inn.d2 == pytest.approx(0.09 / 0.09)
-    assert inn.nu == pytest.approx([0.3, 0.0, 0.0])
+    d2 = MODEL.gated_update(s, np.array([0.3, 0.0, 0.0]), np.eye(3) * 0.08, 0.0)[0]
+    assert d2 == pytest.approx(0.09 / 0.09)
 
 
 def test_tracks_a_constant_velocity_point():
@@ -153,12 +152,13 @@ def test_a_prediction_computes_its_covariance_when_first_read():
 
 
 def test_gated_update_is_the_update_below_the_gate_and_none_above():
-    """gated_update gives innovation()'s d² and, below the gate, update()'s posterior."""
+    """gated_update gives d² = νᵀS⁻¹ν and, below the gate, update()'s posterior."""
     rng = np.random.default_rng(11)
     A = rng.normal(size=(6, 6))
     s = GaussianState(0.0, rng.normal(size=6), A @ A.T + np.eye(6))
     z, R = rng.normal(size=3), np.diag([0.01, 0.02, 0.03])
-    d2 = MODEL.innovation(s, z, R).d2
+    nu = z - s.x[:3]
+    d2 = float(nu @ np.linalg.solve(s.P[:3, :3] + R, nu))  # νᵀS⁻¹ν
     plain = MODEL.update(s, z, R)
     got, post = MODEL.gated_update(s, z, R, d2 * 1.01)
     assert got == pytest.approx(d2, rel=1e-12) and post is not None
