@@ -2,7 +2,7 @@
 
 The kernels (eq. (1) and (4), the stereo triangulation, the Kalman update, the oracle's
 sighting) are ``numba.njit(cache=True)`` functions: the first run on a machine compiles them,
-which takes about a minute, and later runs load them from ``__pycache__`` in about a second.
+which takes about 40 s on 2 cores, and later runs load them from ``__pycache__`` in about a second.
 numba broadcasts a ``"numba:compile"`` event when a dispatcher really compiles (its documented
 event API, ``numba.core.event``); a load from the cache broadcasts none. :func:`on_compile`
 listens for it while a block runs and calls ``notice`` once, at the first compile of a

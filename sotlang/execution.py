@@ -110,8 +110,8 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
 def _compiling_notice() -> None:
     """Said once, when a first run on this machine compiles the runtime's kernels."""
     print(
-        "sotlang run: compiling the runtime's numeric kernels (numba) for this machine, once: "
-        "about a minute; later runs load them from the cache in about a second",
+        "sotlang run: compiling the runtime's numeric kernels (numba) for this machine, once "
+        "(about 40 s); later runs load them from the cache in about a second",
         file=sys.stderr,
         flush=True,
     )
