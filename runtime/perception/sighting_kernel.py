@@ -23,6 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
+from runtime.perception import pinhole
 from runtime.perception.stereo_kernel import PACKED, _to_camera
 
 __all__ = ["BEHIND", "OUTSIDE", "PARTIAL", "SIGHTING_STATUSES", "VISIBLE", "sighting_core"]
@@ -31,16 +32,8 @@ VISIBLE, BEHIND, OUTSIDE, PARTIAL = 0, 1, 2, 3
 SIGHTING_STATUSES = ("visible", "behind", "outside", "partial")  # by code
 
 
-@njit(cache=True, error_model="numpy", nogil=True)
-def _image_radius(d: float, X: float, Y: float, Z: float, radius: float) -> float:
-    """:func:`runtime.perception.pinhole._image_radius` (normalised units)."""  # pragma: no cover
-    if d <= radius:
-        return math.inf
-    alpha = math.asin(radius / d)
-    theta = math.atan2(math.hypot(X, Y), Z)
-    if theta + alpha >= 0.5 * math.pi:
-        return math.inf
-    return 0.5 * (math.tan(theta + alpha) - math.tan(theta - alpha))
+# pinhole's own function (plain math on floats), compiled: one formula for both paths
+_image_radius = njit(cache=True, error_model="numpy", nogil=True)(pinhole._image_radius)
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
