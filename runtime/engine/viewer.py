@@ -8,6 +8,7 @@ run: it goes on headless, and the run directory is written as always.
 from __future__ import annotations
 
 import os
+import threading
 from typing import TYPE_CHECKING, Any
 
 from runtime.errors import MissingDependencyError
@@ -16,6 +17,8 @@ if TYPE_CHECKING:
     from runtime.sim.simulation import Simulation
 
 __all__ = ["LiveViewer", "display_available"]
+
+_JOIN_TIMEOUT_S = 10.0  # a viewer thread that does not end by then is left to the daemon's fate
 
 
 def display_available() -> bool:
@@ -35,9 +38,12 @@ class LiveViewer:
         import mujoco.viewer
 
         world = sim.world
+        before = set(threading.enumerate())
         self._handle: Any = mujoco.viewer.launch_passive(
             world.model, world.data, show_left_ui=False, show_right_ui=False
         )
+        # the viewer's own thread (launch_passive does not return it), joined by close()
+        self._threads = [t for t in threading.enumerate() if t not in before]
         self._period = 1.0 / rate
         self._next = 0.0
 
@@ -53,6 +59,11 @@ class LiveViewer:
         self._handle.sync()
 
     def close(self) -> None:
+        """Close the window and wait for the viewer's thread to end: at exit, GLFW's
+        ``terminate`` (which mujoco.viewer registers with atexit) must not run while that
+        thread still renders, or the two deadlock and the process never exits."""
         if self._handle is not None:
             self._handle.close()
             self._handle = None
+            for thread in self._threads:
+                thread.join(timeout=_JOIN_TIMEOUT_S)
