@@ -73,3 +73,26 @@ def test_without_a_display_the_viewer_says_what_is_missing(monkeypatch):
     assert not display_available()
     with pytest.raises(MissingDependencyError, match="--view needs a display"):
         LiveViewer(sim=None)  # type: ignore[arg-type]
+
+
+def test_close_waits_for_the_viewer_thread_to_end():
+    """close() asks the window to close, then joins the viewer's thread: GLFW's terminate at
+    exit must not run while that thread still renders (the two deadlock)."""
+    import threading
+
+    stop = threading.Event()
+
+    class Handle:  # what close() uses of mujoco.viewer's handle
+        def close(self) -> None:
+            stop.set()
+
+    def render_loop() -> None:  # ends a little after it is asked to
+        stop.wait()
+        time.sleep(0.2)
+
+    thread = threading.Thread(target=render_loop, daemon=True)
+    thread.start()
+    viewer = object.__new__(LiveViewer)
+    viewer._handle, viewer._threads = Handle(), [thread]
+    viewer.close()
+    assert not thread.is_alive() and viewer._handle is None
