@@ -216,8 +216,9 @@ REPEATED = define(
     "repeated-statement",
     "a statement that may appear once appears twice",
     """
-    `mission`, `robot`, `control`, `camera`, `seed`, `stack` and `smooth` are given once;
-    the second one is reported with a note pointing at the first.""",
+    `mission`, `robot`, `control`, `camera`, `seed`, `limit`, `stack` and `smooth` are
+    given once (in a phase, its `stack` once); the second one is reported with a note
+    pointing at the first.""",
 )
 NO_ROBOT = define(
     "E113",
@@ -283,8 +284,9 @@ UNKNOWN_FUNCTION = define(
     "unknown-function",
     "a function that conditions do not have",
     """
-    Conditions may call distance, norm, approaching_limit, holding, visible, finished and
-    active, and use the signal `time`.""",
+    Conditions may call distance, norm, approaching_limit, holding, visible, finished,
+    active and time_in (docs/signatures.md), take `since(EVENT)`, and use the signal
+    `time`.""",
 )
 UNKNOWN_ROBOT = define(
     "E204",

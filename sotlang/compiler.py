@@ -245,6 +245,7 @@ def _validate(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]
     from runtime.engine.setup import (
         chain_posture,
         chained_plans,
+        deferred_plans,
         initial_posture,
         physics_steps,
         walking_provider,
@@ -267,9 +268,10 @@ def _validate(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]
             problems.append(RUNTIME_REFUSED(mission.tasks[name].span, f"task {name}: {exc}"))
     q0 = initial_posture(robot)
     failed = set()
+    later = deferred_plans(plan)  # built where a push finds the robot: only their arguments
     for name, spec in plan.plans.items():
         try:
-            if rate_ok:  # a pattern sampled at a rate the run refuses would tell nothing
+            if rate_ok and name not in later:  # a pattern at a refused rate would tell nothing
                 walking_provider(robot, spec, q0, plan.control_dt)
             else:
                 plan_from_args(spec.kind, dict(spec.args))

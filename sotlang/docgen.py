@@ -163,7 +163,14 @@ def signatures_page() -> str:
         + ".",
         TARGETS,
     )
-    out += _section("Functions of conditions", "Used in `when ...` rules.", FUNCTIONS)
+    out += _section(
+        "Functions of conditions",
+        "Used in `when ...` rules. Besides these, `since(EVENT)` is the time since an event "
+        "(see [`language.md`](language.md#timers-and-durations)): an action, `push T`, "
+        "`pop T`, `close G` or `open G`, or a condition, since it last became true; NaN "
+        "(every comparison false) before the event.",
+        FUNCTIONS,
+    )
     out += _section("Object shapes", "`object NAME = SHAPE(arguments)`.", SHAPES)
     out += _section("Motions", "`motion OBJECT = MOTION(arguments)`.", MOTIONS)
     out += _section(

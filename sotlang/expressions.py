@@ -465,6 +465,14 @@ class Expressions:
                 checked.ActionEvent(event.verb, ref.name, event.span), e.span
             )
             return Typed(TIME, None, None, node)
+        if isinstance(event, ast.Name) and event.text not in self.consts:
+            self.error(
+                codes.NOT_BOOLEAN,
+                event,
+                f"since(...) takes an event, and '{event.text}' is none",
+                help=_since_help(event.text, self.scope.kinds_of(event.text)),
+            )
+            return None
         t = self.truth(event)
         if t is None:
             return None
@@ -495,6 +503,21 @@ _CHECKS: dict[type, Callable[[Expressions, Any], Typed | None]] = {
     ast.Held: Expressions.held,
     ast.Since: Expressions.since,
 }
+
+
+def _since_help(name: str, kinds: list[str]) -> str:
+    """What to write instead of ``since(name)``."""
+    if "phase" in kinds:
+        return f"the time spent in a phase is 'time_in({name})'"
+    if "task" in kinds:
+        return f"'since(push {name})' or 'since(pop {name})': when it entered or left the stack"
+    if "gripper" in kinds:
+        return f"'since(close {name})' or 'since(open {name})': when it was commanded"
+    return (
+        "an event is 'push T', 'pop T', 'close G', 'open G' (an action), or a condition such "
+        "as 'holding(right_gripper, ball)' (the time since it became true)"
+    )
+
 
 _EVENT_REFS = {
     "push": Ref(("task",)),

@@ -122,22 +122,28 @@ ParamType = Ref | Quantity | Text | OneOf
 
 @dataclass(frozen=True)
 class Range:
-    """Valid values of a scalar parameter (SI): ``low < v`` or ``low <= v``, same for ``high``."""
+    """Valid values of a scalar parameter (SI): ``low < v`` or ``low <= v``, same for ``high``;
+    ``nonzero`` excludes 0 (an angle to turn by)."""
 
     low: float | None = None
     high: float | None = None
     low_open: bool = False
     high_open: bool = False
     integer: bool = False
+    nonzero: bool = False
 
     def contains(self, v: float) -> bool:
-        if not math.isfinite(v) or (self.integer and v != int(v)):
+        if not math.isfinite(v) or (self.integer and v != int(v)) or (self.nonzero and v == 0):
             return False
         if self.low is not None and (v <= self.low if self.low_open else v < self.low):
             return False
         return not (self.high is not None and (v >= self.high if self.high_open else v > self.high))
 
     def describe(self, unit: str = "") -> str:
+        if self.nonzero:
+            bare = Range(self.low, self.high, self.low_open, self.high_open, self.integer)
+            text = bare.describe(unit)
+            return "nonzero" if text == "any value" else f"{text}, nonzero"
         u = f" {unit}" if unit else ""
         whole = "a whole number " if self.integer else ""
         lo, hi = self.low, self.high

@@ -391,7 +391,7 @@ PLANS: dict[str, Signature] = {
         "arc",
         (
             Param("radius", _q(LENGTH), range=Range(0.0, 1000.0, low_open=True)),
-            Param("angle", _q(ANGLE), doc="not 0"),
+            Param("angle", _q(ANGLE), range=Range(nonzero=True)),
             *_STEP,
         ),
         "Walk along a circular arc; a positive angle turns left. The steps turn at most "
@@ -416,7 +416,7 @@ PLANS: dict[str, Signature] = {
     "turn": Signature(
         "turn",
         (
-            Param("angle", _q(ANGLE), doc="positive turns left; not 0"),
+            Param("angle", _q(ANGLE), range=Range(nonzero=True), doc="positive turns left"),
             Param(
                 "step",
                 _q(ANGLE),

@@ -56,6 +56,7 @@ class _Context:
     after_colon: bool  # in a rule, the token comes after the ':'
     after_bracket: bool  # the token follows a ')'
     previous: str  # the word or symbol just before the token
+    in_since: bool = False  # the innermost bracket open before the token is ``since(``
 
 
 def _word(terminal: str) -> str:
@@ -89,6 +90,35 @@ def _single_equals(c: _Context) -> tuple[Code, str, str | None] | None:
     if c.kind == "EQUAL" and "EQ" in c.accepts:
         return codes.SYNTAX, "'=' is not a comparison", "to compare, use '=='"
     return None
+
+
+def _since_event(c: _Context) -> tuple[Code, str, str | None] | None:
+    """Inside ``since(...)``: say what an event is, not which tokens the grammar wants."""
+    if not c.in_since:
+        return None
+    return (
+        codes.SYNTAX,
+        f"since(...) takes an event, found {c.found}",
+        "an event is 'push T', 'pop T', 'close G', 'open G' (an action), or a condition "
+        "such as 'holding(right_gripper, ball)' (the time since it became true)",
+    )
+
+
+def _inside_since(text: str, offset: int) -> bool:
+    """Whether the innermost bracket open before ``offset`` is the one of ``since(``."""
+    depth = 0
+    for i in range(offset - 1, -1, -1):
+        ch = text[i]
+        if ch == ")":
+            depth += 1
+        elif ch == "(":
+            if depth == 0:
+                before = text[:i].rstrip()
+                return before.endswith("since") and not (
+                    len(before) > 5 and (before[-6].isalnum() or before[-6] == "_")
+                )
+            depth -= 1
+    return False
 
 
 def _in_brackets(c: _Context) -> tuple[Code, str, str | None] | None:
@@ -190,6 +220,7 @@ _PHRASEBOOK: tuple[Phrase, ...] = (
     _unit_after_bracket,
     _chained,
     _single_equals,
+    _since_event,
     _in_brackets,
     _rule,
     _declaration,
@@ -340,6 +371,7 @@ def explain(exc: UnexpectedInput, text: str) -> SyntaxProblem:
         after_colon=after_colon,
         after_bracket=_after_grouping_bracket(text, offset),
         previous=_previous(text, offset),
+        in_since=_inside_since(text, offset),
     )
     for phrase in _PHRASEBOOK:
         said = phrase(context)

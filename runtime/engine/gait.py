@@ -37,6 +37,7 @@ import numpy as np
 from runtime.robots.state import KinematicState
 from runtime.stack.stack import Stack
 from runtime.tasks.world import UnknownWorldName
+from runtime.walking.errors import NothingToWalk
 from runtime.walking.generator import yaw_of
 from runtime.walking.path import Pose2D
 from runtime.walking.pattern import WalkingPattern
@@ -80,6 +81,21 @@ class GaitChange:
     message: str
 
 
+class AtPush:
+    """The provider of a plan given in the world (``to``) that the run does not walk from its
+    start: its route depends on where a push finds the robot, so it is built then
+    (:meth:`Gait._built`); until its first walk it is not finished."""
+
+    def __init__(self, plan: str) -> None:
+        self.plan = plan
+
+    def leg_reference(self, t: float) -> LegReference:
+        raise UnknownWorldName(f"plan {self.plan!r} has no pattern before its push builds one")
+
+    def finished(self, t: float) -> bool:
+        return False
+
+
 class Gait:
     """Which plan the legs follow (see the module docstring). ``providers``: every plan's
     compile-time leg references (built from the initial posture); ``walks``: walk task → plan;
@@ -104,6 +120,7 @@ class Gait:
         self._soles = soles
         self._standing = Standing(np.array(legs0, dtype=float))
         self._ended: set[str] = set()
+        self._walked: dict[str, object] = {}  # plan -> the provider of its last walk
         self._current: tuple[str, str, PlacedWalk] | None = None  # (task, plan, walk)
         self._refs: dict[str | None, LegReference] = {}  # this tick's references, by plan
         self._t = math.nan
@@ -170,6 +187,18 @@ class Gait:
         current = self._current
         return current[2].zmp_reference(t) if current else np.full(3, np.nan)
 
+    def duration(self, plan: str) -> float | None:
+        """How long a walk of ``plan`` lasts (s) from its push: the walk now walked or last
+        walked (built where its push found the robot, maybe), else the prebuilt pattern's;
+        None for a plan with none (standing, or not built yet)."""
+        current = self._current
+        if current is not None and current[1] == plan:
+            provider: object = current[2].provider
+        else:
+            provider = self._walked.get(plan, self.providers.get(plan))
+        duration = getattr(provider, "duration", None)
+        return float(duration) if isinstance(duration, float | int) else None
+
     @property
     def walking(self) -> str | None:
         """The plan the legs follow now, if any."""
@@ -191,6 +220,7 @@ class Gait:
 
     def _stop(self, t: float, state: KinematicState) -> GaitChange:
         task, plan, walk = self._current  # type: ignore[misc]
+        self._walked[plan] = walk.provider
         ended = walk.finished(t)
         (self._ended.add if ended else self._ended.discard)(plan)
         foot = walk.leg_reference(t).support_foot
@@ -211,6 +241,8 @@ class Gait:
         if isinstance(provider, Standing):
             walk = PlacedWalk(Standing(legs, self._standing.support_foot), t)
             how = "the legs held where they are"
+        elif isinstance(provider, AtPush):
+            walk, how = self._built(plan, t, state, legs)
         elif not isinstance(provider, WalkingPattern):
             walk, how = PlacedWalk(provider, t), "as given"
         else:
@@ -223,10 +255,23 @@ class Gait:
             if pattern is not None:
                 walk, how = PlacedWalk(pattern, t, placement), "its pattern placed there"
             else:
-                walk = PlacedWalk(self._build(plan, np.array(state.q, dtype=float)), t)
-                how = "its pattern built there"
+                walk, how = self._built(plan, t, state, legs)
         self._current = (task, plan, walk)
         return GaitChange("start", plan, task, f"plan {plan} starts {where} ({how})")
+
+    def _built(
+        self, plan: str, t: float, state: KinematicState, legs: np.ndarray
+    ) -> tuple[PlacedWalk, str]:
+        """The plan's pattern built where the robot is at t (s); a plan given in the world whose
+        goal is where the robot already stands is walked at once (nothing to walk: it stands,
+        and is finished)."""
+        try:
+            return PlacedWalk(self._build(plan, np.array(state.q, dtype=float)), t), (
+                "its pattern built there"
+            )
+        except NothingToWalk:
+            standing = Standing(legs, self._standing.support_foot)
+            return PlacedWalk(standing, t), "already at its goal: nothing to walk, it stands"
 
     def _closest(self, plan: str, legs: np.ndarray) -> WalkingPattern | None:
         """Of the plan's prebuilt patterns, the one whose start posture is closest to ``legs``

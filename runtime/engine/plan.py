@@ -121,6 +121,11 @@ class MissionPlan:
         first = self.first_phase
         return first.stack if first is not None and first.stack is not None else self.stack
 
+    def initial_walks(self) -> frozenset[str]:
+        """The plans of the walk tasks of the initial stack: walked from the run's start."""
+        walks = {name: str(t.args["plan"]) for name, t in self.tasks.items() if t.kind == "walk"}
+        return frozenset(walks[task] for task in self.initial_stack if task in walks)
+
     def pushed_walks(self) -> frozenset[str]:
         """The plans of the walk tasks that may enter the stack after the start: pushed by a
         rule or a phase's entry, or in the stack of a phase entered later; they may start after

@@ -171,15 +171,20 @@ def _set_gain(a: SetGain, c: _Context) -> None:
 
 
 def _succeed(a: Succeed, c: _Context) -> None:
-    if c.effects.outcome is None:
+    first = c.effects.outcome is None
+    if first:
         c.effects.outcome = Outcome("success", f"rule at line {c.firing.rule.line} succeeded")
-    c.record("succeed", None, True)
+    c.record("succeed", None, first, "" if first else _ENDED.format(c.effects.outcome))
 
 
 def _fail(a: Fail, c: _Context) -> None:
-    if c.effects.outcome is None:
+    first = c.effects.outcome is None
+    if first:
         c.effects.outcome = Outcome("failure", a.reason)
-    c.record("fail", None, True, a.reason)
+    c.record("fail", None, first, a.reason if first else _ENDED.format(c.effects.outcome))
+
+
+_ENDED = "the mission already ended on this tick ({0.status}: {0.reason}); no change"
 
 
 def _log(a: Log, c: _Context) -> None:
@@ -216,7 +221,11 @@ def apply_firings(
             _apply(action, context)
     if effects.go_to is not None:
         name, firing = effects.go_to
-        _enter(engine.plan.phases[name], engine.phase, _Context(engine, firing, effects))
+        context = _Context(engine, firing, effects)
+        if effects.outcome is not None:  # the mission ends with this tick: no phase after it
+            context.record("go to", None, False, f"go to {name}: {_ENDED.format(effects.outcome)}")
+        else:
+            _enter(engine.plan.phases[name], engine.phase, context)
     return effects
 
 

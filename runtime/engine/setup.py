@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from runtime.engine.gait import Gait
+from runtime.engine.gait import AtPush, Gait
 from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
 from runtime.errors import RuntimeFault
@@ -43,6 +43,7 @@ __all__ = [
     "build_components",
     "chain_posture",
     "chained_plans",
+    "deferred_plans",
     "initial_posture",
     "physics_steps",
     "walking_provider",
@@ -127,6 +128,20 @@ def chained_plans(plan: MissionPlan) -> frozenset[str]:
     return frozenset(out)
 
 
+def deferred_plans(plan: MissionPlan) -> frozenset[str]:
+    """The plans given in the world (``to``) that the run does not walk from its start: their
+    route depends on where a push finds the robot, so they are built then, not before the run
+    (from the initial posture their goal may even be where the robot stands: nothing to walk)."""
+    out = set()
+    for name, spec in plan.plans.items():
+        if name in plan.initial_walks():
+            continue
+        walk = plan_from_args(spec.kind, dict(spec.args))
+        if not isinstance(walk, StandPlan) and walk.anchored:
+            out.add(name)
+    return frozenset(out)
+
+
 def walking_provider(
     robot: RobotModel, spec: WalkPlanSpec, q0: np.ndarray, control_dt: float, *, cache: bool = True
 ) -> LegReferenceProvider:
@@ -178,8 +193,10 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
     seed = plan.seed if options.seed is None else options.seed
     sim = _simulation(robot, plan, options, seed)
     q0 = sim.q
-    providers = {
-        name: walking_provider(robot, spec, q0, plan.control_dt)
+    providers: dict[str, LegReferenceProvider] = {
+        name: AtPush(name)
+        if name in deferred_plans(plan)
+        else walking_provider(robot, spec, q0, plan.control_dt)
         for name, spec in plan.plans.items()
     }
     q_chain = chain_posture(robot, q0)

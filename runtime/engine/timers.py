@@ -5,13 +5,17 @@ entered (and when), the tasks that entered or left the stack (from the stack bef
 the tick's edits, whatever made them: a push, a pop, ``pop best of``, a phase's stack), and the
 grippers commanded. Rule conditions read the times back through the rule state
 (:class:`runtime.rules.RuleState`); an event that has not happened yet reads NaN, so every
-comparison with it is false.
+comparison with it is false. Times are differences of tick times rounded to the nanosecond
+(:func:`runtime.rules.trackers.elapsed`), so a threshold is crossed at the same tick whenever
+the event happened.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+
+from runtime.rules.trackers import elapsed
 
 __all__ = ["Timers"]
 
@@ -41,9 +45,9 @@ class Timers:
 
     def time_in(self, phase: str, now: float) -> float:
         """Seconds in ``phase`` since its last entry while it is current; 0 while it is not."""
-        return now - self.entered_at if phase == self.phase else 0.0
+        return elapsed(now, self.entered_at) if phase == self.phase else 0.0
 
     def since(self, verb: str, name: str, now: float) -> float:
         """Seconds since ``verb name`` last happened; NaN before the first time."""
         last = self._last.get((verb, name))
-        return math.nan if last is None else now - last
+        return math.nan if last is None else elapsed(now, last)

@@ -92,9 +92,8 @@ def _visible(w: EngineWorld, args: tuple, value: object) -> str | None:
 
 
 def _finished(w: EngineWorld, args: tuple, value: object) -> str | None:
-    provider = w.gait.providers.get(str(args[0])) if w.gait is not None else None
-    duration = getattr(provider, "duration", None)
-    if not isinstance(duration, float | int):
+    duration = w.gait.duration(str(args[0])) if w.gait is not None else None
+    if duration is None:
         return None
     return f"the plan lasts {float(duration):.3f} s from its push (last step done, at rest)"
 

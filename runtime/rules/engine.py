@@ -25,7 +25,7 @@ from typing import NamedTuple
 from runtime.rules.actions import Action
 from runtime.rules.compiled import Condition, compile_condition
 from runtime.rules.expr import Expr, Reads, RuleState, evaluate
-from runtime.rules.trackers import TIME_EPS, Tracker, make_trackers
+from runtime.rules.trackers import TIME_EPS, Tracker, elapsed, make_trackers
 
 __all__ = ["Firing", "Rule", "RuleEngine"]
 
@@ -113,7 +113,7 @@ class RuleEngine:
             elif edge.fired:
                 continue  # held true and fired already: nothing more until it turns false
             assert edge.true_since is not None
-            held = t - edge.true_since
+            held = elapsed(t, edge.true_since)
             if not edge.fired and (rule.hold is None or held + TIME_EPS >= rule.hold):
                 edge.fired = True
                 why = evaluate(rule.condition, state, reads)[1]  # the same reads: the same facts

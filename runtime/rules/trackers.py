@@ -28,9 +28,17 @@ from runtime.rules.expr import (
     Value,
 )
 
-__all__ = ["TIME_EPS", "Tracker", "make_trackers", "stateful_nodes"]
+__all__ = ["TIME_EPS", "Tracker", "elapsed", "make_trackers", "stateful_nodes"]
 
 TIME_EPS = 1e-9  # s: tolerance on a held duration, so that 20 ticks of 5 ms count as 100 ms
+
+
+def elapsed(now: float, then: float) -> float:
+    """``now − then`` (s) rounded to the nanosecond. Ticks are at t = k·dt, whose differences
+    carry the rounding of the products (1.505 − 0.505 is 1.0000000000000002): unrounded, a
+    timer compared with its threshold (``since(...) > 1 s``) would be decided by that noise,
+    one tick early or late depending on when its event happened."""
+    return round(now - then, 9)
 
 
 def stateful_nodes(expr: Expr) -> Iterator[Stateful]:
@@ -68,12 +76,12 @@ class Tracker:
                 return
             if self._since is None:
                 self._since = t
-            self.value = t - self._since + TIME_EPS >= self.node.duration
+            self.value = elapsed(t, self._since) + TIME_EPS >= self.node.duration
             return
         if now and not self._was:
             self._since = t
         self._was = now
-        self.value = math.nan if self._since is None else t - self._since
+        self.value = math.nan if self._since is None else elapsed(t, self._since)
 
     def read(self) -> Value:
         return self.value

@@ -10,7 +10,15 @@ from __future__ import annotations
 
 from runtime.errors import RuntimeFault
 
-__all__ = ["IKError", "PlanError", "PlanTooLong", "ReachError", "StepError", "WalkingError"]
+__all__ = [
+    "IKError",
+    "NothingToWalk",
+    "PlanError",
+    "PlanTooLong",
+    "ReachError",
+    "StepError",
+    "WalkingError",
+]
 
 
 class WalkingError(RuntimeFault):
@@ -19,6 +27,10 @@ class WalkingError(RuntimeFault):
 
 class PlanError(WalkingError):
     """A walking plan or gait parameter is out of range (the message names it and the range)."""
+
+
+class NothingToWalk(PlanError):
+    """A plan given in the world (``to``) whose goal is where it starts: no step to make."""
 
 
 class PlanTooLong(PlanError):

@@ -27,7 +27,7 @@ from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from typing import Any, ClassVar, Literal
 
-from runtime.walking.errors import PlanError, PlanTooLong, StepError
+from runtime.walking.errors import NothingToWalk, PlanError, PlanTooLong, StepError
 from runtime.walking.moves import SIDES, Along, Move, Shuffle, Side, Turn, other_side, pieces
 from runtime.walking.path import Path, Pose2D, Segment, dubins_path, wrap_angle
 from runtime.walking.reference import Support
@@ -119,7 +119,12 @@ class WalkPlan:
         _in_range("settle", self.settle, 0.0, 60.0, "s", low_closed=True)
         if self.first not in (None, "left", "right"):
             raise PlanError(f"first foot must be 'left' or 'right', got {self.first!r}")
-        moves = self._moves
+        try:
+            moves = self._moves
+        except NothingToWalk:
+            if not self.anchored:
+                raise
+            moves = ()  # a goal in the world, here at the origin: its route is known at its push
         self._check_size(sum(m.n_steps for m in moves))
         width = self.width or DEFAULT_STEP_WIDTH
         for move in moves:
@@ -369,9 +374,9 @@ class GoalPlan(WalkPlan):
         _in_range("turn_step", self.turn_step, 0.0, MAX_TURN_PER_STEP, "rad")
         routes = self.routes()
         if not routes:
-            raise PlanError(
+            raise NothingToWalk(
                 f"to plan: the goal ({self.goal[0]:g}, {self.goal[1]:g}) m with heading "
-                f"{self.heading:g} rad is where the plan starts: nothing to walk"
+                f"{math.degrees(self.heading):g} deg is where the plan starts: nothing to walk"
             )
         return min(routes, key=lambda moves: sum(m.n_steps for m in moves))
 

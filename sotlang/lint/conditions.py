@@ -29,7 +29,9 @@ from sotlang.lint.analysis import (
 )
 from sotlang.lint.base import LintContext, LintRule, register
 from sotlang.signatures import CONSTRAINTS
+from sotlang.spans import SourceSpan
 from sotlang.units import format_quantity
+from sotlang.walk import iter_nodes
 
 __all__ = ["AlwaysTrue", "Chatter", "HoldShorterThanTick", "NeverFires", "NoWayToEnd"]
 
@@ -299,10 +301,11 @@ class NoWayToEnd(LintRule):
         "no-way-to-end",
         "no rule ever ends the mission",
         """
-        A mission ends when a rule runs `succeed` or `fail`. Without either it runs until
-        it is stopped. Add a goal, and a time limit such as
-        `when time > 60 s: fail "time out"`.""",
+        A mission ends when a rule (or a phase's entry) runs `succeed` or `fail`. Without
+        either it can only fail, at its time limit (`limit`, 120 s by default). Add a goal,
+        and a time limit that says why, such as `when time > 60 s: fail "time out"`.""",
     )
+    needs_parsed = True  # the rule that ends the mission may be a line that did not parse
 
     def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
         ends = (ast.Succeed, ast.Fail)
@@ -338,12 +341,18 @@ class HoldShorterThanTick(LintRule):
         dt = 1.0 / hz
         for rule, stmt in zip(ctx.mission.rules, _rule_statements(ctx), strict=False):
             if rule.hold is not None and rule.hold < dt and stmt.hold is not None:
-                yield self.code(
-                    stmt.hold.span,
-                    f"'for {rule.hold * 1000:g} ms' is shorter than one control "
-                    f"period ({dt * 1000:g} ms at {hz:g} Hz): it has no effect",
-                    help="remove 'for', or hold for at least one period",
-                )
+                yield self._short(stmt.hold.span, rule.hold, dt, hz)
+            for node in iter_nodes(rule.condition):  # (c for D): a part with its own duration
+                if isinstance(node, checked.Held) and node.duration < dt:
+                    yield self._short(node.span, node.duration, dt, hz)
+
+    def _short(self, span: SourceSpan, hold: float, dt: float, hz: float) -> Diagnostic:
+        return self.code(
+            span,
+            f"'for {hold * 1000:g} ms' is shorter than one control "
+            f"period ({dt * 1000:g} ms at {hz:g} Hz): it has no effect",
+            help="remove 'for', or hold for at least one period",
+        )
 
 
 def _rule_statements(ctx: LintContext) -> list[ast.Rule]:

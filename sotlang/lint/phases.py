@@ -1,11 +1,13 @@
 """Lint rules on phases: one never entered, one with no way out, a stack never run.
 
 A mission with phases starts in its first phase; ``go to P`` (in a rule of a phase, or in a
-rule outside every phase, which holds in all) is the only way into another. So a phase no
-``go to`` names is dead (W420); a phase whose own rules and the mission's global rules have
-no ``go to`` elsewhere, no ``succeed`` and no ``fail`` — and whose entry does not end the
-mission — can only end at the time limit (W421). When the first phase has its own ``stack``,
-the mission's top-level ``stack`` is replaced before the first tick (W422).
+rule outside every phase, which holds in all) is the only way into another. So a phase that no
+``go to`` of a phase the run can reach names is dead (W420: reachability from the first phase,
+so a phase that only goes to itself, or two that only go to each other, are found); a phase
+whose own rules and the mission's global rules have no ``go to`` elsewhere, no ``succeed`` and
+no ``fail`` — and whose entry does not end the mission — can only end at the time limit
+(W421). When the first phase has its own ``stack``, the mission's top-level ``stack`` is
+replaced before the first tick (W422).
 """
 
 from __future__ import annotations
@@ -38,7 +40,8 @@ class NeverEntered(LintRule):
         "a phase that no `go to` enters",
         """
         A mission starts in its first phase and enters another only by a `go to` that names
-        it. A later phase that no rule names never runs: its stack, its entry actions and its
+        it, in a rule of a phase the run can reach (or a rule outside every phase). A later
+        phase that no such rule names never runs: its stack, its entry actions and its
         rules are dead. Add the transition (`when CONDITION: go to NAME`) or remove the
         phase.""",
     )
@@ -46,16 +49,38 @@ class NeverEntered(LintRule):
 
     def check(self, ctx: LintContext) -> Iterator[Diagnostic]:
         phases = list(ctx.mission.phases)
-        entered = _targets(ctx.mission.rules)
+        if not phases:
+            return
+        reached = _reachable(ctx.mission, phases[0])
         for name in phases[1:]:
             stmt = _phase_statement(ctx, name)
-            if name not in entered and stmt is not None:
+            if name not in reached and stmt is not None:
+                named = name in _targets(ctx.mission.rules)
+                why = (
+                    f"the only 'go to {name}' are in phases never entered themselves"
+                    if named
+                    else f"no rule says 'go to {name}'"
+                )
                 yield self.code(
                     stmt.name.span,
-                    f"phase '{name}' is never entered: no rule says 'go to {name}'",
+                    f"phase '{name}' is never entered: {why}",
                     help=f"the mission starts in '{phases[0]}'; add a rule 'when ...: go to "
                     f"{name}' to a phase that runs before it",
                 )
+
+
+def _reachable(mission: checked.CheckedMission, first: str) -> set[str]:
+    """The phases a run can enter from ``first``: by the ``go to`` of each entered phase's own
+    rules, and of the rules outside every phase (which hold in each)."""
+    everywhere = _targets(tuple(r for r in mission.rules if r.phase is None))
+    reached, todo = {first}, [first]
+    while todo:
+        phase = todo.pop()
+        own = _targets(tuple(r for r in mission.rules if r.phase == phase))
+        for target in (own | everywhere) - reached:
+            reached.add(target)
+            todo.append(target)
+    return reached
 
 
 @register

@@ -158,12 +158,6 @@ def test_grasp_then_carry_in_two_phases(runs):
     assert carry_t0 - grasp_at <= 1.0 + TICK, "carry began late"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a timer compared with '>' is decided by float noise on t = k·dt: "
-    "since(holding(...)) > 1 s fires at exactly 1 s and its why says '= 1 > 1', while "
-    "since(push e_G) > 2 s fires one tick after 2 s",
-)
 def test_timer_reasons_are_true_as_printed(runs):
     r = runs("p_grasp_then_carry")
     bad = why_contradictions(r)
@@ -355,11 +349,6 @@ def test_goal_to_the_right_is_a_side_step(runs):
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the why of finished(plan) gives the duration of the pattern prebuilt from the run's "
-    "start (9.76 s), not of the walk built at the push (6.56 s)",
-)
 def test_finished_reason_gives_the_walk_that_ran(runs):
     r = runs("p_side_step_after_walk")
     push = next(e["t"] for e in r.events if e["action"] == "walk" and e["plan"] == "aside")
@@ -393,13 +382,6 @@ def test_limit_ends_the_walk_in_failure(runs):
 # --- there and back: to(goal: where the run started) -----------------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=sotlang.MissionError,
-    reason="E701: to(goal: (0, 0) m, heading: 0 deg) is refused ('nothing to walk') because the "
-    "compiler builds it from the run's start, though it is only pushed 0.8 m away (docs: the "
-    "goal is in the world; a plan pushed elsewhere is built when it is pushed)",
-)
 def test_walk_out_and_back_to_the_start(runs):
     r = runs("p_there_and_back")
     out_t0, out_t1 = phase_span(r, "out")

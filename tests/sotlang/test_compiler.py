@@ -114,7 +114,7 @@ def test_what_the_runtime_refuses_is_reported_at_its_span() -> None:
     text = (
         "mission m\n"
         "robot talos\n"
-        "plan turn = arc(radius: 1 m, angle: 0 deg, step: 0.2 m, period: 0.8 s)\n"
+        "plan turn = arc(radius: 0.01 m, angle: 90 deg, step: 0.2 m, period: 0.8 s)\n"
         "task e_walk = walk(turn) gain 10 /s\n"
         "stack e_walk\n"
         'when time > 10 s: fail "time out"\n'
@@ -123,8 +123,8 @@ def test_what_the_runtime_refuses_is_reported_at_its_span() -> None:
     with pytest.raises(sotlang.MissionError) as exc:
         compile_mission(sotlang.loads(text, "turn.sot"))
     (d,) = exc.value.diagnostics
-    assert (d.code, d.span.line, d.span.path) == ("E701", 3, "turn.sot")
-    assert "plan turn" in d.message and "angle" in d.message
+    assert (d.code, d.span.line, d.span.path) == ("E704", 3, "turn.sot")
+    assert "plan turn" in d.message and "radius" in d.message
     assert d.source_line is not None and d.source_line.startswith("plan turn = arc(")
 
 

@@ -132,3 +132,47 @@ def test_an_entry_that_succeeds_is_a_way_to_end():
     )
     text = text.replace("on entry: pop e_3D", "on entry: pop e_3D, succeed")
     assert [c for c, _ in errors(text) if c in ("W405", "W421")] == []
+
+
+def test_a_phase_reached_only_from_a_dead_phase_is_dead_too():
+    """W420 follows ``go to`` from the first phase: 'done' is named, but only by 'lost', which
+    nothing enters; a phase whose only ``go to`` is itself reaches nothing else."""
+    text = MISSION.replace("go to done", "go to reach").replace(
+        "phase done", "phase lost\n    when time > 1 s: go to done\nend\nphase done"
+    )
+    found = {d.span.line: d.message for d in sotlang.lint_text(text, "p.sot") if d.code == "W420"}
+    assert sorted(found) == [22, 25], found
+    assert "no rule says 'go to lost'" in found[22]
+    assert "only 'go to done' are in phases never entered" in found[25]
+
+
+def test_a_bracketed_duration_shorter_than_a_tick_is_warned():
+    text = MISSION.replace("for 500 ms)", "for 1 ms)")
+    assert ("W406", 14) in errors(text)
+
+
+@pytest.mark.parametrize(
+    ("event", "hint"),
+    [("reach", "time_in(reach)"), ("e_3D", "since(push e_3D)"), ("right_gripper", "close")],
+)
+def test_since_of_a_name_says_what_to_write(event, hint):
+    text = MISSION.replace("since(push e_3D)", f"since({event})")
+    (d,) = [d for d in sotlang.lint_text(text, "p.sot") if d.is_error]
+    assert (d.code, d.span.line) == ("E310", 26) and "takes an event" in d.message
+    assert hint in "".join(n.message for n in d.notes), d.notes
+
+
+def test_since_of_a_bad_token_says_what_an_event_is():
+    text = MISSION.replace("since(push e_3D)", "since(push 3)")
+    (d,) = [d for d in sotlang.lint_text(text) if d.is_error]
+    assert d.code == "E101" and d.message == "since(...) takes an event, found '3'"
+    assert "an event is 'push T'" in d.notes[0].message
+
+
+@pytest.mark.parametrize(
+    "plan", ["turn(angle: 0 deg)", "arc(radius: 1 m, angle: 0 deg, step: 0.2 m, period: 0.8 s)"]
+)
+def test_a_turn_of_nothing_is_refused_at_lint(plan):
+    text = MISSION.replace("plan rest = stand()", f"plan rest = {plan}")
+    (d,) = [d for d in sotlang.lint_text(text, "p.sot") if d.is_error]
+    assert d.code == "E308" and "nonzero" in d.message

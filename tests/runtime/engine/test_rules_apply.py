@@ -11,7 +11,7 @@ from engine_plans import look_plan
 
 from runtime.engine import ObjectPlan, RunOptions, TaskPlan
 from runtime.engine.engine import Engine
-from runtime.rules import Call, Compare, Const, PopBestOf, Rule
+from runtime.rules import Call, Compare, Const, Fail, GoTo, PopBestOf, Rule, Succeed
 
 
 def _first_tick(tmp_path, ball: tuple[float, float, float]) -> list[dict]:
@@ -31,6 +31,13 @@ def _first_tick(tmp_path, ball: tuple[float, float, float]) -> list[dict]:
             "e_G": TaskPlan("e_G", "center", {"object": "ball", "camera": "left"}, 4.0),
         },
     )
+    events, engine = _one_tick(tmp_path, plan)
+    assert engine.last_result is not None
+    return [e for e in events if e["action"] == "pop best of"]
+
+
+def _one_tick(tmp_path, plan) -> tuple[list[dict], Engine]:
+    """The events of one kinematic, oracle tick of ``plan``, and the engine after it."""
     options = RunOptions(
         out=tmp_path, mode="kinematic", perception="oracle", video=False, frames=False
     )
@@ -41,8 +48,7 @@ def _first_tick(tmp_path, ball: tuple[float, float, float]) -> list[dict]:
         engine.tick()
     finally:
         engine.close()
-    assert engine.last_result is not None
-    return [e for e in events if e["action"] == "pop best of"]
+    return events, engine
 
 
 def test_at_the_first_tick_the_task_driving_the_neck_to_its_limit_is_popped(tmp_path):
@@ -65,3 +71,21 @@ def test_no_candidate_moving_toward_the_limit_pops_nothing_and_says_why(tmp_path
     assert "head_1_joint" in message and "nothing popped" in message
     scores = {n: float(v) for n, v in re.findall(r"(e_\w+) ([-+][\d.e+-]+) rad/s", message)}
     assert scores["e_G"] < 0 and scores["e_chest"] == pytest.approx(0, abs=1e-9), message
+
+
+def test_the_first_end_of_a_tick_is_the_outcome_and_the_others_say_so(tmp_path):
+    """Two rules end the mission at the same tick, and a third goes to a phase: the first
+    decides; the later ones are logged as changing nothing, and no phase is entered."""
+    now = Compare(">=", Call("time"), Const(0.0))
+    rules = (
+        Rule(now, (Succeed(),), line=7),
+        Rule(now, (Fail("late"),), line=8),
+        Rule(now, (GoTo("after"),), line=9),
+    )
+    plan = dataclasses.replace(look_plan(), rules=rules)
+    events, _ = _one_tick(tmp_path, plan)
+    ends = {e["action"]: e for e in events if e["action"] in ("succeed", "fail", "go to")}
+    assert ends["succeed"]["changed"] and not ends["fail"]["changed"]
+    assert "already ended on this tick (success" in ends["fail"]["message"]
+    assert not ends["go to"]["changed"] and "go to after" in ends["go to"]["message"]
+    assert not [e for e in events if e["action"] == "phase"]

@@ -140,3 +140,17 @@ def test_the_why_of_a_part_with_a_duration_says_so():
         firings += engine.step(state)
     (firing,) = firings
     assert firing.why == ("(holding(a, x) for 0.01 s) is true",)
+
+
+def test_a_timer_at_its_threshold_is_decided_by_the_time_not_by_rounding():
+    """Ticks at k·dt differ by sums that round (1.015 − 0.015 > 1 and 1.025 − 0.025 < 1 in
+    floats): a condition that became true at tick k has held 1 s exactly at tick k + 200, and
+    ``(a for 1 s)`` fires there, not one tick early or late whatever the start tick."""
+    from runtime.rules.trackers import elapsed
+
+    assert 203 * DT - 3 * DT > 1.0 and 205 * DT - 5 * DT < 1.0
+    assert elapsed(203 * DT, 3 * DT) == elapsed(205 * DT, 5 * DT) == 1.0
+    for start in (3, 5, 10):  # start ticks whose differences round up, down, or not at all
+        engine = RuleEngine((Rule(Held(switch("a"), 1.0), ()),))
+        schedule = [set()] * start + [{"a"}] * 400
+        assert fired_ticks(engine, State(), schedule) == [start + 200], start
