@@ -4,11 +4,12 @@ Both take levels ``[(J_i (m_i, n), v_i (m_i,)), ...]``, highest priority first, 
 joint velocity q̇ (n,) (DESIGN §5.2).
 """
 
-from runtime.solvers.hqp import available_qp_solvers, hqp_solve
+from runtime.solvers.hqp import DEFAULT_QP_SOLVER, available_qp_solvers, hqp_solve
 from runtime.solvers.levels import Level, SolverError
 from runtime.solvers.nullspace import NullspaceSolution, nullspace_decompose, nullspace_solve
 
 __all__ = [
+    "DEFAULT_QP_SOLVER",
     "Level",
     "NullspaceSolution",
     "SolverError",

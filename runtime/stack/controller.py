@@ -41,7 +41,7 @@ from runtime.limits.joint_limits import JointLimits, controlled_limits
 from runtime.limits.velocity_bounds import velocity_bounds
 from runtime.robots.model import RobotModel
 from runtime.robots.state import KinematicState, group_q
-from runtime.solvers.hqp import hqp_solve
+from runtime.solvers.hqp import DEFAULT_QP_SOLVER, hqp_solve
 from runtime.solvers.levels import Level
 from runtime.solvers.nullspace import (
     RCOND,
@@ -74,7 +74,7 @@ class ControllerConfig:
     joint_limit_gain: float = 0.0  # κ of eq. (4) (`avoid joint_limits(...) gain`); 0: off
     joint_limit_margin: float = 0.1  # ρ of eq. (26) (`avoid joint_limits(margin: ρ)`)
     dt: float = 0.005  # control period, for the QP's position bounds
-    qp_solver: str = "osqp"  # qpsolvers backend for solver="hqp"
+    qp_solver: str = DEFAULT_QP_SOLVER  # QP backend for solver="hqp" (daqp, osqp, ...)
     # nullspace: keep q̇ within the joints' velocity limits and the room to their position
     # limits in one period dt, by the clamping loop (runtime.limits.clamping); off by default,
     # so the controller is eq. (1)-(4) exactly; the engine turns it on (a robot's joints have
