@@ -7,6 +7,7 @@ from pathlib import Path
 
 from runtime.engine.faults import Faults
 from runtime.errors import RuntimeFault
+from runtime.solvers.level_qp import DEFAULT_QP_SOLVER
 
 __all__ = ["DEFAULT_MAX_TIME", "MODES", "SOLVERS", "RunOptions", "time_limit"]
 
@@ -40,7 +41,7 @@ class RunOptions:
     mode: str = "dynamic"
     perception: str = "camera"
     solver: str = "nullspace"
-    qp_solver: str = "osqp"
+    qp_solver: str = DEFAULT_QP_SOLVER  # the hierarchy of QPs' backend (daqp; osqp, ...)
     seed: int | None = None
     video: bool = True
     view: bool = False  # MuJoCo's passive viewer on the run (needs a display)
