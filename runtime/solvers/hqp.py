@@ -10,13 +10,13 @@ their solution set is ``x = x_{i−1} + Z_{i−1} y`` with Z an orthonormal null
 :mod:`runtime.solvers.nullspace` (the optimal residual of a level is unique, so this set is exact,
 not an approximation). Each level is then a small QP in y (k_i variables, DoF left):
 
-    min_y ½‖A y − b‖² + ½ε‖y‖²   s.t.  lower − x ≤ Z y ≤ upper − x,   A = J_i Z, b = v_i − J_i x
+    min_y ½‖A y − b‖²   s.t.  lower − x ≤ Z y ≤ upper − x,   A = J_i Z, b = v_i − J_i x
 
 If the unconstrained minimiser ``y = A⁺b`` (the step of eq. (1)) already satisfies the bounds, it
 is the solution and no QP is solved: with slack bounds ``hqp_solve`` returns exactly eq. (1).
 The levels are walked by a compiled kernel (:mod:`runtime.solvers.hqp_kernel`) until a step
 leaves the bounds; that level's QP is posed in the coordinates of A's right singular vectors
-(A = U S Vᵀ, y = V c: the Hessian is diag(σ², ε …), the rows are those of W = Z V for the
+(A = U S Vᵀ, y = V c: the Hessian is diag(σ₁², …, σ_r², 0, …), the rows are those of W = Z V for the
 joints the level can move and whose bounds are finite) and solved by
 :func:`~runtime.solvers.level_qp.solve_level` (DAQP by default, any qpsolvers backend by name).
 Its optimal set, the directions that keep A y and every bound active with a non-zero multiplier
@@ -50,10 +50,12 @@ from runtime.solvers.nullspace import RCOND
 
 __all__ = ["DEFAULT_QP_SOLVER", "REGULARIZATION", "available_qp_solvers", "hqp_solve"]
 
-# ε: the weight of the directions a level's objective does not use (it picks the smallest of
-# the optimal steps); above DAQP's singularity threshold (3.7e-11), which would otherwise solve
-# the level by proximal iterations that stop ~1e-6 short of the optimum
-REGULARIZATION = 1e-10
+# The weight of the directions a level's objective does not use: none (DAQP solves the
+# singular QP by proximal steps, run to convergence). A regularisation ε instead biases the
+# level: ε = 1e-9 left a level whose step must use its free direction to keep the bounds 5.6
+# off eq. (1)'s answer (tests: slack at the end only), ε = 1e-10 had DAQP call 6 of the
+# showcase's 2753 ticks infeasible, and below 3.7e-11 DAQP took ε as zero anyway.
+REGULARIZATION = 0.0
 _SLACK = 1e-12  # how far outside a bound an unconstrained step may be and still count as inside
 _ACTIVE = 1e-7  # relative multiplier (and gap) above which a bound counts as active
 

@@ -129,7 +129,7 @@ def level_problem(  # pragma: no cover - compiled
     x: np.ndarray,  # (n,) the solution of the levels above
     lower: np.ndarray,  # (n,) the bounds (may hold ±inf)
     upper: np.ndarray,
-    eps: float,  # ε, the weight of the directions the level does not use
+    eps: float,  # the weight of the directions the level does not use (0; 1 for the norm QP)
     slack: float,  # a joint whose row of W is within this of 0 does not move
     W_buf: np.ndarray,  # (n·n,) W = Z V (n, k) of the level
     s: np.ndarray,  # (n,) its singular values
@@ -143,9 +143,9 @@ def level_problem(  # pragma: no cover - compiled
 ) -> int:
     """The level's QP in y (k,), x + W y its solution (:mod:`runtime.solvers.level_qp`):
 
-        min ½ yᵀdiag(h)y + fᵀy   s.t.   lo ≤ G y ≤ hi,   ½‖S_r (y_r − c)‖² + ½ε‖y_{r:}‖² + const
+        min ½ yᵀdiag(h)y + fᵀy   s.t.   lo ≤ G y ≤ hi,   = ½‖S_r (y_r − c)‖² + ½ε‖y_{r:}‖² + const
 
-    h = (max(σ², ε) for the r used directions, ε for the others), f = −σ²c (0 beyond r); the
+    h = (σ² for the r used directions, ε for the others), f = −σ²c (0 beyond r); the
     rows of W for the joints the level can move that have a finite bound, their bounds
     lower − x, upper − x relaxed to keep y = 0 feasible (the levels above may end a solver's
     tolerance outside a bound). Returns p, the number of rows."""
@@ -156,7 +156,7 @@ def level_problem(  # pragma: no cover - compiled
         f[j] = 0.0
     for j in range(r):
         s2 = s[j] * s[j]
-        h[j] = max(s2, eps)
+        h[j] = s2
         f[j] = -s2 * c[j]
     p = 0
     for j in range(n):

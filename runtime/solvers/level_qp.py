@@ -1,6 +1,6 @@
 """One level of the hierarchy of QPs handed to a QP solver: a diagonal Hessian and bounded rows.
 
-    min_y ½ yᵀ diag(h) y + fᵀy   s.t.   lower ≤ G y ≤ upper                  (h > 0, G (p, k))
+    min_y ½ yᵀ diag(h) y + fᵀy   s.t.   lower ≤ G y ≤ upper                  (h ≥ 0, G (p, k))
 
 :func:`~runtime.solvers.hqp.hqp_solve` poses each level so (in the coordinates of the level's
 right singular vectors, where AᵀA is diagonal; the rows of G are the bounded joints' rows of the
@@ -38,8 +38,11 @@ __all__ = ["DEFAULT_QP_SOLVER", "available_qp_solvers", "solve_level"]
 
 DEFAULT_QP_SOLVER = "daqp"
 # DAQP's feasibility tolerance (default 1e-6): a bound may be exceeded by this much, and the
-# levels below start from there; tight, so that the next levels' steps see the bound as held
-_DAQP_SETTINGS: dict[str, Any] = {"primal_tol": 1e-10}
+# levels below start from there; tight, so that the next levels' steps see the bound as held.
+# A level's Hessian is singular (the directions its objective does not use weigh nothing):
+# DAQP then adds a proximal term and iterates; run to convergence (its default stops ~1e-6
+# short of the optimum), it returns an exact optimum of the singular QP.
+_DAQP_SETTINGS: dict[str, Any] = {"primal_tol": 1e-10, "eta_prox": 1e-14}
 _SOLVER_OPTIONS: dict[str, dict[str, Any]] = {
     "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True, "max_iter": 100_000},
 }

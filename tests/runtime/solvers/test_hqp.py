@@ -6,7 +6,15 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import lsq_linear
 
-from runtime.solvers import SolverError, available_qp_solvers, hqp_solve, nullspace_solve
+from runtime.engine.options import RunOptions
+from runtime.solvers import (
+    DEFAULT_QP_SOLVER,
+    SolverError,
+    available_qp_solvers,
+    hqp_solve,
+    nullspace_solve,
+)
+from runtime.stack.controller import ControllerConfig
 
 
 def random_stack(seed, n, dims):
@@ -82,6 +90,33 @@ def test_strict_priority_when_bounds_bind(stack):
             )
 
 
+@settings(max_examples=40, deadline=None)
+@given(stacks)
+@example((815248551, 8, [4, 4, 2]))  # OSQP refined by DAQP at ε = 1e-12: 1.5e-8 above
+@example((1040473358, 16, [5, 4]))  # 2.3e-9 above
+def test_the_first_level_is_exact_when_bounds_bind(stack):
+    """Its residual is the bounded least squares' (BVLS) to rounding: each QP is solved
+    exactly, with no regularisation (an iterative solver within its tolerance, or ε on the
+    Hessian, left it up to 1.5e-8 above)."""
+    seed, n, dims = stack
+    levels = random_stack(seed, n, dims)
+    bound = 0.5 * np.abs(nullspace_solve(levels)).max() + 1e-3
+    lower, upper = np.full(n, -bound), np.full(n, bound)
+    J1, v1 = levels[0]
+    best = lsq_linear(J1, v1, bounds=(lower, upper), method="bvls", tol=1e-14).x
+    excess = np.linalg.norm(J1 @ hqp_solve(levels, lower, upper) - v1) - np.linalg.norm(
+        J1 @ best - v1
+    )
+    assert excess <= 1e-11 * max(1.0, np.linalg.norm(v1))
+
+
+def test_the_measured_backend_is_the_default_everywhere():
+    """DAQP (exact, and the fastest in benchmarks/bench_solvers.py) unless one is named."""
+    assert DEFAULT_QP_SOLVER == "daqp"
+    assert ControllerConfig().qp_solver == DEFAULT_QP_SOLVER
+    assert RunOptions(out="x").qp_solver == DEFAULT_QP_SOLVER
+
+
 def test_a_bound_makes_the_next_level_give_way():
     """Two joints, level 1 wants x0 + x1 = 2 with x0 ≤ 0.5; level 2 wants x0 = x1."""
     levels = [(np.array([[1.0, 1.0]]), np.array([2.0])), (np.array([[1.0, -1.0]]), np.zeros(1))]
@@ -89,12 +124,12 @@ def test_a_bound_makes_the_next_level_give_way():
     np.testing.assert_allclose(x, [0.5, 1.5], atol=1e-7)  # level 1 met, level 2 gives way
 
 
-@pytest.mark.skipif("daqp" not in available_qp_solvers(), reason="daqp not installed")
+@pytest.mark.skipif("osqp" not in available_qp_solvers(), reason="osqp not installed")
 def test_another_backend_by_name():
     levels = random_stack(3, 10, [3, 2, 4])
     bounds = (np.full(10, -0.2), np.full(10, 0.2))
     np.testing.assert_allclose(
-        hqp_solve(levels, *bounds, solver="daqp"), hqp_solve(levels, *bounds), atol=1e-6
+        hqp_solve(levels, *bounds, solver="osqp"), hqp_solve(levels, *bounds), atol=1e-6
     )
 
 
