@@ -258,7 +258,9 @@ def main() -> None:
         "baseline tick = Jacobians + numpy": lambda i: eq1_numpy(stack.levels(qs[i])),
         "showcase: baseline numpy eq. (1)": lambda i: eq1_numpy(cases[i][0]),
         "showcase: nullspace_solve": lambda i: nullspace_solve(cases[i][0], 1e-3),
-        "showcase: hqp_solve (bounds bind, daqp)": lambda i: hqp_solve(cases[i][0], *cases[i][1]),
+        "showcase: hqp_solve (bounds bind, daqp)": lambda i: hqp_solve(
+            cases[i][0], *cases[i][1], solver="daqp"
+        ),
         "showcase: hqp_solve (bounds bind, osqp)": lambda i: hqp_solve(
             cases[i][0], *cases[i][1], solver="osqp"
         ),

@@ -33,6 +33,7 @@ DAQP, called directly, against OSQP through qpsolvers (ADMM, which the exact DAQ
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Sequence
 from itertools import accumulate
 
@@ -58,6 +59,7 @@ __all__ = ["DEFAULT_QP_SOLVER", "REGULARIZATION", "available_qp_solvers", "hqp_s
 REGULARIZATION = 0.0
 _SLACK = 1e-12  # how far outside a bound an unconstrained step may be and still count as inside
 _ACTIVE = 1e-7  # relative multiplier (and gap) above which a bound counts as active
+_KEPT = threading.local()  # each thread's workspaces, by joint count
 
 
 def hqp_solve(
@@ -89,7 +91,7 @@ def hqp_solve(
     J_all, v_all, offsets = _stacked(checked, n)
     if not (np.isfinite(J_all).all() and np.isfinite(v_all).all()):
         check_levels(checked, n)  # names the level with a NaN or an infinity
-    ws = Workspace(n)
+    ws = _workspace(n)
     x = ws.x
     x[:] = np.clip(0.0, lo, hi)  # a feasible start
     lo_in, hi_in = lo - _SLACK, hi + _SLACK
@@ -123,6 +125,15 @@ def hqp_solve(
                 step = np.zeros(n)  # a refinement only: x is already optimal for every level
         x = x + step
     return np.clip(x, lo, hi)
+
+
+def _workspace(n: int) -> Workspace:
+    """This thread's buffers for n joints (kept: a solve allocates nothing of its own)."""
+    kept: dict[int, Workspace] = _KEPT.__dict__.setdefault("workspaces", {})
+    ws = kept.get(n)
+    if ws is None:
+        ws = kept[n] = Workspace(n)
+    return ws
 
 
 def _stacked(levels: list[Level], n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

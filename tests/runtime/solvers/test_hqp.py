@@ -141,3 +141,12 @@ def test_unknown_solver_lists_the_installed_ones():
 def test_empty_bounds_are_refused():
     with pytest.raises(SolverError, match=r"lower 1\.0 > upper 0\.0"):
         hqp_solve([(np.eye(2), np.zeros(2))], np.array([0.0, 1.0]), np.array([1.0, 0.0]))
+
+
+def test_a_solve_does_not_depend_on_the_one_before():
+    """The buffers kept between solves carry nothing over."""
+    first, second = random_stack(1, 10, [3, 2, 4]), random_stack(2, 10, [5, 5])
+    bounds = (np.full(10, -0.2), np.full(10, 0.2))
+    alone = hqp_solve(first, *bounds)
+    hqp_solve(second, *bounds)
+    np.testing.assert_array_equal(hqp_solve(first, *bounds), alone)
