@@ -27,8 +27,14 @@ smallest-norm correction keeps the bounds or no freedom is left (the showcase: i
 the joint-limit gradient, uses every DoF). x is finally clipped to the bounds, removing the QP
 solver's tolerance (≤ 1e-10) so that the bounds hold exactly.
 
-**Backend, by measurement** (``benchmarks/bench_solvers.py``, the showcase's stack and bounds):
-DAQP, called directly, against OSQP through qpsolvers (ADMM, which the exact DAQP then refines).
+**Backend, by measurement** (``benchmarks/bench_solvers.py`` times the showcase's stack and
+bounds; the figures are in the README): DAQP, a dual active-set method, finishes a level of the
+showcase in a few iterations (about one per active bound) and exactly, so it is called directly
+and is the default; OSQP (ADMM, through qpsolvers) needs tight tolerances and DAQP's refinement
+after it, and stays selectable by name. A level is a few rows over at most n variables: the
+time goes to the calls around the arithmetic, hence the compiled walk between QPs and one
+DAQP call per QP; a warm start from the last tick's active set would save DAQP iterations,
+which are not where the time goes.
 """
 
 from __future__ import annotations
