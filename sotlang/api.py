@@ -157,6 +157,7 @@ def run(
     solver: str = "nullspace",
     progress: bool | None = None,
     faults: Mapping[str, str] | None = None,
+    report: bool = True,
 ) -> Mapping[str, object]:
     """Run a mission (checked, or a path to load) and return its summary (DESIGN.md §5.3).
 
@@ -165,8 +166,10 @@ def run(
     raises :class:`runtime.io.RunDirectoryError` before anything runs (docs/run-directory.md).
     ``progress`` shows a live line on stderr (default: when stderr is a terminal); ``faults``
     are ``--fault NAME=VALUE`` pairs (:mod:`sotlang.faults`; a bad one raises
-    :class:`sotlang.faults.FaultError`). The summary's ``outcome`` is ``success``, ``failure``,
-    ``error`` or ``interrupted`` (Ctrl-C or SIGTERM, ``signal`` naming it)."""
+    :class:`sotlang.faults.FaultError`); ``report`` writes ``report.html``, the run's page,
+    last (a failure of it is noted in the summary's ``report_skipped``). The summary's
+    ``outcome`` is ``success``, ``failure``, ``error`` or ``interrupted`` (Ctrl-C or SIGTERM,
+    ``signal`` naming it)."""
     from sotlang.execution import RunOptions, execute, import_mujoco
     from sotlang.faults import parse_faults
 
@@ -181,6 +184,7 @@ def run(
         solver,
         progress,
         parse_faults(faults or {}, mode),
+        report,
     )
     if not isinstance(mission, CheckedMission):
         mission = load(mission, overrides)

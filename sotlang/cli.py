@@ -12,7 +12,9 @@ Exit codes:
   written; its ``summary.json`` and ``error.txt`` say what happened) or a missing dependency
   (the message says what to install; nothing is run);
 * ``sweep`` — 0 every run succeeded, 1 some run did not, 2 misuse, 3 the sweep itself broke
-  (:mod:`sotlang.sweep.command`).
+  (:mod:`sotlang.sweep.command`);
+* ``report`` — 0 the page is written, 2 misuse (a directory that is missing, not a run's or a
+  sweep's, or being written), 3 an internal fault.
 
 Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
 """
@@ -35,6 +37,7 @@ from sotlang.diagnostics import (
     render_json,
     render_text,
 )
+from sotlang.printable import printable
 
 __all__ = ["exit_code", "main"]
 
@@ -249,6 +252,7 @@ def _run(args: argparse.Namespace) -> int:
             view=args.view,
             solver=args.solver,
             faults=_faults(args.fault),
+            report=not args.no_report,
         )
     except MissionError as exc:
         print(render_text(exc.diagnostics, colour), file=sys.stderr)
@@ -266,6 +270,30 @@ def _run(args: argparse.Namespace) -> int:
 
     print(describe(summary))
     return exit_code(summary)
+
+
+# --- report ---------------------------------------------------------------------------------
+
+
+def _report(args: argparse.Namespace) -> int:
+    from runtime.errors import RuntimeFault
+    from runtime.reports.page import report_run_directory
+    from sotlang.sweep.page import is_sweep_directory, sweep_page_of_directory
+
+    where = Path(args.run_dir)
+    try:
+        if is_sweep_directory(where):
+            path = sweep_page_of_directory(where)
+        else:
+            path = report_run_directory(where)
+    except RuntimeFault as exc:  # not a run's directory, or one a run is writing
+        return _misuse(str(exc))
+    except Exception as exc:
+        print(f"sotlang report: internal fault: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 3
+    size = path.stat().st_size / 1e6
+    print(f"Wrote {printable(path)} ({size:.1f} MB; it opens with no network).")
+    return 0
 
 
 def exit_code(summary: Mapping[str, object]) -> int:
@@ -353,8 +381,19 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--no-video", action="store_true", help="do not write video.mp4")
     run.add_argument("--view", action="store_true", help="open MuJoCo's viewer (needs a display)")
+    run.add_argument(
+        "--no-report", action="store_true", help="do not write report.html, the run's page"
+    )
     common(run)
     run.set_defaults(handler=_run)
+
+    report = sub.add_parser(
+        "report", help="write report.html, a run's page (or sweep.html, a sweep's) again"
+    )
+    report.add_argument(
+        "run_dir", metavar="RUN_DIR", help="a run's directory (sotlang run --out), or a sweep's"
+    )
+    report.set_defaults(handler=_report)
 
     from sotlang.sweep.command import add_sweep_parser
 

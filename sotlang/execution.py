@@ -58,6 +58,7 @@ class RunOptions:
     solver: str = "nullspace"  # one of SOLVERS
     progress: bool | None = None  # show progress; None: on a terminal
     faults: Any = None  # runtime.engine.faults.Faults (sotlang.faults.parse_faults); None: none
+    report: bool = True  # write report.html, the run's page
 
     def __post_init__(self) -> None:
         for label, value, choices in (
@@ -132,6 +133,7 @@ def _execute(mission: CheckedMission, options: RunOptions, out: Path) -> Mapping
         seed=options.seed,
         video=options.video,
         view=options.view and _can_view(),
+        report=options.report,
         **({"faults": options.faults} if options.faults is not None else {}),
     )
     show = sys.stderr.isatty() if options.progress is None else options.progress

@@ -47,6 +47,7 @@ class RunOptions:
     video_fps: float = 15.0
     frames: bool = True
     plots: bool = True
+    report: bool = True  # report.html, the run's page (runtime.reports.page), written last
     max_time: float | None = None  # s; None: the mission's `limit`, else DEFAULT_MAX_TIME
     physics_dt: float = 0.001
     vision_latency: float = 0.03  # s, capture to filter: the vision loop's own delay

@@ -21,6 +21,7 @@ from runtime.io.events import EventLog
 from runtime.io.rundir import RunDirectory
 from runtime.io.summary import write_json_atomic
 from runtime.io.ticklog import PART_PATTERN, TickLog
+from runtime.reports.page import REPORT_FILES
 from runtime.reports.plots import FIGURES
 from runtime.reports.video import VideoWriter, compose_inset
 
@@ -38,6 +39,7 @@ RUN_FILES = (
     "error.txt",
     "video.mp4",
     *PLOT_FILES,
+    *REPORT_FILES,
 )
 """The files of fixed name a run may write (frames/ and log.parts/ hold more)."""
 
@@ -110,6 +112,11 @@ class Recorder:
         """``plots/``, its figures owned by this run before they are drawn."""
         self.directory.own(*PLOT_FILES)
         return self.out / "plots"
+
+    def report_dir(self) -> Path:
+        """The run directory, ``report.html`` owned by this run before it is written."""
+        self.directory.own(*REPORT_FILES)
+        return self.out
 
     def save_log(self) -> None:
         """Merge the log into ``log.npz`` (its chunks so far stay readable if this is cut)."""

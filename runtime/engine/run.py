@@ -16,9 +16,10 @@ setup that hangs).
 The handlers stay installed until the run directory is written: once the run has ended (the
 *record* phase) a signal is noted and never raises, so a second Ctrl-C, or a sweep's SIGTERM
 after its timeout, cannot cut the writing of ``summary.json`` and ``log.npz``. Only the figures,
-drawn last, are cut short by a signal (``plots_skipped`` says so). The order of the record:
-``summary.json`` first (small), then ``log.npz`` (the chunks stay readable until it is whole),
-the video's end, the figures, and ``summary.json`` again with the final wall time.
+drawn last, and the page, are cut short by a signal (``plots_skipped``, ``report_skipped`` say
+so). The order of the record: ``summary.json`` first (small), then ``log.npz`` (the chunks stay
+readable until it is whole), the video's end, the figures, ``report.html`` (its times are those
+of the record before it), and ``summary.json`` again with the final wall time.
 """
 
 from __future__ import annotations
@@ -154,6 +155,9 @@ def _run(
             recorder.close_video()
     if options.plots:
         _plots(recorder, events, summary, plan, stop)
+    if options.report:
+        _set_wall_time(summary, timing, wall0)  # the page's times: all but its own writing
+        _report(recorder, events, summary, plan, stop)
     recorder.events.close()
     _set_wall_time(summary, timing, wall0)
     recorder.summary(summary)
@@ -312,8 +316,44 @@ def _plots(
         summary["plots_skipped"] = skipped
 
 
+def _report(
+    recorder: Recorder,
+    events: list[dict[str, Any]],
+    summary: dict[str, Any],
+    plan: MissionPlan,
+    stop: _Stop,
+) -> None:
+    """``report.html`` (:mod:`runtime.reports.page`), last of all: a signal once the run ended,
+    or a failure of the page, skips it alone (``report_skipped`` says why)."""
+    from runtime.reports.page import write_report
+    from runtime.reports.plots import centring_views
+
+    skipped = None
+    try:
+        if stop.late_signal is None:
+            try:
+                stop.phase = _PLOTS
+                write_report(
+                    recorder.report_dir(),
+                    summary=summary,
+                    events=events,
+                    log=recorder.log.arrays(),
+                    views=centring_views(plan.tasks),
+                )
+            finally:
+                stop.phase = _RECORD
+    except _PlotsCut:
+        pass
+    except Exception as exc:  # the page must never hide the outcome of the run
+        skipped = f"report failed: {type(exc).__name__}: {exc}"
+    if stop.late_signal is not None:
+        skipped = f"skipped: {stop.late_signal} while the run directory was written"
+    if skipped:
+        summary["report_skipped"] = skipped
+
+
 class _PlotsCut(Exception):
-    """A signal while the figures are drawn: they are given up."""
+    """A signal while the figures or the page are made: they are given up."""
 
 
 _RUN, _RECORD, _PLOTS = "run", "record", "plots"

@@ -178,7 +178,8 @@ def describe_sweep(report: Mapping[str, Any]) -> str:
         f"{opts['jobs']} {opts['backend']} worker{'s' if opts['jobs'] != 1 else ''}."
     )
     out = report.get("out")
-    where = f"\nSweep directory: {printable(out)} (sweep.json, sweep.png)" if out else ""
+    files = "sweep.html, sweep.json, sweep.png"
+    where = f"\nSweep directory: {printable(out)} ({files})" if out else ""
     return " ".join(parts) + where
 
 

@@ -329,10 +329,12 @@ def _execute(
             report["interrupted"] = True
             report["stopped_by"] = getattr(exc, "signal", "SIGINT")
             update()
+            _page(report, out)
             raise
     report["complete"] = True
     update()
     _plot(report, out)
+    _page(report, out)
     return report
 
 
@@ -358,6 +360,17 @@ def _backend(o: SweepOptions, items: list[WorkItem], jobs: int, on_record: Any) 
         from sotlang.sweep.local import run_local
 
         run_local(items, jobs, on_record, o.timeout)
+
+
+def _page(report: dict[str, Any], out: Path) -> None:
+    """``sweep.html``, last: like the plot, a failure of it is noted, never fatal."""
+    from sotlang.sweep.page import write_sweep_page
+
+    try:
+        write_sweep_page(report, out)
+    except Exception as exc:
+        report["page_error"] = f"{type(exc).__name__}: {exc}"
+        write_report(out / "sweep.json", report)
 
 
 def _plot(report: dict[str, Any], out: Path) -> None:
