@@ -11,7 +11,11 @@ Without ``--address`` a local Ray is started with ``jobs`` CPUs, on the loopback
 only, and shut down at the end. On
 a cluster every node needs sotlang installed and the sweep directory on a shared file system
 (the runs write their directories where they run; the records come back to the driver, which
-writes ``sweep.json``).
+writes ``sweep.json``). A cluster at a loopback address (``127.0.0.1:6379``, one started on
+this machine with ``ray start --head --node-ip-address 127.0.0.1``) is joined on the loopback
+too: Ray would otherwise replace ``127.0.0.1`` with the machine's network address, where that
+cluster does not listen. A Ray already initialised in this process (``ray.init()`` by the
+caller) is used as it is, and left running.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from typing import Any
 
 from sotlang.sweep.work import WorkItem, error_record, run_item, salvage_killed_run
 
-__all__ = ["INSTALL_HINT", "RayMissing", "require_ray", "run_ray"]
+__all__ = ["INSTALL_HINT", "RayMissing", "on_loopback", "require_ray", "run_ray"]
 
 INSTALL_HINT = "pip install 'sotlang[ray]'"
 _POLL_S = 0.5
@@ -49,15 +53,25 @@ def require_ray() -> None:
         )
 
 
-def _import_ray(local: bool) -> Any:
-    """``ray``; a Ray started here (``local``) keeps every connection on the loopback.
+def on_loopback(address: str | None) -> bool:
+    """Whether a sweep's Ray is on this machine alone: a local one (no ``--address``), or a
+    cluster at a loopback address (``127.0.0.1:6379``, ``localhost:6379``, ``[::1]:6379``)."""
+    if not address:
+        return True
+    host = address.split("://", 1)[-1].rsplit(":", 1)[0].strip("[]").lower()
+    return host in ("localhost", "::1") or host.startswith("127.")
 
-    Ray gives its nodes the machine's network address unless its cluster mode is off
-    (``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``, read when ``ray`` is imported); a one-machine
-    Ray needs no other address, so that is how a local sweep starts it.
+
+def _import_ray(loopback: bool) -> Any:
+    """``ray``; a Ray on this machine alone (``loopback``) keeps every connection there.
+
+    Ray gives its nodes the machine's network address, and turns a loopback ``--address`` into
+    it, unless its cluster mode is off (``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``, read when
+    ``ray`` is imported); a one-machine Ray needs no other address, so that is how a local
+    sweep starts it and joins a cluster on the loopback.
     """
     require_ray()
-    if local and "ray" not in sys.modules:
+    if loopback and "ray" not in sys.modules:
         os.environ.setdefault(_LOOPBACK_ONLY, "0")
     import ray
 
@@ -72,7 +86,7 @@ def run_ray(
     address: str | None = None,
 ) -> None:
     """Run ``items`` as Ray tasks, at most ``jobs`` at a time; ``report(record)`` as each ends."""
-    ray = _import_ray(local=not address)
+    ray = _import_ray(loopback=on_loopback(address))
     started_here = not ray.is_initialized()
     if started_here:
         kwargs: dict[str, Any] = {
