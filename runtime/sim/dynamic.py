@@ -5,7 +5,7 @@ bodies move along their paths and the servos get their command (:class:`ServoBan
 stabiliser, if any, has corrected the leg references once at the start of the tick. After the
 tick, each closing gripper's grip on each object (jaw forces, slip, distance) feeds its
 :class:`GraspMonitor`; once a gripper holds an object, the hand lets go of it (its equality is
-deactivated and it no longer carries its weight).
+deactivated and it no longer carries its weight) and goes out of sight.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ import numpy as np
 
 from runtime.sim.grasp import GraspCriteria, GraspMonitor, jaw_forces, relative_speed
 from runtime.sim.hand import HandPath
+from runtime.sim.person import withdraw
 from runtime.sim.servos import ServoBank
 from runtime.sim.truth import FootContact, foot_contacts, zmp
 from runtime.sim.world import World
@@ -130,10 +131,12 @@ class DynamicMode:
         self.closing[gripper] = closing
 
     def release(self, obj: str) -> None:
-        """The hand lets go of ``obj``: no more equality, no more weight support."""
+        """The hand lets go of ``obj``: no more equality, no more weight support; it goes
+        out of sight (no longer moved along its path, it touches nothing)."""
         s = self.world.slots(obj)
         self.world.data.eq_active[s.equality] = 0
         self.world.data.xfrc_applied[s.body, :] = 0.0
+        withdraw(self.world.data, s.mocap)
         self.held_by_hand[obj] = False
 
     def holding(self, gripper: str, obj: str) -> bool:

@@ -8,10 +8,11 @@ joint angles) and ʷT_s the sole's stored world pose,
 
 When the support foot changes, the new one is anchored where it is. The finger joints follow
 their gripper joint through the same mimic relations as in the dynamic scene. The objects follow
-their hands; a gripper closing on an object stops when its jaws touch it on both sides, and the
-object is then attached to the grip frame (its centre kept where it is in that frame) until it
-opens; the hand has let go of it, so from then on it stays where the gripper leaves it (no
-gravity here).
+their hands (whose drawing, :mod:`runtime.sim.person`, goes with them); a gripper closing on an
+object stops when its jaws touch it on both sides, and the object is then attached to the grip
+frame (its centre kept where it is in that frame) until it opens; the hand has let go of it and
+gone out of sight, so from then on the object stays where the gripper leaves it (no gravity
+here).
 Velocities are finite differences over the tick, v = (q ⊖ q⁻)/T, and so are accelerations.
 
 There are no contact forces, but the ZMP the commanded motion needs is known: the floating-base
@@ -28,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.sim.hand import HandPath
+from runtime.sim.person import withdraw
 from runtime.sim.truth import FootContact
 from runtime.sim.world import World
 
@@ -164,10 +166,10 @@ class KinematicMode:
         # Only the objects' positions, in kept views of qpos: reset placed them unrotated and at
         # rest, and nothing here rotates them or sets a speed. An object is in its hand, let go
         # (resting), or in a gripper.
-        views, resting = w.position_views, self.resting
+        views, resting, hands = w.position_views, self.resting, d.mocap_pos
         for name, by_hand in self.held_by_hand.items():
-            if by_hand:
-                views[name][:] = self.hands[name].position(t)
+            if by_hand:  # the object and the hand's drawing (mocap) where the hand is
+                views[name][:] = hands[w.objects[name].mocap] = self.hands[name].position(t)
             elif name in resting:
                 views[name][:] = resting[name]
         for g, (obj, offset, _) in self.attached.items():
@@ -210,6 +212,7 @@ class KinematicMode:
                     q_stop = float(self.q[self.gripper_q[gripper]])
                     self.attached[gripper] = (obj, offset, q_stop)
                     self.held_by_hand[obj] = False
+                    withdraw(w.data, w.objects[obj].mocap)
                     break
 
     def set_closing(self, gripper: str, closing: bool) -> None:

@@ -1,10 +1,12 @@
 """The mission's objects and the "hand" that holds each one.
 
 Each object is a free rigid sphere (mass, friction, torsional friction so a ball held between
-fingers does not spin out). Each has a hand: a mocap body (no geometry) that a person moves along
+fingers does not spin out). Each has a hand: a mocap body that a person moves along
 :class:`runtime.sim.hand.HandPath`, holding the ball through a soft ``connect`` equality (the ball
 centre to the hand) and carrying its weight; the simulation deactivates the equality
-(``eq_active``) once the robot holds the object.
+(``eq_active``) once the robot holds the object. The body's only geometry is the drawing of the
+person's hand and forearm (:mod:`runtime.sim.person`: no contacts, no mass, the external view's
+geom group only).
 
 The objects have a namespace of their own in the MJCF (:class:`PropNames`: body and geom
 ``object:<name>``, free joint ``object:<name>:free``, hand and equality ``hand:<name>``), so
@@ -21,6 +23,7 @@ import mujoco
 
 from runtime.sim.contact import DEFAULT_GRIP_CONTACT, GripContact
 from runtime.sim.objects import ObjectSpec
+from runtime.sim.person import add_person_hand, toward_person
 
 __all__ = ["CONTACT_FLOOR", "CONTACT_GRIP", "HAND_SOLREF", "PropNames", "add_object"]
 
@@ -54,10 +57,14 @@ class PropNames:
 
 
 def add_object(
-    spec: mujoco.MjSpec, obj: ObjectSpec, grip: GripContact = DEFAULT_GRIP_CONTACT
+    spec: mujoco.MjSpec,
+    obj: ObjectSpec,
+    grip: GripContact = DEFAULT_GRIP_CONTACT,
+    person: bool = True,
 ) -> None:
     """Add the ball ``obj`` at its start position, with its hand and the hand's equality;
-    its contacts follow ``grip`` (:mod:`runtime.sim.contact`) with the object's own friction."""
+    its contacts follow ``grip`` (:mod:`runtime.sim.contact`) with the object's own friction.
+    ``person``: draw the person's hand and forearm on the hand's body."""
     names = PropNames(obj.name)
     body = spec.worldbody.add_body()
     body.name = names.body
@@ -77,6 +84,8 @@ def add_object(
     hand.name = names.hand
     hand.mocap = True
     hand.pos = list(obj.position)
+    if person:
+        add_person_hand(hand, obj.radius, toward_person(obj.position))
     eq = spec.add_equality()
     eq.name = names.hand
     eq.type = mujoco.mjtEq.mjEQ_CONNECT

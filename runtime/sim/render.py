@@ -5,6 +5,9 @@ off-screen buffer is as large as the largest camera, and each image is drawn in 
 and read back (rows flipped from OpenGL's bottom-up order, so that row 0 is the top of the image,
 as :mod:`runtime.sim.cameras` states). Lights cast no shadows; the robot's cameras also skip the
 skybox and reflections (:data:`ROBOT_STYLE`), which costs 5-10× on a software renderer.
+
+The person's drawn hand (:mod:`runtime.sim.person`) is in the external view only
+(:data:`EXTERNAL_STYLE`): the robot's cameras see the object as they did before it was drawn.
 """
 
 from __future__ import annotations
@@ -18,27 +21,31 @@ import mujoco
 import numpy as np
 
 from runtime.sim.gl import create_context
-from runtime.sim.scene import COLLISION_GROUP, HIDDEN_GROUP
+from runtime.sim.scene import COLLISION_GROUP, HIDDEN_GROUP, PERSON_GROUP
 
 __all__ = ["EXTERNAL_STYLE", "ROBOT_STYLE", "OffscreenRenderer", "RenderStyle"]
 
 
 @dataclass(frozen=True)
 class RenderStyle:
-    """Which costly effects a view draws, and which meshes show the robot.
+    """Which costly effects a view draws, which meshes show the robot, and whether it shows
+    the person's hand.
 
     ``detailed`` draws the URDF's visual meshes (159k triangles for Talos); otherwise its
     collision meshes (26k triangles, same shapes and colours at a glance), 2-3× cheaper.
+    ``person`` draws the hand holding each object (:data:`~runtime.sim.scene.PERSON_GROUP`):
+    for the video, not for the robot's cameras, whose images it would change.
     """
 
     skybox: bool = False
     reflection: bool = False
     shadow: bool = False
     detailed: bool = False
+    person: bool = False
 
 
 ROBOT_STYLE = RenderStyle()
-EXTERNAL_STYLE = RenderStyle(skybox=True)
+EXTERNAL_STYLE = RenderStyle(skybox=True, person=True)
 _VISUAL_GROUP = 1  # where MuJoCo's URDF importer puts the visual meshes
 
 
@@ -93,6 +100,7 @@ class OffscreenRenderer:
         groups[_VISUAL_GROUP] = style.detailed
         groups[COLLISION_GROUP] = not style.detailed
         groups[HIDDEN_GROUP] = False
+        groups[PERSON_GROUP] = style.person
         mujoco.mjv_updateScene(
             self._model,
             data,

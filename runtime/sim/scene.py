@@ -10,7 +10,9 @@ What is added to :func:`runtime.robots.mujoco_model.load_mujoco_spec`'s robot:
 - the finger linkages (:mod:`runtime.sim.grippers`) and position servos (:mod:`runtime.sim.servos`);
 - the profile's cameras and the ``external`` video camera (:mod:`runtime.sim.cameras`);
 - sites ``frame:<name>`` at the profile's operational frames (grip centres, soles, ...);
-- the mission's objects and their hands (:mod:`runtime.sim.props`).
+- the mission's objects and their hands (:mod:`runtime.sim.props`), each hand drawn as a
+  person's hand and forearm (:mod:`runtime.sim.person`) in its own geom group, which only the
+  external view draws.
 
 Physics: ``implicitfast`` integration, elliptic friction cones, Newton solver, 1 ms steps.
 """
@@ -32,13 +34,22 @@ from runtime.sim.convex import mesh_pieces
 from runtime.sim.errors import SimulationError
 from runtime.sim.grippers import add_finger_joints, read_urdf
 from runtime.sim.objects import ObjectSpec
+from runtime.sim.person import PERSON_GROUP
 from runtime.sim.props import CONTACT_FLOOR, CONTACT_GRIP, PropNames, add_object
 from runtime.sim.servos import ServoGains, add_servos
 
-__all__ = ["COLLISION_GROUP", "HIDDEN_GROUP", "Scene", "SceneConfig", "build_scene"]
+__all__ = [
+    "COLLISION_GROUP",
+    "HIDDEN_GROUP",
+    "PERSON_GROUP",
+    "Scene",
+    "SceneConfig",
+    "build_scene",
+]
 
 COLLISION_GROUP = 2  # the URDF's collision meshes: drawn by the fast render style, no contacts
 HIDDEN_GROUP = 3  # contact boxes: simulated, never drawn
+# PERSON_GROUP (4): the person's drawn hands: drawn by the external view only, never simulated
 
 
 @dataclass(frozen=True)
@@ -51,6 +62,7 @@ class SceneConfig:
     external: ExternalView = field(default_factory=ExternalView)
     grip: GripContact = DEFAULT_GRIP_CONTACT  # fingers and palm <-> objects
     gains: Mapping[str, ServoGains] | None = None  # servo group -> gains; None: the profile's
+    person: bool = True  # draw the person's hand holding each object (the physics is the same)
 
 
 @dataclass(frozen=True)
@@ -98,7 +110,7 @@ def build_scene(
             raise SimulationError(
                 f"object {obj.name!r}: the scene already has a body or geom {clash.pop()!r}"
             )
-        add_object(spec, obj, config.grip)
+        add_object(spec, obj, config.grip, config.person)
     widths = [c.width for c in profile.cameras.values()] + [config.external.resolution[0]]
     heights = [c.height for c in profile.cameras.values()] + [config.external.resolution[1]]
     spec.visual.global_.offwidth = max(widths)
