@@ -105,6 +105,7 @@ class MissionPlan:
     source_path: str = "<plan>"
     phases: Mapping[str, PhasePlan] = field(default_factory=dict)  # the first one starts
     time_limit: float | None = None  # s; None: the run's default (RunOptions.max_time)
+    view: str | None = None  # the frame whose side the video watches; None: the acting hand's
 
     @property
     def control_dt(self) -> float:

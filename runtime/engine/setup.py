@@ -21,12 +21,13 @@ import pinocchio as pin
 from runtime.engine.gait import AtPush, Gait
 from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
+from runtime.engine.view import external_view
 from runtime.errors import RuntimeFault
 from runtime.perception import ObjectSpec as PerceivedObject
 from runtime.perception import Perception, PerceptionNoise, make_perception
 from runtime.robots.model import RobotModel, load_robot
 from runtime.rules.engine import RuleEngine
-from runtime.sim import DriftSpec, Simulation, StillSpec, sphere
+from runtime.sim import DriftSpec, SceneConfig, Simulation, StillSpec, sphere
 from runtime.sim.gl import prefetch_backend
 from runtime.stack.controller import ControllerConfig, StackController
 from runtime.stack.stack import Stack
@@ -191,8 +192,8 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
     physics_steps(plan.control_hz, options.physics_dt)
     robot = load_robot(plan.robot)
     seed = plan.seed if options.seed is None else options.seed
-    sim = _simulation(robot, plan, options, seed)
-    q0 = sim.q
+    q0 = initial_posture(robot)  # where the run starts: the world frame (sim.reset's pose)
+    sim = _simulation(robot, plan, options, seed, q0)
     providers: dict[str, LegReferenceProvider] = {
         name: AtPush(name)
         if name in deferred_plans(plan)
@@ -246,7 +247,11 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
     )
 
 
-def _simulation(robot: RobotModel, plan: MissionPlan, options: RunOptions, seed: int) -> Simulation:
+def _simulation(
+    robot: RobotModel, plan: MissionPlan, options: RunOptions, seed: int, q0: np.ndarray
+) -> Simulation:
+    """The simulated world of a run starting at ``q0`` (nq,), its video watching the acting
+    hand's side (:mod:`runtime.engine.view`)."""
     objects = [sphere(o.name, o.radius, o.color, o.position) for o in plan.objects]
     motions: dict[str, DriftSpec | StillSpec] = {}
     for name, motion in plan.motions.items():
@@ -264,6 +269,7 @@ def _simulation(robot: RobotModel, plan: MissionPlan, options: RunOptions, seed:
         seed=seed,
         physics_dt=options.physics_dt,
         control_dt=plan.control_dt,
+        scene=SceneConfig(external=external_view(plan, robot, q0)),
     )
     sim.reset()
     return sim

@@ -13,7 +13,8 @@ pixel (w/2 + f·X/Z, h/2 + f·Y/Z), f = (h/2)/tan(fovy/2), (0, 0) the top-left c
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Literal
 
 import mujoco
 import numpy as np
@@ -24,6 +25,7 @@ from runtime.robots.profile import CameraSpec
 __all__ = [
     "OPTICAL_TO_MUJOCO",
     "ExternalView",
+    "Side",
     "add_external_camera",
     "add_robot_camera",
     "optical_frame",
@@ -32,19 +34,34 @@ __all__ = [
 
 OPTICAL_TO_MUJOCO = np.diag([1.0, -1.0, -1.0])  # Rx(π): optical axes -> MuJoCo camera axes
 
+Side = Literal["left", "right"]
+
 
 @dataclass(frozen=True)
 class ExternalView:
     """The video camera: it follows the robot's centre of mass at a fixed ``offset`` (m, world).
 
     It looks from ``offset`` towards the CoM raised by ``look_up`` (m); ``resolution`` is
-    (width, height) in pixels, ``fovy_deg`` the vertical field of view.
+    (width, height) in pixels, ``fovy_deg`` the vertical field of view. The world's axes are
+    the robot's at the start (x forward, y to its left): the default looks at its left side,
+    from ahead; :meth:`beside` turns it to either side.
     """
 
     offset: tuple[float, float, float] = (1.2, 3.4, 0.35)
     look_up: float = 0.0
     resolution: tuple[int, int] = (640, 480)
     fovy_deg: float = 45.0
+
+    @property
+    def side(self) -> Side:
+        """The side of the robot (at its start) that the camera looks at."""
+        return "left" if self.offset[1] >= 0.0 else "right"
+
+    def beside(self, side: Side) -> ExternalView:
+        """The same view from the robot's ``side``: the offset mirrored across its sagittal
+        plane (y → −y) when it is on the other side."""
+        x, y, z = self.offset
+        return replace(self, offset=(x, abs(y) if side == "left" else -abs(y), z))
 
 
 def _quat(R: np.ndarray) -> np.ndarray:

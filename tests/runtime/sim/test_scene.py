@@ -6,6 +6,7 @@ import pinocchio as pin
 import pytest
 
 from runtime.robots.mujoco_model import JointMap
+from runtime.sim.cameras import ExternalView
 from runtime.sim.errors import SimulationError
 from runtime.sim.objects import sphere
 from runtime.sim.props import CONTACT_FLOOR, CONTACT_GRIP
@@ -90,6 +91,14 @@ def test_external_camera_follows_the_robot_com(scene):
     cam = m.camera("external").id
     assert m.cam_mode[cam] == mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM
     assert m.cam_bodyid[cam] == m.body(scene.profile.model.base).id
+
+
+def test_the_external_view_turns_to_either_side_of_the_robot():
+    view = ExternalView(offset=(1.2, 3.4, 0.35))
+    right = view.beside("right")
+    assert right.offset == (1.2, -3.4, 0.35) and right.side == "right"
+    assert right.beside("left") == view and view.beside("left") == view
+    assert view.side == "left"
 
 
 def test_servo_gains_come_from_the_effort_limits(scene):
