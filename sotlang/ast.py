@@ -62,6 +62,7 @@ __all__ = [
     "TaskStmt",
     "Tuple",
     "Unit",
+    "ViewStmt",
 ]
 
 
@@ -322,6 +323,14 @@ class LimitStmt:
 
 
 @dataclass(frozen=True)
+class ViewStmt:
+    """``view right_gripper``: the video's camera watches the robot from that frame's side."""
+
+    frame: Name
+    span: SourceSpan = field(compare=False, repr=False)
+
+
+@dataclass(frozen=True)
 class ConstStmt:
     name: Name
     value: Expr
@@ -416,6 +425,7 @@ Statement = (
     | CameraStmt
     | SeedStmt
     | LimitStmt
+    | ViewStmt
     | ConstStmt
     | ObjectStmt
     | MotionStmt

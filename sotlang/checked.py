@@ -366,6 +366,7 @@ class CheckedMission:
     path: str = field(default="<string>", compare=False)
     phases: Mapping[str, Phase] = field(default_factory=dict)  # in file order; the first starts
     time_limit: float | None = None  # s, the mission's `limit`; None: the runtime's default
+    view: str | None = None  # the frame of the mission's `view`; None: the runtime chooses
 
     @property
     def control_period(self) -> float:

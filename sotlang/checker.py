@@ -53,6 +53,7 @@ _ONCE = (
     ast.CameraStmt,
     ast.SeedStmt,
     ast.LimitStmt,
+    ast.ViewStmt,
     ast.StackStmt,
     ast.SmoothStmt,
 )
@@ -63,6 +64,7 @@ _KEYWORD = {
     ast.CameraStmt: "camera",
     ast.SeedStmt: "seed",
     ast.LimitStmt: "limit",
+    ast.ViewStmt: "view",
     ast.StackStmt: "stack",
     ast.SmoothStmt: "smooth",
 }
@@ -132,6 +134,7 @@ def check(parsed: ParseResult, overrides: Mapping[str, str] | None = None) -> Ch
         path=module.path,
         phases=MappingProxyType(st.phases),
         time_limit=st.time_limit,
+        view=st.view,
     )
     return CheckResult(mission, diags.result())
 
@@ -367,6 +370,13 @@ def _limit(st: CheckState, s: ast.LimitStmt) -> None:
         st.time_limit = v
 
 
+def _view(st: CheckState, s: ast.ViewStmt) -> None:
+    """``view FRAME``: a frame of the robot profile (E201 with a suggestion otherwise)."""
+    ref = st.scope.resolve(s.frame, Ref(("frame",)), st.diags)
+    if ref is not None and _first(st, s):
+        st.view = ref.name
+
+
 def _stack(st: CheckState, s: ast.StackStmt) -> None:
     if st.phase is not None:
         check_phase_stack(st, s)
@@ -391,6 +401,7 @@ _HANDLERS: dict[type, Callable[[CheckState, Any], None]] = {
     ast.CameraStmt: _camera,
     ast.SeedStmt: _seed,
     ast.LimitStmt: _limit,
+    ast.ViewStmt: _view,
     ast.SmoothStmt: _smooth,
     ast.ObjectStmt: check_object,
     ast.MotionStmt: check_motion,

@@ -216,8 +216,8 @@ REPEATED = define(
     "repeated-statement",
     "a statement that may appear once appears twice",
     """
-    `mission`, `robot`, `control`, `camera`, `seed`, `limit`, `stack` and `smooth` are
-    given once (in a phase, its `stack` once); the second one is reported with a note
+    `mission`, `robot`, `control`, `camera`, `seed`, `limit`, `view`, `stack` and `smooth`
+    are given once (in a phase, its `stack` once); the second one is reported with a note
     pointing at the first.""",
 )
 NO_ROBOT = define(

@@ -77,6 +77,7 @@ def compile_mission(mission: ck.CheckedMission, *, validate: bool = True) -> Mis
         source_path=mission.path,
         phases={name: _phase(p) for name, p in mission.phases.items()},
         time_limit=mission.time_limit,
+        view=mission.view,
     )
     if validate:
         problems = _validate(mission, plan)

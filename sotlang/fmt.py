@@ -140,6 +140,7 @@ _STATEMENTS: dict[type, Callable[[Any], str]] = {
     ),
     ast.SeedStmt: lambda s: f"seed {format_expr(s.value)}",
     ast.LimitStmt: lambda s: f"limit {format_expr(s.value)}",
+    ast.ViewStmt: lambda s: f"view {s.frame.text}",
     ast.ConstStmt: lambda s: f"const {s.name.text} = {format_expr(s.value)}",
     ast.ObjectStmt: lambda s: f"object {s.name.text} = {format_expr(s.shape)}",
     ast.MotionStmt: lambda s: f"motion {s.name.text} = {format_expr(s.motion)}",

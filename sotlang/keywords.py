@@ -12,6 +12,7 @@ STATEMENT_KEYWORDS: tuple[str, ...] = (
     "camera",
     "seed",
     "limit",
+    "view",
     "const",
     "object",
     "motion",

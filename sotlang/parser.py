@@ -285,6 +285,7 @@ _STATEMENTS: dict[str, _Build] = {
     "camera": lambda b, t, c, s: ast.CameraStmt(b.names(c[:-1]), b.expr(c[-1]), s),
     "seed": lambda b, t, c, s: ast.SeedStmt(b.expr(c[0]), s),
     "limit": lambda b, t, c, s: ast.LimitStmt(b.expr(c[0]), s),
+    "view": lambda b, t, c, s: ast.ViewStmt(b.name(c[0]), s),
     "const": lambda b, t, c, s: ast.ConstStmt(b.name(c[0]), b.expr(c[1]), s),
     "object": lambda b, t, c, s: ast.ObjectStmt(b.name(c[0]), b.call(c[1]), s),
     "motion": lambda b, t, c, s: ast.MotionStmt(b.name(c[0]), b.call(c[1]), s),

@@ -33,6 +33,7 @@ _WORD = {
     ast.CameraStmt: "'camera'",
     ast.SeedStmt: "'seed'",
     ast.LimitStmt: "'limit'",
+    ast.ViewStmt: "'view'",
     ast.ConstStmt: "a 'const' declaration",
     ast.ObjectStmt: "an 'object' declaration",
     ast.MotionStmt: "a 'motion' declaration",

@@ -42,6 +42,7 @@ class CheckState:
     overrides: dict[str, tuple[ast.ConstStmt, str]] = field(default_factory=dict)
     firsts: dict[type, object] = field(default_factory=dict)  # first statement of each type
     time_limit: float | None = None  # s, the mission's `limit`
+    view: str | None = None  # the frame of the mission's `view`
     phase: str | None = None  # the phase of the statement being checked (None: outside)
     phases: dict[str, checked.Phase] = field(default_factory=dict)  # in file order
 

@@ -169,7 +169,8 @@ NUMBERS = numbers()
 @st.composite
 def statements(draw: st.DrawFn) -> str:
     e, n, sp = draw(EXPRESSIONS), draw(NAMES), draw(SPACE)
-    kind = draw(st.sampled_from(["const", "task", "when", "stack", "camera", "control", "avoid"]))
+    kinds = ["const", "task", "when", "stack", "camera", "control", "avoid", "view"]
+    kind = draw(st.sampled_from(kinds))
     if kind == "const":
         return f"const{sp}{n} ={sp}{e}"
     if kind == "task":
@@ -182,6 +183,8 @@ def statements(draw: st.DrawFn) -> str:
         return f"control{sp}{e}"
     if kind == "avoid":
         return f"avoid joint_limits(margin: {draw(NUMBERS)}) gain 1 /s"
+    if kind == "view":
+        return f"view{sp}{n}"
     actions = draw(
         st.lists(
             st.sampled_from(
