@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 from sotlang import codes
@@ -27,6 +28,8 @@ from sotlang.source import decode, text_problem
 from sotlang.spans import SourceSpan
 
 __all__ = [
+    "Analysis",
+    "analyse_text",
     "check_text",
     "format_text",
     "lint_file",
@@ -59,19 +62,60 @@ def _model(model: bool | ModelContext) -> ModelContext | None:
     return model or None
 
 
-def _lint(
-    text: str, path: str, overrides: Overrides, model: bool | ModelContext
-) -> tuple[list[Diagnostic], CheckResult | None]:
+@dataclass(frozen=True)
+class Analysis:
+    """What lint finds in a text, with the syntax tree and the checked mission it found it in.
+
+    For tools that need both at once (the language server: diagnostics, and names to hover,
+    complete and find), so that they never parse or check a second way. ``parsed`` and
+    ``checked`` are None when the text is not a mission at all (not UTF-8, NUL bytes) or
+    sotlang failed on it (E000)."""
+
+    diagnostics: list[Diagnostic]
+    parsed: ParseResult | None = None
+    checked: CheckResult | None = None
+
+
+def _lint(text: str, path: str, overrides: Overrides, model: bool | ModelContext) -> Analysis:
     problem = text_problem(text, path)
     if problem is not None:
-        return [problem], None
+        return Analysis([problem])
     parsed = parse(text, path)
     result = check(parsed, overrides)
     ctx = LintContext.of(
         parsed.module, result.mission, parsed.diagnostics, result.diagnostics, _model(model)
     )
     found = limit(sort_diagnostics([*result.diagnostics, *run_rules(ctx)]), path)
-    return attach_source(found, text, path), result
+    return Analysis(attach_source(found, text, path), parsed, result)
+
+
+def analyse_text(
+    text: str | bytes,
+    path: str = "<string>",
+    *,
+    overrides: Overrides = None,
+    model: bool | ModelContext = False,
+) -> Analysis:
+    """:func:`lint_text`'s diagnostics (the same list) with the tree and the checked mission.
+
+    Never raises, whatever the text."""
+    try:
+        if isinstance(text, bytes):
+            decoded, problem = decode(text, path)
+            if decoded is None:
+                return Analysis([problem] if problem else [])
+            text = decoded
+        return _lint(text, path, overrides, model)
+    except Exception as exc:  # includes RecursionError and MemoryError: lint never raises
+        return Analysis(
+            [
+                codes.INTERNAL(
+                    SourceSpan.point(path),
+                    f"sotlang failed on this file: {type(exc).__name__}: {exc}",
+                    help="this is a bug in sotlang; please report it with the file",
+                )
+            ]
+        )
 
 
 def lint_text(
@@ -86,21 +130,7 @@ def lint_text(
     ``overrides`` replace constants (``{"d_max": "0.7 m"}``); ``model`` runs the model-aware
     checks (True: the runtime's analysis; or a :data:`~sotlang.lint.base.ModelContext`).
     """
-    try:
-        if isinstance(text, bytes):
-            decoded, problem = decode(text, path)
-            if decoded is None:
-                return [problem] if problem else []
-            text = decoded
-        return _lint(text, path, overrides, model)[0]
-    except Exception as exc:  # includes RecursionError and MemoryError: lint never raises
-        return [
-            codes.INTERNAL(
-                SourceSpan.point(path),
-                f"sotlang failed on this file: {type(exc).__name__}: {exc}",
-                help="this is a bug in sotlang; please report it with the file",
-            )
-        ]
+    return analyse_text(text, path, overrides=overrides, model=model).diagnostics
 
 
 def lint_file(
@@ -113,10 +143,10 @@ def lint_file(
 
 def loads(text: str, path: str = "<string>", overrides: Overrides = None) -> CheckedMission:
     """The checked mission of a text; raises MissionError if it has errors."""
-    diags, result = _lint(text, path, overrides, False)
-    if result is None or has_errors(diags):
-        raise MissionError(path, diags)
-    return result.mission
+    found = _lint(text, path, overrides, False)
+    if found.checked is None or has_errors(found.diagnostics):
+        raise MissionError(path, found.diagnostics)
+    return found.checked.mission
 
 
 def load(path: PathLike, overrides: Overrides = None) -> CheckedMission:

@@ -33,7 +33,7 @@ from sotlang.signatures import (
 )
 from sotlang.units import ATOMS, Dimension, format_quantity
 
-__all__ = ["lint_codes_page", "main", "signatures_page"]
+__all__ = ["default_text", "lint_codes_page", "main", "signature_lines", "signatures_page"]
 
 _FAMILIES = {
     "0": "The input",
@@ -99,7 +99,9 @@ def lint_codes_page() -> str:
     return "\n".join(out).rstrip() + "\n"
 
 
-def _default(p: Param) -> str:
+def default_text(p: Param) -> str:
+    """A parameter's default as the reference shows it: `required`, the SI value, or
+    *from the robot / runtime*."""
     if p.required:
         return "required"
     if p.default is None:
@@ -118,21 +120,28 @@ def _params(sig: Signature) -> list[str]:
         q = getattr(p.type, "dim", None)
         unit = q.si_unit if isinstance(q, Dimension) else ""
         valid = p.range.describe(unit) if p.range else ""
-        rows.append(f"| `{p.name}` | {p.type.name} | {_default(p)} | {valid} | {p.doc} |")
+        rows.append(f"| `{p.name}` | {p.type.name} | {default_text(p)} | {valid} | {p.doc} |")
     return [*rows, ""]
+
+
+def signature_lines(sig: Signature) -> list[str]:
+    """The Markdown that documents one signature under its heading: its doc, what it gives,
+    its parameters' table. The reference page and the language server's hover both show it,
+    so that they say the same."""
+    out = [sig.doc, ""]
+    if isinstance(sig, TaskKind):
+        out += [f"Error dimension: {sig.error.name}; rows: {sig.rows}.", ""]
+    if isinstance(sig, Function):
+        returns = sig.returns if isinstance(sig.returns, str) else sig.returns.name
+        form = "written without brackets" if sig.bare else "a call"
+        out += [f"Returns: {returns} ({form}).", ""]
+    return out + _params(sig)
 
 
 def _section(title: str, intro: str, registry: Mapping[str, Signature]) -> list[str]:
     out = [f"## {title}", "", intro, ""]
     for sig in registry.values():
-        out += [f"### `{sig}`", "", sig.doc, ""]
-        if isinstance(sig, TaskKind):
-            out += [f"Error dimension: {sig.error.name}; rows: {sig.rows}.", ""]
-        if isinstance(sig, Function):
-            returns = sig.returns if isinstance(sig.returns, str) else sig.returns.name
-            form = "written without brackets" if sig.bare else "a call"
-            out += [f"Returns: {returns} ({form}).", ""]
-        out += _params(sig)
+        out += [f"### `{sig}`", "", *signature_lines(sig)]
     return out
 
 
