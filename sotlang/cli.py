@@ -1,4 +1,4 @@
-"""The command line: ``sotlang lint``, ``fmt``, ``run`` (DESIGN.md §5.1) and ``sweep``.
+"""The command line: ``sotlang lint``, ``fmt``, ``run``, ``lsp`` (DESIGN.md §5.1) and ``sweep``.
 
 Exit codes:
 
@@ -12,7 +12,9 @@ Exit codes:
   written; its ``summary.json`` and ``error.txt`` say what happened) or a missing dependency
   (the message says what to install; nothing is run);
 * ``sweep`` — 0 every run succeeded, 1 some run did not, 2 misuse, 3 the sweep itself broke
-  (:mod:`sotlang.sweep.command`).
+  (:mod:`sotlang.sweep.command`);
+* ``lsp`` — 0 after the client's ``exit`` (following ``shutdown``), 2 misuse, 3 when pygls and
+  lsprotocol are not installed (the message says what to install) (:mod:`sotlang.lsp`).
 
 Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
 """
@@ -278,6 +280,15 @@ def exit_code(summary: Mapping[str, object]) -> int:
     return {"success": 0, "failure": 1}.get(outcome, 3)
 
 
+# --- lsp ------------------------------------------------------------------------------------
+
+
+def _lsp(args: argparse.Namespace) -> int:
+    from sotlang.lsp import main as serve
+
+    return serve()
+
+
 # --- parser ---------------------------------------------------------------------------------
 
 
@@ -359,6 +370,16 @@ def _parser() -> argparse.ArgumentParser:
     from sotlang.sweep.command import add_sweep_parser
 
     add_sweep_parser(sub, common, sets)
+
+    lsp = sub.add_parser(
+        "lsp",
+        help="serve the language server protocol over stdio (needs 'sotlang[lsp]')",
+        description="A language server over stdin/stdout for editors: the diagnostics of "
+        "'sotlang lint' as you type, hover, completion, definitions, references, symbols "
+        "and 'sotlang fmt'. Exit 3 when pygls is not installed.",
+    )
+    lsp.add_argument("--stdio", action="store_true", help="accepted for editors; always stdio")
+    lsp.set_defaults(handler=_lsp)
     return top
 
 

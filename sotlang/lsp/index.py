@@ -1,0 +1,212 @@
+"""What the editor features need to know about one analysed text, as small plain values.
+
+Built once per analysed version from lint's own syntax tree and checked mission
+(:func:`sotlang.api.analyse_text`), in the worker process that analysed it, and sent to the
+server: the declarations (name, kind, where, the statement, a summary of its value in SI),
+every use of a declared name, and the outline for document symbols. Hover, completion, go to
+definition, references and symbols answer from the last index of a document (offsets into the
+text of the version it was built from), so that no request waits for a parse.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+from sotlang import ast, checked
+from sotlang.phases import phase_blocks
+from sotlang.units import RATE, format_quantity
+
+__all__ = ["DECLARING", "Index", "Outline", "Symbol", "build_index"]
+
+#: The statements that declare a name of the mission, and the kind of name they declare.
+DECLARING: dict[type, str] = {
+    ast.ConstStmt: "const",
+    ast.ObjectStmt: "object",
+    ast.PlanStmt: "plan",
+    ast.TaskStmt: "task",
+    ast.PhaseStmt: "phase",
+}
+
+
+@dataclass(frozen=True)
+class Symbol:
+    """A declared name: its kind, its offsets, its statement's offsets and text, its value."""
+
+    name: str
+    kind: str  # task | object | plan | const | phase
+    start: int
+    end: int
+    statement: tuple[int, int]
+    text: str  # the declaring statement as written (its first 400 characters)
+    value: str = ""  # what the checker made of it, in SI: "0.8 m", "posture, gain 5 /s"
+
+
+@dataclass(frozen=True)
+class Outline:
+    """One entry of the document's outline (a statement), with the entries inside it."""
+
+    label: str
+    kind: str  # mission | const | object | motion | plan | task | stack | avoid | rule | phase
+    start: int
+    end: int
+    name_start: int
+    name_end: int
+    children: tuple[Outline, ...] = ()
+
+
+@dataclass(frozen=True)
+class Index:
+    robot: str | None
+    symbols: dict[str, Symbol]  # the first declaration of each name, in file order
+    references: dict[str, tuple[tuple[int, int], ...]]  # uses of each declared name
+    outline: tuple[Outline, ...]
+    stack: tuple[str, ...] = ()  # the initial stack, highest priority first
+
+    def names(self, kind: str) -> list[str]:
+        return [s.name for s in self.symbols.values() if s.kind == kind]
+
+
+EMPTY = Index(None, {}, {}, ())
+
+
+def _names(node: object) -> Iterator[ast.Name]:
+    """Every name a node refers to: not keyword-argument names, not the names of calls."""
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ast.Name):
+            yield n
+        elif isinstance(n, tuple):
+            stack.extend(reversed(n))
+        elif dataclasses.is_dataclass(n) and not isinstance(n, ast.Unit | ast.Comment):
+            for f in dataclasses.fields(n):
+                if f.name == "span" or (isinstance(n, ast.Call) and f.name == "func"):
+                    continue
+                if isinstance(n, ast.Argument) and f.name == "keyword":
+                    continue
+                stack.append(getattr(n, f.name))
+
+
+def _value(kind: str, name: str, mission: checked.CheckedMission | None) -> str:
+    if mission is None:
+        return ""
+    if kind == "const" and name in mission.consts:
+        c = mission.consts[name]
+        return format_quantity(c.value, c.dimension) + (" (--set)" if c.overridden else "")
+    if kind == "task" and name in mission.tasks:
+        t = mission.tasks[name]
+        return f"{t.kind}, gain {format_quantity(t.gain, RATE)}, error in {t.error.name}"
+    if kind == "object" and name in mission.objects:
+        o = mission.objects[name]
+        motion = mission.motions.get(name)
+        return o.shape + (f", moving: {motion.kind}" if motion else "")
+    if kind == "plan" and name in mission.plans:
+        return mission.plans[name].kind
+    if kind == "phase" and name in mission.phases:
+        stack = mission.phases[name].stack
+        return "stack " + " > ".join(stack) if stack else "keeps the stack it is entered with"
+    return ""
+
+
+def _label(s: ast.Statement, source: str) -> tuple[str, str, ast.Name | None] | None:
+    """(label, kind, the name to select) of a statement shown in the outline, or None."""
+    kind = DECLARING.get(type(s))
+    if kind is not None:
+        name = s.name  # type: ignore[union-attr]
+        return name.text, kind, name
+    if isinstance(s, ast.MissionStmt):
+        return f"mission {s.name.text}", "mission", s.name
+    if isinstance(s, ast.MotionStmt):
+        return f"motion {s.name.text}", "motion", s.name
+    if isinstance(s, ast.StackStmt):
+        return "stack " + " > ".join(n.text for n in s.tasks), "stack", None
+    if isinstance(s, ast.AvoidStmt):
+        return f"avoid {s.constraint.func.text}", "avoid", s.constraint.func
+    if isinstance(s, ast.Rule):
+        text = " ".join(source[s.span.start : s.span.end].split())
+        return (text if len(text) <= 80 else text[:79] + "…"), "rule", None
+    if isinstance(s, ast.EntryStmt):
+        return "on entry", "rule", None
+    return None
+
+
+def _outline(module: ast.Module) -> tuple[Outline, ...]:
+    blocks = phase_blocks(module.statements)
+    top: list[Outline] = []
+    inner: list[Outline] = []
+    phase: ast.PhaseStmt | None = None
+
+    def close(end: int) -> None:
+        nonlocal phase, inner
+        if phase is not None:
+            n = phase.name
+            top.append(
+                Outline(
+                    n.text, "phase", phase.span.start, end, n.span.start, n.span.end, tuple(inner)
+                )
+            )
+        phase, inner = None, []
+
+    for i, s in enumerate(module.statements):
+        if isinstance(s, ast.PhaseStmt):
+            close(s.span.start)
+            phase = s
+            continue
+        if isinstance(s, ast.EndStmt):
+            close(s.span.end)
+            continue
+        if phase is not None and blocks.phase_of(i) != phase.name.text:
+            close(s.span.start)
+        found = _label(s, module.source)
+        if found is None:
+            continue
+        label, kind, name = found
+        span = name.span if name is not None else s.span
+        entry = Outline(label, kind, s.span.start, s.span.end, span.start, span.end)
+        (inner if phase is not None else top).append(entry)
+    close(len(module.source))
+    return tuple(top)
+
+
+def build_index(module: ast.Module, mission: checked.CheckedMission | None) -> Index:
+    """The index of one parsed (and, as far as it went, checked) mission."""
+    source = module.source
+    symbols: dict[str, Symbol] = {}
+    declared_at: set[int] = set()
+    robot = None
+    for s in module.statements:
+        if isinstance(s, ast.RobotStmt) and robot is None:
+            robot = s.name.text
+        kind = DECLARING.get(type(s))
+        if kind is None:
+            continue
+        name: ast.Name = getattr(s, "name")  # noqa: B009 - every declaring statement has one
+        declared_at.add(name.span.start)
+        if name.text not in symbols:
+            text = source[s.span.start : min(s.span.end, s.span.start + 400)]
+            symbols[name.text] = Symbol(
+                name.text,
+                kind,
+                name.span.start,
+                name.span.end,
+                (s.span.start, s.span.end),
+                text,
+                _value(kind, name.text, mission),
+            )
+    refs: dict[str, list[tuple[int, int]]] = {}
+    for s in module.statements:
+        if isinstance(s, ast.MissionStmt | ast.RobotStmt):
+            continue
+        for n in _names(s):
+            if n.text in symbols and n.span.start not in declared_at:
+                refs.setdefault(n.text, []).append((n.span.start, n.span.end))
+    stack = mission.stack if mission is not None else ()
+    return Index(
+        robot,
+        symbols,
+        {k: tuple(sorted(v)) for k, v in refs.items()},
+        _outline(module),
+        stack,
+    )
