@@ -1,12 +1,12 @@
 """Background lanes: each runs one kind of job on the newest text of every open document.
 
-A lane owns a worker process (a one-worker :class:`~concurrent.futures.ProcessPoolExecutor`,
-started with ``spawn``: the server has threads, and a forked child would inherit their locks).
-For each document it keeps at most one job in flight and at most one waiting: a new version
-replaces the waiting one, so a burst of keystrokes costs one lint of the text as it was when
-the worker became free, not one lint per keystroke. A lane may wait ``delay`` seconds after the
-last change before it starts (the model-aware checks: a second of kinematics on the first run,
-not worth redoing for every keystroke). Every result is handed to ``deliver`` with the version
+A lane owns a worker process (:class:`~sotlang.lsp.process.WorkerProcess`). For each
+document it keeps at most one job in flight and at most one waiting: a new version replaces
+the waiting one, so a burst of keystrokes costs one lint of the text as it was when the worker
+became free, not one lint per keystroke. A job may wait ``delay`` seconds before it starts,
+and a newer version restarts the wait (the model-aware checks: a second of kinematics on the
+first run, not worth redoing for every keystroke; a long mission's lint while typing goes on).
+Every result is handed to ``deliver`` with the version
 it was computed from: the server drops the diagnostics of a version that is no longer the
 document's, and keeps its index if it is newer than the one it has.
 
@@ -17,12 +17,12 @@ from __future__ import annotations
 
 import asyncio
 import logging
-import multiprocessing
 from collections.abc import Callable
-from concurrent.futures import Executor, ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
+from concurrent.futures import Executor
 from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
+
+from sotlang.lsp.process import WorkerDied, WorkerProcess
 
 __all__ = ["Lane", "worker_pool"]
 
@@ -30,13 +30,11 @@ T = TypeVar("T")
 log = logging.getLogger(__name__)
 
 
-def worker_pool() -> ProcessPoolExecutor:
-    """A one-process pool whose worker writes nothing on the server's stdout."""
+def worker_pool() -> WorkerProcess:
+    """A worker process that writes nothing on the server's stdout."""
     from sotlang.lsp.worker import init
 
-    return ProcessPoolExecutor(
-        max_workers=1, mp_context=multiprocessing.get_context("spawn"), initializer=init
-    )
+    return WorkerProcess(init)
 
 
 @dataclass
@@ -65,6 +63,7 @@ class Lane(Generic[T]):
         self._waiting: dict[str, _Waiting] = {}
         self._running: set[str] = set()
         self._timers: dict[str, asyncio.TimerHandle] = {}
+        self._closed = False
 
     @property
     def pool(self) -> Executor:
@@ -101,18 +100,19 @@ class Lane(Generic[T]):
         if uri in self._running or uri not in self._waiting:
             return  # the job in flight starts the waiting one when it ends
         item = self._waiting.pop(uri)
+        log.debug("%s: start %s version %d", self.name, uri, item.version)
         self._running.add(uri)
         future = self.submit(self._job, *item.args)
         future.add_done_callback(lambda f: self._done(uri, item.version, f))
 
     def _done(self, uri: str, version: int, future: asyncio.Future[Any]) -> None:
+        log.debug("%s: done %s version %d", self.name, uri, version)
         self._running.discard(uri)
-        if future.cancelled():
+        if future.cancelled() or self._closed:
             return
         exc = future.exception()
-        if isinstance(exc, BrokenProcessPool):  # the worker died: the next job gets a new one
-            log.error("the %s worker died; starting another", self.name)
-            self._pool = None
+        if isinstance(exc, WorkerDied):  # the next job starts another worker
+            log.error("the %s worker died: %s", self.name, exc)
         elif exc is not None:
             log.error("%s job failed: %r", self.name, exc)
         else:
@@ -121,6 +121,7 @@ class Lane(Generic[T]):
             self._start(uri)
 
     def shutdown(self) -> None:
+        self._closed = True
         for timer in self._timers.values():
             timer.cancel()
         self._timers.clear()
