@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from sotlang.spans import SourceSpan
 
 __all__ = [
+    "DECLARING",
     "Action",
     "Argument",
     "AvoidStmt",
@@ -429,6 +430,16 @@ Statement = (
     | EntryStmt
     | EndStmt
 )
+
+#: The statements that declare a name of the mission, and the kind of name each declares
+#: (the checker's scope and the language server's index both read it).
+DECLARING: dict[type, str] = {
+    ConstStmt: "const",
+    ObjectStmt: "object",
+    PlanStmt: "plan",
+    TaskStmt: "task",
+    PhaseStmt: "phase",
+}
 
 
 @dataclass(frozen=True)

@@ -66,13 +66,6 @@ _KEYWORD = {
     ast.StackStmt: "stack",
     ast.SmoothStmt: "smooth",
 }
-_DECLARES = {
-    ast.ConstStmt: "const",
-    ast.ObjectStmt: "object",
-    ast.PlanStmt: "plan",
-    ast.TaskStmt: "task",
-    ast.PhaseStmt: "phase",
-}
 
 
 @dataclass(frozen=True)
@@ -234,7 +227,7 @@ def _robot(
 
 def _declare(st: CheckState) -> None:
     for s in st.module.statements:
-        kind = _DECLARES.get(type(s))
+        kind = ast.DECLARING.get(type(s))
         if kind is None:
             continue
         name: ast.Name = s.name  # type: ignore[union-attr]

@@ -18,16 +18,7 @@ from sotlang import ast, checked
 from sotlang.phases import phase_blocks
 from sotlang.units import RATE, format_quantity
 
-__all__ = ["DECLARING", "Index", "Outline", "Symbol", "build_index"]
-
-#: The statements that declare a name of the mission, and the kind of name they declare.
-DECLARING: dict[type, str] = {
-    ast.ConstStmt: "const",
-    ast.ObjectStmt: "object",
-    ast.PlanStmt: "plan",
-    ast.TaskStmt: "task",
-    ast.PhaseStmt: "phase",
-}
+__all__ = ["Index", "Outline", "Symbol", "build_index"]
 
 
 @dataclass(frozen=True)
@@ -71,22 +62,42 @@ class Index:
 EMPTY = Index(None, {}, {}, ())
 
 
+#: The field types of the tree that never hold a name (the annotations are strings).
+_PLAIN = frozenset(
+    {"str", "str | None", "int", "float", "SourceSpan", "String", "Unit | None"}
+    | {"tuple[Comment, ...]"}
+)
+#: Names that are not references: the kind or function of a call, a keyword argument's name.
+_NOT_REFERENCES = {(ast.Call, "func"), (ast.Argument, "keyword")}
+_VISIT: dict[type, tuple[str, ...]] = {}
+
+
+def _fields(kind: type) -> tuple[str, ...]:
+    """The fields of a node type that may hold a name (a long mission has many nodes: this
+    is asked once per type, not once per node)."""
+    found = _VISIT.get(kind)
+    if found is None:
+        found = tuple(
+            f.name
+            for f in dataclasses.fields(kind)
+            if str(f.type) not in _PLAIN and (kind, f.name) not in _NOT_REFERENCES
+        )
+        _VISIT[kind] = found
+    return found
+
+
 def _names(node: object) -> Iterator[ast.Name]:
     """Every name a node refers to: not keyword-argument names, not the names of calls."""
     stack = [node]
     while stack:
         n = stack.pop()
-        if isinstance(n, ast.Name):
-            yield n
-        elif isinstance(n, tuple):
-            stack.extend(reversed(n))
-        elif dataclasses.is_dataclass(n) and not isinstance(n, ast.Unit | ast.Comment):
-            for f in dataclasses.fields(n):
-                if f.name == "span" or (isinstance(n, ast.Call) and f.name == "func"):
-                    continue
-                if isinstance(n, ast.Argument) and f.name == "keyword":
-                    continue
-                stack.append(getattr(n, f.name))
+        kind = type(n)
+        if kind is ast.Name:
+            yield n  # type: ignore[misc]
+        elif kind is tuple:
+            stack.extend(reversed(n))  # type: ignore[call-overload]
+        elif dataclasses.is_dataclass(n):
+            stack.extend(getattr(n, f) for f in _fields(kind))
 
 
 def _value(kind: str, name: str, mission: checked.CheckedMission | None) -> str:
@@ -112,7 +123,7 @@ def _value(kind: str, name: str, mission: checked.CheckedMission | None) -> str:
 
 def _label(s: ast.Statement, source: str) -> tuple[str, str, ast.Name | None] | None:
     """(label, kind, the name to select) of a statement shown in the outline, or None."""
-    kind = DECLARING.get(type(s))
+    kind = ast.DECLARING.get(type(s))
     if kind is not None:
         name = s.name  # type: ignore[union-attr]
         return name.text, kind, name
@@ -179,7 +190,7 @@ def build_index(module: ast.Module, mission: checked.CheckedMission | None) -> I
     for s in module.statements:
         if isinstance(s, ast.RobotStmt) and robot is None:
             robot = s.name.text
-        kind = DECLARING.get(type(s))
+        kind = ast.DECLARING.get(type(s))
         if kind is None:
             continue
         name: ast.Name = getattr(s, "name")  # noqa: B009 - every declaring statement has one
