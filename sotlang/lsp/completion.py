@@ -152,7 +152,7 @@ def _in_call(place: Place, sig: Signature, index: Index, profile: RobotProfile |
     out = []
     if not call.keywords and call.args < len(sig.params):
         out += _for_type(sig.params[call.args].type, index, profile)
-    for p in sig.params:
+    for p in sig.params[call.positional :]:
         if p.name not in call.keywords:
             doc = describe.describe_param(sig, p)
             out.append(

@@ -50,12 +50,13 @@ def tokens(text: str) -> list[Token]:
     return out
 
 
-def word_at(text: str, offset: int) -> tuple[int, int]:
-    """The offsets of the name (or number, or unit atom) at or just before ``offset``."""
+def word_at(text: str, offset: int, chars: re.Pattern[str] = _WORD) -> tuple[int, int]:
+    """The offsets of the name (or number, or unit atom) at or just before ``offset``: the
+    run of ``chars`` around it."""
     start = end = offset
-    while start > 0 and _WORD.match(text[start - 1]):
+    while start > 0 and chars.match(text[start - 1]):
         start -= 1
-    while end < len(text) and _WORD.match(text[end]):
+    while end < len(text) and chars.match(text[end]):
         end += 1
     return start, end
 
@@ -82,6 +83,7 @@ class Call:
 
     name: str | None
     args: int = 0  # commas seen: the index of the argument being written
+    positional: int = 0  # arguments written before it without a keyword
     keywords: set[str] = field(default_factory=set)
     keyword: str | None = None  # the keyword of the argument being written
 
@@ -125,6 +127,7 @@ def place_at(text: str, start: int, word_start: int) -> Place:
             closed_tuple = closed.name is None and closed.args > 0
         elif t.text == "," and calls:
             calls[-1].args += 1
+            calls[-1].positional += calls[-1].keyword is None
             calls[-1].keyword = None
         elif t.text == ":" and calls and i and toks[i - 1].kind == "name":
             calls[-1].keyword = toks[i - 1].text

@@ -23,14 +23,6 @@ __all__ = ["hover"]
 _UNIT_CHAR = re.compile(r"[A-Za-z0-9_/]")
 
 
-def _unit_span(text: str, start: int, end: int) -> tuple[int, int]:
-    while start > 0 and _UNIT_CHAR.match(text[start - 1]):
-        start -= 1
-    while end < len(text) and _UNIT_CHAR.match(text[end]):
-        end += 1
-    return start, end
-
-
 def _next_char(text: str, end: int) -> str:
     rest = text[end : end + 80].lstrip(" \t")
     return rest[:1]
@@ -44,7 +36,7 @@ def describe_at(doc: Document, offset: int) -> tuple[str, int, int] | None:
         return None
     word = text[start:end]
     begin = statement_start(doc.lines, doc.lines.position(start)[0])
-    ustart, uend = _unit_span(text, start, end)
+    ustart, uend = word_at(text, start, _UNIT_CHAR)
     if place_at(text, begin, ustart).after_number:
         found = describe.describe_unit(text[ustart:uend])
         return (found, ustart, uend) if found else None

@@ -4,20 +4,27 @@ The event loop only keeps the documents and answers requests; the work is done e
 
 * every change schedules a **lint** of the newest text in the ``lint`` worker process (lint's
   own :func:`~sotlang.api.analyse_text`: the diagnostics are those of ``sotlang lint``, codes,
-  spans and messages alike) and, after a pause in typing, a lint with the **model-aware
-  checks** in the ``model`` worker (``sotlang lint --model``), which never delays the first;
+  spans and messages alike); a document whose lint takes long (thousands of lines) waits for
+  a pause in typing first;
+* once the fast diagnostics of a version are out, and after a pause, the ``model`` worker
+  lints it again with the **model-aware checks** (``sotlang lint --model``): they never delay
+  the fast ones, and never compete with them for a core;
 * results of a version that is no longer the document's are dropped (their index is kept if
-  it is newer than the one the server has); diagnostics of the model-aware checks are shown
-  with each fast result until the next model run replaces them, where the text they point at
-  is unchanged;
+  it is newer than the one the server has); the diagnostics of the model-aware checks are
+  shown with each fast result until the next model run replaces them, where the text they
+  point at is unchanged;
 * hover, completion, definitions, references and symbols answer at once from the document's
   current text and its last index (:mod:`sotlang.lsp.index`);
 * formatting runs ``sotlang fmt``'s formatter in the ``format`` worker.
+
+``SOTLANG_LSP_LOG=debug`` logs every job and message on stderr.
 """
 
 from __future__ import annotations
 
 import logging
+import os
+import time
 from typing import Any
 
 from lsprotocol import types as lsp
@@ -35,8 +42,12 @@ __all__ = ["MODEL_DELAY", "SotlangServer", "serve"]
 
 log = logging.getLogger(__name__)
 
-#: Seconds without a change before the model-aware checks run on a document.
+#: Seconds without a change before the model-aware checks run on a document (counted from
+#: the fast diagnostics of its newest version, so that the two lints never compete for a core).
 MODEL_DELAY = 0.4
+#: A document whose lint takes longer than SLOW seconds (thousands of lines) is linted once
+#: typing pauses for PAUSE seconds: a burst of keystrokes then costs one lint, not two.
+SLOW, PAUSE = 0.3, 0.15
 #: The codes only the model-aware checks give (``sotlang lint --model``).
 MODEL_CODES = frozenset(r.code.code for r in all_rules() if r.needs_model)
 
@@ -62,6 +73,7 @@ class SotlangServer(LanguageServer):
         # the model-aware diagnostics of each document: (version, diagnostics)
         self._model: dict[str, tuple[int, tuple]] = {}
         self._fast: dict[str, tuple[int, tuple]] = {}
+        self._seconds: dict[str, float] = {}  # the last fast lint's time, per document
 
     # --- documents ------------------------------------------------------------------------
 
@@ -69,22 +81,21 @@ class SotlangServer(LanguageServer):
         encoding = str(self.workspace.position_encoding or "utf-16")
         path = to_fs_path(uri) or uri
         self.documents[uri] = Document(uri, path, version, text, encoding)
-        self._analyse(self.documents[uri], model_delay=0.0)
+        self.lint_lane.schedule(uri, version, text, path, False)
 
     def changed(self, doc: Document) -> None:
-        self._analyse(doc)
+        pause = PAUSE if self._seconds.get(doc.uri, 0.0) > SLOW else 0.0
+        self.lint_lane.schedule(doc.uri, doc.version, doc.text, doc.path, False, delay=pause)
+        self.model_lane.forget(doc.uri)  # it is scheduled again once this version is linted
 
     def close(self, uri: str) -> None:
         self.documents.pop(uri, None)
         self._model.pop(uri, None)
         self._fast.pop(uri, None)
+        self._seconds.pop(uri, None)
         for lane in (self.lint_lane, self.model_lane):
             lane.forget(uri)
         self.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri, []))
-
-    def _analyse(self, doc: Document, model_delay: float | None = None) -> None:
-        self.lint_lane.schedule(doc.uri, doc.version, doc.text, doc.path, False)
-        self.model_lane.schedule(doc.uri, doc.version, doc.text, doc.path, True, delay=model_delay)
 
     # --- results --------------------------------------------------------------------------
 
@@ -93,6 +104,7 @@ class SotlangServer(LanguageServer):
         if doc is None:
             return
         doc.set_index(version, snap.index)
+        self._seconds[uri] = snap.seconds
         if version != doc.version:
             log.debug(
                 "dropped the diagnostics of %s version %d (now %d)", uri, version, doc.version
@@ -100,6 +112,8 @@ class SotlangServer(LanguageServer):
             return
         self._fast[uri] = (version, snap.diagnostics)
         self._publish(doc)
+        delay = MODEL_DELAY if uri in self._model else 0.0  # at once after the first lint
+        self.model_lane.schedule(uri, version, doc.text, doc.path, True, delay=delay)
 
     def _modelled(self, uri: str, version: int, snap: Snapshot) -> None:
         doc = self.documents.get(uri)
@@ -139,13 +153,19 @@ server = SotlangServer()
 @server.feature(lsp.INITIALIZED)
 def initialized(ls: SotlangServer, params: lsp.InitializedParams) -> None:
     """Start the workers now, so that the first lint does not pay for their imports."""
-    for lane, model in ((ls.lint_lane, False), (ls.model_lane, True)):
-        lane.submit(worker.warm, model).add_done_callback(_report)
+    started = time.perf_counter()
+    waits = [ls.lint_lane.submit(worker.warm, False), ls.model_lane.submit(worker.warm, True)]
 
+    def ready(future: Any) -> None:
+        if any(not w.done() for w in waits):
+            return
+        failed = [w.exception() for w in waits if not w.cancelled() and w.exception()]
+        took = time.perf_counter() - started
+        message = f"workers ready in {took:.1f} s" if not failed else f"a worker failed: {failed}"
+        ls.window_log_message(lsp.LogMessageParams(lsp.MessageType.Info, message))
 
-def _report(future: Any) -> None:
-    if not future.cancelled() and future.exception() is not None:
-        log.error("a worker failed to start: %r", future.exception())
+    for w in waits:
+        w.add_done_callback(ready)
 
 
 @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
@@ -264,7 +284,8 @@ async def on_formatting(
 
 def serve() -> int:
     """Serve over stdin/stdout until the client says exit."""
-    logging.basicConfig(level=logging.WARNING, format="sotlang lsp: %(message)s")
+    level = os.environ.get("SOTLANG_LSP_LOG", "WARNING").upper()
+    logging.basicConfig(level=level, format="sotlang lsp: %(message)s")
     try:
         server.start_io()
     finally:

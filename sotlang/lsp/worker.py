@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from dataclasses import dataclass
 
 from sotlang.api import analyse_text, format_text
@@ -35,6 +36,7 @@ class Snapshot:
 
     diagnostics: tuple[Diagnostic, ...]
     index: Index
+    seconds: float = 0.0  # how long the lint took, in the worker
 
 
 def init() -> None:
@@ -45,12 +47,13 @@ def init() -> None:
 
 def lint(text: str, path: str, model: bool) -> Snapshot:
     """``lint_text(text, path, model=model)``'s diagnostics, and the index of that text."""
+    started = time.perf_counter()
     found = analyse_text(text, path, model=model)
     index = EMPTY
     if found.parsed is not None:
         mission = found.checked.mission if found.checked is not None else None
         index = build_index(found.parsed.module, mission)
-    return Snapshot(tuple(found.diagnostics), index)
+    return Snapshot(tuple(found.diagnostics), index, time.perf_counter() - started)
 
 
 def warm(model: bool) -> None:

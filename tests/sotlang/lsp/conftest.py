@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import os
 import sys
 from pathlib import Path
@@ -30,6 +31,9 @@ async def client(lsp_client: LanguageClient):
     await lsp_client.initialize_session(
         lsp.InitializeParams(capabilities=CAPABILITIES, root_uri=ROOT.as_uri())
     )
+    # the workers load sotlang and the robot's model once; measure what follows, warm
+    while not any("workers ready" in m.message for m in lsp_client.log_messages):
+        await asyncio.wait_for(lsp_client.wait_for_notification(lsp.WINDOW_LOG_MESSAGE), 60)
     yield
     await lsp_client.shutdown_session()
 

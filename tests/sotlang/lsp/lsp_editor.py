@@ -137,9 +137,23 @@ def span(text: str, a: int, b: int) -> lsp.Range:
     return lsp.Range(position(text, a), position(text, b))
 
 
+class Client(LanguageClient):
+    """pytest-lsp's client, which ends the server after a fatal error on the client's side
+    (a message it cannot serialize): pytest-lsp then skips ``shutdown``, and its teardown
+    would wait for a server that was never told to exit."""
+
+    def report_server_error(self, error, source):  # type: ignore[no-untyped-def]
+        try:
+            super().report_server_error(error, source)
+        finally:
+            server = self._server
+            if self.error is not None and server is not None and server.returncode is None:
+                server.terminate()
+
+
 def make_client() -> LanguageClient:
-    """pytest-lsp's client, with a handler that records when each publication arrives."""
-    client = LanguageClient(converter_factory=default_converter)
+    """The test's client, with a handler that records when each publication arrives."""
+    client = Client(converter_factory=default_converter)
     for method, fn in DEFAULT_CLIENT_FEATURES.items():
         if method != lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS:
             client.feature(method)(fn)
