@@ -8,7 +8,8 @@ The event loop only keeps the documents and answers requests; the work is done e
   a pause in typing first;
 * once the fast diagnostics of a version are out, and after a pause, the ``model`` worker
   lints it again with the **model-aware checks** (``sotlang lint --model``): they never delay
-  the fast ones, and never compete with them for a core;
+  the fast ones, and none starts while a fast lint is due (one already running goes on: a
+  new model worker would cost more than the lint it saves);
 * results of a version that is no longer the document's are dropped (their index is kept if
   it is newer than the one the server has); the diagnostics of the model-aware checks are
   shown with each fast result until the next model run replaces them, where the text they
@@ -43,7 +44,7 @@ __all__ = ["MODEL_DELAY", "SotlangServer", "serve"]
 log = logging.getLogger(__name__)
 
 #: Seconds without a change before the model-aware checks run on a document (counted from
-#: the fast diagnostics of its newest version, so that the two lints never compete for a core).
+#: the fast diagnostics of its newest version, so that none starts while a fast lint is due).
 MODEL_DELAY = 0.4
 #: A document whose lint takes longer than SLOW seconds (thousands of lines) is linted once
 #: typing pauses for PAUSE seconds: a burst of keystrokes then costs one lint, not two.
