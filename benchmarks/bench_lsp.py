@@ -1,6 +1,6 @@
 """How fast ``sotlang lsp`` answers an editor: diagnostics after an edit, requests during a lint.
 
-    python benchmarks/bench_lsp.py [--edits 20] [--lines 5000]
+    python benchmarks/bench_lsp.py [--edits 20] [--lines 5000]      # needs sotlang[lsp]
 
 Starts ``python -m sotlang lsp`` (this checkout's code) under pygls's client over stdio, waits
 until its workers are warm, then measures on the client's clock, from sending a change to the

@@ -4,8 +4,8 @@ Modules, one concept each; only :mod:`~sotlang.lsp.server` knows pygls:
 
 * :mod:`~sotlang.lsp.positions` — offsets <-> LSP positions (UTF-16 by default);
 * :mod:`~sotlang.lsp.documents` — the open documents, and offsets carried over edits;
-* :mod:`~sotlang.lsp.worker`, :mod:`~sotlang.lsp.lanes` — lint and fmt in worker processes,
-  the newest version of each document only;
+* :mod:`~sotlang.lsp.worker`, :mod:`~sotlang.lsp.lanes`, :mod:`~sotlang.lsp.process` — lint
+  and fmt in worker processes, the newest version of each document only;
 * :mod:`~sotlang.lsp.index` — names, uses and outline of an analysed text;
 * :mod:`~sotlang.lsp.convert`, :mod:`~sotlang.lsp.fixes` — lint's diagnostics as LSP ones,
   and the quick fixes of their "did you mean";

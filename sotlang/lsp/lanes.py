@@ -6,9 +6,9 @@ the waiting one, so a burst of keystrokes costs one lint of the text as it was w
 became free, not one lint per keystroke. A job may wait ``delay`` seconds before it starts,
 and a newer version restarts the wait (the model-aware checks: a second of kinematics on the
 first run, not worth redoing for every keystroke; a long mission's lint while typing goes on).
-Every result is handed to ``deliver`` with the version
-it was computed from: the server drops the diagnostics of a version that is no longer the
-document's, and keeps its index if it is newer than the one it has.
+Every result is handed to ``deliver`` with the version it was computed from: the server drops
+the diagnostics of a version that is no longer the document's, and keeps its index if it is
+newer than the one it has.
 
 The lane knows nothing of LSP: it runs in the server's asyncio loop and calls plain functions.
 """
