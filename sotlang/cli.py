@@ -1,4 +1,4 @@
-"""The command line: ``sotlang lint``, ``fmt``, ``run`` (DESIGN.md §5.1) and ``sweep``.
+"""The command line: ``sotlang lint``, ``fmt``, ``run``, ``sweep``, ``report`` and ``lsp`` (DESIGN.md §5.1).
 
 Exit codes:
 
@@ -14,7 +14,9 @@ Exit codes:
 * ``sweep`` — 0 every run succeeded, 1 some run did not, 2 misuse, 3 the sweep itself broke
   (:mod:`sotlang.sweep.command`);
 * ``report`` — 0 the page is written, 2 misuse (a directory that is missing, not a run's or a
-  sweep's, or being written), 3 an internal fault.
+  sweep's, or being written), 3 an internal fault;
+* ``lsp`` — 0 after the client's ``exit`` (following ``shutdown``), 2 misuse, 3 when pygls and
+  lsprotocol are not installed (the message says what to install) (:mod:`sotlang.lsp`).
 
 Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
 """
@@ -306,6 +308,15 @@ def exit_code(summary: Mapping[str, object]) -> int:
     return {"success": 0, "failure": 1}.get(outcome, 3)
 
 
+# --- lsp ------------------------------------------------------------------------------------
+
+
+def _lsp(args: argparse.Namespace) -> int:
+    from sotlang.lsp import main as serve
+
+    return serve()
+
+
 # --- parser ---------------------------------------------------------------------------------
 
 
@@ -398,6 +409,16 @@ def _parser() -> argparse.ArgumentParser:
     from sotlang.sweep.command import add_sweep_parser
 
     add_sweep_parser(sub, common, sets)
+
+    lsp = sub.add_parser(
+        "lsp",
+        help="serve the language server protocol over stdio (needs 'sotlang[lsp]')",
+        description="A language server over stdin/stdout for editors: the diagnostics of "
+        "'sotlang lint' as you type, hover, completion, definitions, references, symbols "
+        "and 'sotlang fmt'. Exit 3 when pygls is not installed.",
+    )
+    lsp.add_argument("--stdio", action="store_true", help="accepted for editors; always stdio")
+    lsp.set_defaults(handler=_lsp)
     return top
 
 
