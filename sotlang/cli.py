@@ -1,4 +1,4 @@
-"""The command line: ``sotlang lint``, ``fmt``, ``run``, ``sweep``, ``report`` and ``lsp`` (DESIGN.md §5.1).
+"""The command line (DESIGN.md §5.1): ``lint``, ``fmt``, ``run``, ``sweep``, ``report``, ``lsp``.
 
 Exit codes:
 

@@ -284,6 +284,8 @@ def _place_items(place: Place, index: Index, profile: RobotProfile | None) -> li
         return [_item(r, K.Module, "robot profile") for r in available_robots()]
     if s == "camera" and (place.last in ("camera", ",")):
         return _robot(profile, ("camera",))
+    if s == "view" and n == 1:
+        return _robot(profile, ("frame",))
     if s == "camera" and place.last != "at":
         return _keywords(["at"])
     if s == "stack" and place.last in ("stack", ">"):

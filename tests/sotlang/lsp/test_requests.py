@@ -99,6 +99,8 @@ async def test_completion_places(editor: Editor, showcase: str):
         "object ball = sphere(radius: 4 cm, ", "object ball = sphere(radius: 4 cm, color: "
     )
     assert "red" in found and "green" in found
+    found = await after("seed 7\n", "seed 7\nview ")
+    assert {"right_gripper", "head", "left_sole"} <= set(found) and "e_chest" not in found
     editor.replace(uri, "mission grasp_while_walking", "mission grasp_while_walking\nsm")
     text = editor.texts[uri]
     found = await labels(editor, uri, at(text, "\nsm", 3))
