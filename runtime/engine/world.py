@@ -210,8 +210,8 @@ class EngineWorld:
 
 def _distance(p: np.ndarray, q: np.ndarray) -> float:
     """‖p − q‖ (m) of two points (3,): √(dx² + dy² + dz²) in Python floats, summed left to
-    right — the bits ``√((p − q)·(p − q))`` gives (numpy's dot of a 3-vector adds its products in
-    that order, without a fused multiply-add: tests compare them), without two array ops."""
+    right, without two array ops. It agrees with numpy's norm to a bit or two (numpy's dot may
+    fuse multiply-adds where the CPU has them; tests compare the two)."""
     px, py, pz = p.tolist()
     qx, qy, qz = q.tolist()
     dx, dy, dz = px - qx, py - qy, pz - qz

@@ -190,7 +190,8 @@ def _damped_solve(J: np.ndarray, rhs: np.ndarray, damping: float = 1e-6) -> np.n
 
     LAPACK's dgesv (LU with partial pivoting) directly, as ``np.linalg.solve`` calls it, without
     its re-validation of the arguments, which costs twice the solve of an (18, 18) system. (SciPy
-    and NumPy link their own OpenBLAS builds; their dgesv agree bit for bit here, see the test.)"""
+    and NumPy link their own OpenBLAS builds; their dgesv agree to rounding, bit for bit only
+    where both take the same kernels for the CPU: see the test.)"""
     _, _, x, info = _dgesv(J, rhs)
     if info == 0:
         return x

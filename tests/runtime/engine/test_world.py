@@ -10,6 +10,8 @@ from runtime.engine.world import EngineWorld, _distance
 from runtime.limits.joint_limits import JointLimits, approaching_limit, controlled_limits
 from runtime.robots.model import load_robot
 
+EPS = float(np.finfo(float).eps)
+
 
 @pytest.fixture(scope="module")
 def robot():
@@ -52,18 +54,20 @@ def test_approaching_limit_gathers_once_per_tick_and_follows_each_refresh(robot,
     assert len(gathered) == 2  # the neck again, the torso
 
 
-def test_distance_has_the_bits_of_the_norm_of_the_difference(robot):
-    """``distance`` (Python floats) equals √((p − q)·(p − q)) with numpy, bit for bit, over
-    points of every scale; an estimate's position is preferred to a frame of the same name."""
+def test_distance_is_the_norm_of_the_difference(robot):
+    """``distance`` (Python floats) equals numpy's ‖p − q‖ to the last bit or two over points of
+    every scale (numpy's own dot may fuse its multiply-adds on a CPU with AVX-512, so the bits
+    themselves are the machine's); an estimate's position is preferred to a frame of the same
+    name."""
     rng = np.random.default_rng(11)
     points = rng.normal(0.0, 1.0, (20000, 2, 3)) * 10.0 ** rng.integers(-4, 3, (20000, 1, 1))
     for p, q in points:
         d = p - q
-        assert _distance(p, q) == math.sqrt(d.dot(d)) == np.linalg.norm(d)
+        assert math.isclose(_distance(p, q), np.linalg.norm(d), rel_tol=4 * EPS, abs_tol=0.0)
     world = EngineWorld(robot, None, {}, None, controlled_limits(robot))
     a, b = SimpleNamespace(position=points[0, 0]), SimpleNamespace(position=points[0, 1])
     world.refresh(0.0, None, {"a": a, "b": b}, (), np.zeros(30), np.zeros(30))
-    assert world.distance("a", "b") == np.linalg.norm(points[0, 0] - points[0, 1])
+    assert world.distance("a", "b") == _distance(points[0, 0], points[0, 1])
     assert world.distance("a", "b") == world.distance("b", "a")
 
 

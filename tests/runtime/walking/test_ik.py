@@ -89,9 +89,10 @@ def test_linear_solve_is_numpys_and_falls_back_to_damped_least_squares() -> None
     from runtime.walking.ik import _damped_solve
 
     rng = np.random.default_rng(3)
-    for _ in range(50):  # what the pattern was computed with: np.linalg.solve, bit for bit
+    for _ in range(50):  # np.linalg.solve's answer (bit for bit only where both BLAS builds
+        # take the same kernels: SciPy's and NumPy's OpenBLAS differ on AVX-512)
         J, rhs = rng.standard_normal((18, 18)), rng.standard_normal(18)
-        assert np.array_equal(_damped_solve(J, rhs), np.linalg.solve(J, rhs))
+        np.testing.assert_allclose(_damped_solve(J, rhs), np.linalg.solve(J, rhs), rtol=1e-9)
     J = rng.standard_normal((18, 18))
     J[5] = 0.0  # singular: a row of zeros, as a lost direction
     x = _damped_solve(J, rhs)
