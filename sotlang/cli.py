@@ -349,7 +349,8 @@ def _parser() -> argparse.ArgumentParser:
         default=[],
         metavar="NAME=VALUE",
         help="inject a fault: drop_frames=0.2, pixel_noise=2, latency=50ms, "
-        "occlusion='5s..5.5s', actuator_noise=0.02, push='(0,0.3,0) m/s @ 6 s'",
+        "occlusion='5s..5.5s', actuator_noise=0.02, push='(0,0.3,0) m/s @ 6 s', "
+        "imu_noise=1, encoder_noise='0.001 deg'",
     )
     run.add_argument("--no-video", action="store_true", help="do not write video.mp4")
     run.add_argument("--view", action="store_true", help="open MuJoCo's viewer (needs a display)")

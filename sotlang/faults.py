@@ -10,6 +10,10 @@ Each fault has a name and a value in the language's notation, checked for its di
                                      (several windows: 5 s..5.5 s, 8 s..8.2 s)
     actuator_noise=0.02              torque noise on every joint, as a fraction of its effort
                                      limit (standard deviation, redrawn each control tick)
+    imu_noise=1                      the IMU's noise as a multiple of its datasheet's (the
+                                     robot profile's: attitude error, gyro and accelerometer
+                                     noise and biases)
+    encoder_noise=0.001 deg          standard deviation of each joint encoder's reading
     push=(0, 0.3, 0) m/s @ 6 s       the base's velocity changed by that much at that time
                                      (a 0.1 s force; "@ 6 s for 200 ms" to set its length)
 
@@ -28,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 from sotlang import ast
 from sotlang.errors import SotlangError
 from sotlang.parser import parse
-from sotlang.units import NUMBER, SPEED, TIME, Dimension, UnitError, parse_unit
+from sotlang.units import ANGLE, NUMBER, SPEED, TIME, Dimension, UnitError, parse_unit
 
 if TYPE_CHECKING:
     from runtime.engine.faults import Faults
@@ -142,6 +146,8 @@ _FAULTS: dict[str, tuple[str, Callable[[str, str], Any]]] = {
     "occlusion": ("occlusions", _windows),
     "actuator_noise": ("actuator_noise", _fraction),
     "push": ("pushes", _push),
+    "imu_noise": ("imu_noise", _non_negative(NUMBER)),
+    "encoder_noise": ("encoder_noise", _non_negative(ANGLE)),
 }
 FAULT_NAMES = tuple(_FAULTS)
 

@@ -1,10 +1,17 @@
 """One control tick of a mission (DESIGN.md §4.1): sense → rules → tasks → solve → act → log.
 
-The stack runs on the *commanded* joint configuration (the integral of the q̇ it sent) with the
-*measured* base pose and grippers, as the stack of tasks did on HRP-2's position-controlled
-joints: the balance stabiliser below it (:mod:`runtime.sim.stabilizer`) corrects the leg
-references it sends, and the walk task must not see, and undo, that correction. The measured
-configuration is logged as ``q``; the commanded one as ``q_ref``.
+The controller reaches the robot through its port alone (DESIGN.md §4.2,
+:mod:`runtime.port`): each tick it reads the sensors, estimates the base, the CoM and the ZMP
+from them (:class:`runtime.estimation.BaseEstimator`), and whether each gripper holds an object
+(:class:`runtime.estimation.GraspDetector`); the cameras' poses for triangulation are the
+estimate's. The stack runs on the *commanded* joint configuration (the integral of the q̇ it
+sent) with the *estimated* base pose and the grippers' encoders, as the stack of tasks did on
+HRP-2's position-controlled joints: the balance stabiliser below it
+(:mod:`runtime.balance.stabilizer`, on the estimated CoM and support sole) corrects the leg
+references it sends, and the walk task must not see, and undo, that correction. The
+simulation's ground truth goes to the log (the measured configuration as ``q``, the commanded
+one as ``q_ref``, the estimate's base as ``base/estimate``) and to the judge (a fall), never
+to the controller.
 """
 
 from __future__ import annotations
@@ -15,6 +22,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from runtime.engine.frames import (
     KEY_VIEWS,
@@ -31,8 +39,10 @@ from runtime.engine.setup import Components, build_components
 from runtime.engine.viewer import LiveViewer
 from runtime.engine.world import EngineWorld
 from runtime.errors import RuntimeFault
+from runtime.estimation import RobotEstimate
 from runtime.io.ticklog import TickLog
 from runtime.perception.pinhole import CameraView
+from runtime.port.records import RobotCommand, SensorReadings
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
 from runtime.sim.camera_worker import CameraWorker
@@ -59,19 +69,20 @@ class Engine:
         self.stack = self.c.stack
         first = plan.first_phase
         self.phase: str | None = first.name if first is not None else None  # the current phase
-        self.q_ref = self.sim.q[self.c.controlled_q].copy()  # (nc,) commanded joints, rad
+        self.port = self.c.port
+        self.estimator = self.c.estimator
+        self.q_ref = self.estimator.update(self.port.read()).q[self.c.controlled_q].copy()  # (nc,)
         self.qdot = np.zeros_like(self.q_ref)  # (nc,) last joint velocity sent, rad/s
         self.last_result: TickResult | None = None
         self.outcome: Outcome | None = None
-        # (gripper, object) -> whether the gripper holds it now, every pair of the profile's
-        # grippers and the plan's objects (refreshed by _observe_grasps, read by the rules)
-        self.grippers_held: dict[tuple[str, str], bool] = {
-            (g, o.name): False for g in self.robot.profile.grippers for o in plan.objects
-        }
+        # (gripper, object) -> whether the gripper holds it now by its own sensors, every pair
+        # of the profile's grippers and the plan's objects (refreshed by _observe_grasps, read
+        # by the rules): the grasp detector's, updated in place
+        self.grippers_held: dict[tuple[str, str], bool] = self.c.grasps.held
         self.gait = self.c.gait
         self.world = EngineWorld(
             self.robot,
-            self.sim,
+            self.c.grasps,
             self.c.controller.tasks,  # the tasks as they entered the stack (posture entry)
             self.gait,
             self.c.controller.limits,
@@ -106,6 +117,7 @@ class Engine:
         # the video's frames and the key frames: rendered from snapshots, written, in order
         reports = options.video or options.frames
         self._reports = CameraWorker(self.sim, "reports") if threads and reports else None
+        self.port.cameras = self._cameras  # the port's images, rendered in the worker
         if self._cameras is not None:
             self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
         if self._reports is not None:
@@ -117,6 +129,13 @@ class Engine:
             for g, spec in self.robot.profile.grippers.items()
             for o in plan.objects
         )
+        self._grip_frames = {g: spec.frame for g, spec in self.robot.profile.grippers.items()}
+        self._camera_frames = {cam: self.robot.frame_id(cam) for cam in plan.cameras}
+        self._soles = {side: foot.frame for side, foot in self.robot.profile.feet.items()}
+        self._held_before = dict(self.grippers_held)  # the pairs held at the last tick
+        initial = self.estimator.estimate
+        assert initial is not None  # the update that gave q_ref
+        self.estimate: RobotEstimate = initial  # this tick's
         # the last command of each gripper (they start open): a rule repeating it changes nothing
         self.gripper_commands: dict[str, str] = dict.fromkeys(self.robot.profile.grippers, "open")
         self.on_event: Callable[[dict], None] = lambda record: None
@@ -135,12 +154,14 @@ class Engine:
         start = time.perf_counter()
         t = self.k * self.dt  # self.t
         gait = self.gait.reference(t)  # before this tick's stack edits: the support foot
-        q_kin = self.sim.q  # a new array, handed to the state (not written after)
+        readings = self.port.read()
+        self.estimate = estimate = self.estimator.update(readings)
+        q_kin = estimate.q.copy()  # the estimated base, the encoders (grippers), commanded joints
         q_kin[self.c.controlled_q] = self.q_ref
         state = KinematicState(self.robot, q_kin, gait.support_foot, self._data, copy=False)
 
         self._sense(t, state)
-        self._observe_grasps(t, state)
+        self._observe_grasps(t, state, readings)
         self.world.refresh(
             t, state, self.c.perception.estimates(), self.stack.tasks, self.q_ref, self.qdot
         )
@@ -167,12 +188,14 @@ class Engine:
             self._video(t)
         if self._disturbed:
             self._disturb(t)
-        self.sim.step(
-            self.q_ref,
-            grippers=effects.grippers,
-            velocities=result.qdot,
-            support=gait.support,
-            support_foot=gait.support_foot,
+        joints = self.q_ref
+        stabilizer = self.c.stabilizer
+        if stabilizer is not None:  # on the estimated CoM and support sole
+            side = gait.support_foot if gait.support == "double" else gait.support
+            R, p = self.estimator.frame_pose(self._soles[side])
+            joints = stabilizer.correct(joints, estimate.com, side, pin.SE3(R, p))
+        self.port.send(
+            RobotCommand(t, joints, result.qdot, effects.grippers, gait.support, gait.support_foot)
         )
         if self.viewer is not None:
             self.viewer.update(self.t + self.dt)
@@ -204,21 +227,23 @@ class Engine:
             }
 
     def _capture(self, t: float) -> None:
-        """The camera tick at ``t``: the cameras' poses and the objects' true positions now,
-        the images from a snapshot of now (rendered later, in the worker, if there is one)."""
+        """The camera tick at ``t``: the cameras' poses now as the estimate has them (the
+        estimated base and the encoders through the robot model), the images from a snapshot
+        of now (rendered later, in the worker, if there is one); for the oracle, the objects'
+        true positions as the cameras see them (:meth:`_apparent`)."""
         perception = self.c.perception
-        poses = {cam: self.sim.camera_frame(cam) for cam in self.plan.cameras}
+        poses = {cam: self.estimator.frame_pose(f) for cam, f in self._camera_frames.items()}
         truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
         hidden = tuple(truth) if self.options.faults.occluded(t) else ()
         specs = self.robot.profile.cameras
         if not perception.needs_images:
             views = [CameraView(c, specs[c], *poses[c], None) for c in self.plan.cameras]
-            perception.observe(t, views, truth, hidden)
+            perception.observe(t, views, self._apparent(truth, poses), hidden)
             return
-        images = self._cameras.grab(self.plan.cameras) if self._cameras else None
+        images = self.port.capture(self.plan.cameras).images
 
         def make_views() -> list[CameraView]:
-            rendered = images() if images is not None else self._render_now()
+            rendered = images()
             views = [CameraView(c, specs[c], *poses[c], rendered[c]) for c in self.plan.cameras]
             if hidden:
                 views = [occlude(view, self.plan.objects, truth) for view in views]
@@ -229,8 +254,20 @@ class Engine:
 
         perception.observe(t, make_views, truth, hidden, executor=self._cameras)
 
-    def _render_now(self) -> dict[str, np.ndarray]:
-        return {cam: self.sim.render(cam) for cam in self.plan.cameras}
+    def _apparent(
+        self,
+        truth: dict[str, np.ndarray],
+        poses: dict[str, tuple[np.ndarray, np.ndarray]],
+    ) -> dict[str, np.ndarray]:
+        """Where the oracle must put each object for its projection through the estimated
+        camera pose (R̂, ĉ) to land where the real camera (R, c) sees it: p' = R̂·Rᵀ(p − c) + ĉ
+        (the first camera's: the stereo pair rides on one link, so the estimate's error is one
+        rigid motion for both)."""
+        cam = self.plan.cameras[0]
+        R, c = self.sim.camera_frame(cam)
+        R_est, c_est = poses[cam]
+        A = R_est.dot(R.T)
+        return {name: A.dot(p - c) + c_est for name, p in truth.items()}
 
     def _disturb(self, t: float) -> None:
         """Apply this tick's physical faults: pushes on the base, torque noise on the joints."""
@@ -328,19 +365,28 @@ class Engine:
             )
         return result
 
-    def _observe_grasps(self, t: float, state: KinematicState) -> None:
-        """Grasps begun and ended (events), and what the perception must carry with a hand:
-        a held object's estimate follows the gripper's pose from the robot's own kinematics.
-        :attr:`grippers_held` then holds every pair's grasp of this tick (the rules read it)."""
+    def _observe_grasps(self, t: float, state: KinematicState, readings: SensorReadings) -> None:
+        """Grasps begun and ended by the grippers' own sensors (the grasp detector; events),
+        and what the perception must carry with a hand: a held object's estimate follows the
+        gripper's pose from the robot's own kinematics. :attr:`grippers_held` then holds every
+        pair's grasp of this tick (the rules read it)."""
         perception = self.c.perception
-        holding = self.sim.holding
-        held = self.grippers_held
+        frames = self._grip_frames
+
+        def objects() -> dict[str, np.ndarray]:
+            return {n: e.position for n, e in perception.estimates().items()}
+
+        def grip(gripper: str) -> np.ndarray:
+            return state.pose(frames[gripper])[1]
+
+        held = self.c.grasps.update(readings.grippers, self.gripper_commands, objects, grip)
+        before = self._held_before
         for gripper, frame, name, key in self._grasp_pairs:
-            now = holding(gripper, name)
+            now = held[key]
             if now:  # the tick's read-only pose arrays (kept by the held object as they are)
                 perception.hold(name, gripper, t, state.pose(frame))
-            if now != held[key]:
-                held[key] = now
+            if now != before[key]:
+                before[key] = now
                 if not now:
                     perception.release(name, t)
                 self.on_event(

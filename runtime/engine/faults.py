@@ -11,6 +11,10 @@
   controlled joint, redrawn each control tick, Gaussian with a standard deviation of that
   fraction of the joint's effort limit (torque ripple and friction the servos must reject;
   dynamic mode only), seeded.
+- **Sensor noise** — ``imu_noise`` (a multiple of the profile's IMU datasheet noise: its
+  attitude error, gyro and accelerometer white noise and biases) and ``encoder_noise`` (rad,
+  the standard deviation of each joint encoder's reading): what the robot's own sensors get
+  wrong (:mod:`runtime.sim.sensor_noise`), seeded; the base estimator has to live with it.
 - **Push** — at time ``t`` (s) the base receives a velocity change Δv (m/s, world), applied as a
   force m·Δv/``duration`` on the base body for ``duration`` s (dynamic mode only: a kinematic
   world has no forces).
@@ -51,12 +55,14 @@ class Faults:
     occlusions: tuple[tuple[float, float], ...] = ()  # (start, end) windows, s
     actuator_noise: float = 0.0  # fraction of each joint's effort limit (torque noise std)
     pushes: tuple[PushFault, ...] = ()
+    imu_noise: float = 0.0  # multiple of the profile's IMU datasheet noise (1: the datasheet)
+    encoder_noise: float = 0.0  # rad, standard deviation of each encoder reading
 
     def __post_init__(self) -> None:
         bad = []
         if not 0.0 <= self.drop_rate < 1.0:
             bad.append(f"drop_rate={self.drop_rate!r} (expected in [0, 1))")
-        for name in ("pixel_noise", "latency", "actuator_noise"):
+        for name in ("pixel_noise", "latency", "actuator_noise", "imu_noise", "encoder_noise"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 bad.append(f"{name}={value!r} (expected ≥ 0)")
@@ -82,6 +88,8 @@ class Faults:
             "latency_s": self.latency,
             "occlusions_s": [list(w) for w in self.occlusions],
             "actuator_noise_of_effort": self.actuator_noise,
+            "imu_noise_of_datasheet": self.imu_noise,
+            "encoder_noise_rad": self.encoder_noise,
             "pushes": [
                 {"t": p.t, "velocity_m_s": list(p.velocity), "duration_s": p.duration}
                 for p in self.pushes

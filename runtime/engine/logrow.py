@@ -38,7 +38,37 @@ from runtime.walking.reference import LegReference
 if TYPE_CHECKING:
     from runtime.engine.engine import Engine
 
-__all__ = ["CAMERA_POSITIONS", "CAMERA_XMATS", "KINEMATIC_A", "KINEMATIC_V", "NAN2", "LogRow"]
+__all__ = [
+    "BASE_ESTIMATE",
+    "CAMERA_POSITIONS",
+    "CAMERA_XMATS",
+    "COM_ESTIMATE",
+    "KINEMATIC_A",
+    "KINEMATIC_V",
+    "NAN2",
+    "ZMP_ESTIMATE",
+    "LogRow",
+    "grasp_channel",
+    "grasp_truth_channel",
+]
+
+# What the controller believed (the base estimator's, from the robot's own sensors), beside the
+# truth (``base``, ``com``, ``zmp``): the base pose (7,) position, quaternion x, y, z, w; the
+# CoM (3,) m and the ZMP (3,) m (NaN when the feet carry nothing)
+BASE_ESTIMATE = "base/estimate"
+COM_ESTIMATE = "com/estimate"
+ZMP_ESTIMATE = "zmp/estimate"
+
+
+def grasp_channel(gripper: str, obj: str) -> str:
+    """Whether ``gripper`` holds ``obj`` by its own sensors (the grasp detector; bool)."""
+    return f"grasp/{gripper}/{obj}"
+
+
+def grasp_truth_channel(gripper: str, obj: str) -> str:
+    """Whether the simulation's contacts say ``gripper`` holds ``obj`` (ground truth; bool)."""
+    return f"grasp_truth/{gripper}/{obj}"
+
 
 SUPPORT_CODES = {"double": 0, "left": 1, "right": 2}
 # private channels (not saved): the MuJoCo frames of all cameras, (n_cam, 9) and (n_cam, 3) m,
@@ -132,6 +162,13 @@ class LogRow:
             )
             for cam, spec in profile.cameras.items()
         }
+        # (key of grippers_held, gripper, object): the detector's and the truth's grasp channels
+        self._grasp_pairs = tuple(((g, o), g, o) for g in profile.grippers for o in objects)
+        self.grasp_channels = tuple(
+            name
+            for _, g, o in self._grasp_pairs
+            for name in (grasp_channel(g, o), grasp_truth_channel(g, o))
+        )
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
         mode = engine.sim.mode
@@ -160,7 +197,8 @@ class LogRow:
         names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "support", "active"]
         if self._kinematic is not None:
             names.remove("zmp")  # derived
-        names += ["clamped", "solve_ms", "tick_ms"]
+        names += ["clamped", "solve_ms", "tick_ms", BASE_ESTIMATE, COM_ESTIMATE, ZMP_ESTIMATE]
+        names += self.grasp_channels
         names += [channel for _, channel, _ in self.error_channels]
         for o in self.object_channels:
             names += [o.world, o.estimate, *o.pixels]
@@ -168,7 +206,8 @@ class LogRow:
 
     def _public_order(self) -> tuple[str, ...]:
         names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "base", "support", "active"]
-        names += ["clamped", "solve_ms", "tick_ms"]
+        names += ["clamped", "solve_ms", "tick_ms", BASE_ESTIMATE, COM_ESTIMATE, ZMP_ESTIMATE]
+        names += self.grasp_channels
         names += [channel for _, channel, _ in self.error_channels]
         for o in self.object_channels:
             names += [o.world, o.estimate, *o.in_grippers]
@@ -225,6 +264,11 @@ class LogRow:
             solve_ms,
             tick_ms,
         ]
+        estimate = engine.estimate
+        values += (estimate.q[:7], estimate.com, estimate.zmp)  # copied by the log
+        held, truth = engine.grippers_held, sim.mode.holding
+        for key, g, o in self._grasp_pairs:
+            values += (held[key], truth(g, o))
         # errors.get(name, NaNs) of each declared task, called by map: no Python loop
         values += map(result.errors.get, self._error_names, self._no_errors)
         pixels = engine.pixels

@@ -36,6 +36,7 @@ import numpy as np
 
 from runtime.analysis.run_warnings import run_warnings
 from runtime.engine.engine import Engine
+from runtime.engine.estimation_errors import estimation_errors
 from runtime.engine.metrics import mission_metrics, timing_stats
 from runtime.engine.options import RunOptions, time_limit
 from runtime.engine.plan import MissionPlan
@@ -267,6 +268,7 @@ def _summary(
     if engine is not None:
         summary.update(mission_metrics(plan, engine.robot.profile, log, events))
         summary["perception_stats"] = engine.c.perception.summary()
+        summary["estimation"] = estimation_errors(log, plan.control_dt)
     summary["warnings"] = run_warnings(plan, log, events, summary)  # what a success may hide
     return summary
 

@@ -18,16 +18,20 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from runtime.balance import DEFAULT_STABILIZER, Stabilizer
 from runtime.engine.gait import Gait
 from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
 from runtime.errors import RuntimeFault
+from runtime.estimation import BaseEstimator, GraspDetector
 from runtime.perception import ObjectSpec as PerceivedObject
 from runtime.perception import Perception, PerceptionNoise, make_perception
 from runtime.robots.model import RobotModel, load_robot
 from runtime.rules.engine import RuleEngine
 from runtime.sim import DriftSpec, Simulation, StillSpec, sphere
 from runtime.sim.gl import prefetch_backend
+from runtime.sim.port import SimulationPort
+from runtime.sim.sensor_noise import SensorNoise
 from runtime.stack.controller import ControllerConfig, StackController
 from runtime.stack.stack import Stack
 from runtime.tasks.base import Task, make_task
@@ -147,10 +151,16 @@ _MOTIONS: dict[str, Callable[[MotionPlan], DriftSpec | StillSpec]] = {
 
 @dataclass
 class Components:
-    """What the engine ticks; built once per run."""
+    """What the engine ticks; built once per run. The controller's side reaches the robot only
+    through ``port`` (its sensors and commands); ``sim`` is the backend behind it, which the
+    engine reads for the log's ground truth and the judge (a fall), never for control."""
 
     robot: RobotModel
     sim: Simulation
+    port: SimulationPort
+    estimator: BaseEstimator
+    grasps: GraspDetector
+    stabilizer: Stabilizer | None  # balance on the estimate (dynamic mode: physics to balance)
     providers: dict[str, LegReferenceProvider]
     chained: dict[str, LegReferenceProvider]  # the pushed plans' patterns from chain_posture
     gait: Gait
@@ -177,7 +187,7 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
     robot = load_robot(plan.robot)
     seed = plan.seed if options.seed is None else options.seed
     sim = _simulation(robot, plan, options, seed)
-    q0 = sim.q
+    q0 = initial_posture(robot)  # where the run starts: the world frame (sim.reset's pose)
     providers = {
         name: walking_provider(robot, spec, q0, plan.control_dt)
         for name, spec in plan.plans.items()
@@ -210,9 +220,17 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
     controlled = robot.profile.joint_groups["controlled"]
     controlled_q = robot.group_q("controlled")
     lo, hi = robot.position_limits
+    stabilizer = None
+    if options.mode == "dynamic":  # a kinematic world balances by construction
+        stabilizer = Stabilizer(robot, DEFAULT_STABILIZER, plan.control_dt)
+        stabilizer.reset(q0)
     return Components(
         robot=robot,
         sim=sim,
+        port=SimulationPort(sim, _sensor_noise(robot, options, plan, seed)),
+        estimator=BaseEstimator(robot, q0),
+        grasps=GraspDetector(robot.profile.grippers, [o.name for o in plan.objects]),
+        stabilizer=stabilizer,
         providers=providers,
         chained=chained,
         gait=gait,
@@ -247,9 +265,23 @@ def _simulation(robot: RobotModel, plan: MissionPlan, options: RunOptions, seed:
         seed=seed,
         physics_dt=options.physics_dt,
         control_dt=plan.control_dt,
+        stabilizer=None,  # the engine balances on its estimate (Components.stabilizer)
     )
     sim.reset()
     return sim
+
+
+def _sensor_noise(
+    robot: RobotModel, options: RunOptions, plan: MissionPlan, seed: int
+) -> SensorNoise | None:
+    """The sensors' noise of the run's faults (``imu_noise``, ``encoder_noise``), if any."""
+    f = options.faults
+    sensors = robot.profile.sensors
+    if sensors is None or not (f.imu_noise > 0.0 or f.encoder_noise > 0.0):
+        return None
+    return SensorNoise(
+        sensors.imu_noise, f.imu_noise, f.encoder_noise, options.physics_dt, plan.control_dt, seed
+    )
 
 
 def _perception(plan: MissionPlan, options: RunOptions, seed: int) -> Perception:

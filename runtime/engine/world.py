@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -32,9 +32,15 @@ from runtime.walking.reference import LegReference
 
 if TYPE_CHECKING:
     from runtime.engine.gait import Gait
-    from runtime.sim.simulation import Simulation
 
-__all__ = ["EngineWorld"]
+__all__ = ["EngineWorld", "Grasps"]
+
+
+class Grasps(Protocol):
+    """Who answers ``holding`` for a pair the tick's grasps lack: it raises, naming the valid
+    grippers and objects (the grasp detector, :class:`runtime.estimation.GraspDetector`)."""
+
+    def holding(self, gripper: str, obj: str) -> bool: ...
 
 
 class EngineWorld:
@@ -43,7 +49,7 @@ class EngineWorld:
     def __init__(
         self,
         robot: RobotModel,
-        sim: Simulation,
+        grasps: Grasps | None,
         tasks: Mapping[str, Task],
         gait: Gait | None,
         limits: JointLimits,
@@ -51,7 +57,7 @@ class EngineWorld:
         timers: Timers | None = None,
     ) -> None:
         self.robot = robot
-        self.sim = sim
+        self.grasps = grasps
         self.tasks = tasks
         self.gait = gait
         self.limits = limits
@@ -185,10 +191,14 @@ class EngineWorld:
         )
 
     def holding(self, gripper: str, obj: str) -> bool:
-        """This tick's grasp from :attr:`held`; a pair it lacks is asked of the simulation
-        (which names the valid grippers and objects when one is unknown)."""
+        """This tick's grasp from :attr:`held` (the robot's own grasp detection); a pair it
+        lacks is asked of :attr:`grasps` (which names the valid grippers and objects)."""
         now = self.held.get((gripper, obj))
-        return self.sim.holding(gripper, obj) if now is None else now
+        if now is None:
+            if self.grasps is None:
+                raise UnknownWorldName(f"no grasp of {gripper!r} on {obj!r} in this world")
+            return self.grasps.holding(gripper, obj)
+        return now
 
     def visible(self, obj: str, camera: str) -> bool:
         return self.estimates[obj].detected(camera)

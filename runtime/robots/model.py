@@ -3,7 +3,8 @@
 Configuration ``q`` (nq,) is Pinocchio's: base position (m), base quaternion (x, y, z, w), then
 one angle (rad) per actuated joint in the model's joint order. Velocities ``v`` (nv,) have the base
 twist (linear, angular, in the base frame) first. Operational frames of the profile (grippers,
-cameras, shoulder, ...) are added to the model as ``OP_FRAME`` frames under their names.
+cameras, shoulder, ...) are added to the model as ``OP_FRAME`` frames under their names, and so
+are its sensors' frames (``sensor:imu``, ``sensor:<side>_force``).
 """
 
 from __future__ import annotations
@@ -117,7 +118,13 @@ def load_robot(name: str = "talos") -> RobotModel:
             f"it has: {', '.join(k for k in model.referenceConfigurations)}"
         )
     q_ref = np.array(model.referenceConfigurations[profile.model.posture], dtype=float)
-    for spec in (*profile.frames.values(), *(c.as_frame() for c in profile.cameras.values())):
+    sensors = profile.sensors
+    sensor_frames = (sensors.imu, *sensors.force_torque.values()) if sensors is not None else ()
+    for spec in (
+        *profile.frames.values(),
+        *(c.as_frame() for c in profile.cameras.values()),
+        *sensor_frames,
+    ):
         _add_frame(model, spec)
     return RobotModel(profile, model, q_ref)
 

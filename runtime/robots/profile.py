@@ -20,11 +20,15 @@ from runtime.errors import ProfileError
 __all__ = [
     "PROFILE_DIR",
     "CameraSpec",
+    "EstimationSpec",
     "FootSpec",
     "FrameSpec",
+    "GraspSpec",
     "GripperSpec",
+    "ImuNoiseSpec",
     "ModelSource",
     "RobotProfile",
+    "SensorSpec",
     "ServoGains",
     "ServoSpec",
     "available_robots",
@@ -72,6 +76,20 @@ class CameraSpec:
 
 
 @dataclass(frozen=True)
+class GraspSpec:
+    """When a gripper's own sensors say it holds something (:mod:`runtime.estimation.grasp`):
+    commanded closed, stopped (|q̇| ≤ ``stall_speed``, rad/s) more than ``closed_margin`` (rad)
+    short of its closed position, its motor's |effort| ≥ ``effort`` (N·m), all for ``settle``
+    (s); the object is the estimate nearest the grip frame, within ``reach`` (m)."""
+
+    stall_speed: float = 0.05
+    closed_margin: float = 0.05
+    effort: float = 0.5
+    settle: float = 0.05
+    reach: float = 0.08
+
+
+@dataclass(frozen=True)
 class GripperSpec:
     """A one-joint gripper: the joint, its open and closed positions (rad), its grip frame."""
 
@@ -80,6 +98,7 @@ class GripperSpec:
     frame: str
     open: float
     closed: float
+    grasp: GraspSpec = GraspSpec()
 
 
 @dataclass(frozen=True)
@@ -125,6 +144,44 @@ class ServoSpec:
 
 
 @dataclass(frozen=True)
+class ImuNoiseSpec:
+    """The IMU's noise at ``--fault imu_noise=1`` (a datasheet's figures; see the profile).
+
+    ``tilt_rms``/``heading_rms`` (rad): the attitude output's error, a first-order Gauss-Markov
+    process of that RMS and ``attitude_correlation`` (s); ``gyro_density`` (rad/s/√Hz) and
+    ``accel_density`` (m/s²/√Hz): white noise densities; ``gyro_bias`` (rad/s) and
+    ``accel_bias`` (m/s²): the standard deviation of a constant bias drawn per run."""
+
+    tilt_rms: float = 0.0
+    heading_rms: float = 0.0
+    attitude_correlation: float = 0.5
+    gyro_density: float = 0.0
+    gyro_bias: float = 0.0
+    accel_density: float = 0.0
+    accel_bias: float = 0.0
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    """Where the proprioceptive sensors are: the IMU's frame and each foot's 6-axis force/torque
+    sensor frame (side -> frame; z up out of the sole), with the IMU's datasheet noise."""
+
+    imu: FrameSpec
+    force_torque: Mapping[str, FrameSpec]
+    imu_noise: ImuNoiseSpec = ImuNoiseSpec()
+
+
+@dataclass(frozen=True)
+class EstimationSpec:
+    """The base estimator's parameters (:mod:`runtime.estimation.base`): the share of the feet's
+    vertical load at which the other foot becomes the anchor, and the cutoff (Hz) of the
+    low-pass on the base velocity."""
+
+    anchor_share: float = 0.6
+    velocity_cutoff: float = 10.0
+
+
+@dataclass(frozen=True)
 class RobotProfile:
     """Everything a mission may name on a robot, and how to build its model."""
 
@@ -138,6 +195,8 @@ class RobotProfile:
     feet: Mapping[str, FootSpec]
     servos: Mapping[str, ServoSpec]  # servo group -> joints and gains, in actuator order
     path: Path
+    sensors: SensorSpec | None = None  # IMU and foot force/torque sensors (the robot port)
+    estimation: EstimationSpec = EstimationSpec()
 
 
 def available_robots() -> tuple[str, ...]:
@@ -183,7 +242,14 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         for n, c in raw["cameras"].items()
     }
     grippers = {
-        n: GripperSpec(n, g["joint"], g["frame"], float(g["open"]), float(g["closed"]))
+        n: GripperSpec(
+            n,
+            g["joint"],
+            g["frame"],
+            float(g["open"]),
+            float(g["closed"]),
+            GraspSpec(**{k: float(v) for k, v in g.get("grasp", {}).items()}),
+        )
         for n, g in raw["grippers"].items()
     }
     feet = {
@@ -194,6 +260,8 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         if g.frame not in frames:
             raise ProfileError(f"{path}: gripper {g.name!r} names unknown frame {g.frame!r}")
     servos = _servos(raw["servos"], groups, grippers, path)
+    sensors = _sensors(raw["sensors"], feet, path) if "sensors" in raw else None
+    estimation = EstimationSpec(**{k: float(v) for k, v in raw.get("estimation", {}).items()})
     return RobotProfile(
         raw["name"],
         str(raw.get("description", "")).strip(),
@@ -205,7 +273,26 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         feet,
         servos,
         path,
+        sensors,
+        estimation,
     )
+
+
+def _sensors(raw: Mapping[str, Any], feet: Mapping[str, FootSpec], path: Path) -> SensorSpec:
+    """The ``sensors:`` section: the IMU's frame ``sensor:imu`` and one force/torque frame
+    ``sensor:<side>_force`` per foot (frames added to the models under these names)."""
+
+    def frame(name: str, f: Mapping[str, Any]) -> FrameSpec:
+        return FrameSpec(name, f["parent"], _vec3(f["xyz"]), _vec3(f["rpy"]))
+
+    force = {side: frame(f"sensor:{side}_force", f) for side, f in raw["force_torque"].items()}
+    if set(force) != set(feet):
+        raise ProfileError(
+            f"{path}: sensors.force_torque needs one sensor per foot ({', '.join(feet)}), "
+            f"got {', '.join(force) or 'none'}"
+        )
+    noise = ImuNoiseSpec(**{k: float(v) for k, v in raw.get("imu_noise", {}).items()})
+    return SensorSpec(frame("sensor:imu", raw["imu"]), force, noise)
 
 
 def _servos(

@@ -85,21 +85,71 @@ cameras:                               # optical frames: Z forward, X right, Y d
     resolution: [320, 240]
     fovy_deg: 50.0
 
+# Grasp detection from the gripper's own sensors (runtime/estimation/grasp.py): a gripper
+# commanded closed that has stopped (|q̇| under stall_speed, rad/s) short of its closed position
+# (by more than closed_margin, rad) while its motor pushes (|effort| over effort, N·m: the servo
+# saturates at 1 N·m about 0.1 s after the fingers are blocked) for settle (s) holds something:
+# the object whose estimate is nearest the grip frame, within reach (m).
+grasp_detection: &grasp
+  stall_speed: 0.05
+  closed_margin: 0.05
+  effort: 0.5
+  settle: 0.05
+  reach: 0.08
+
 grippers:
   right_gripper:
     joint: gripper_right_joint
     frame: right_gripper
     open: 0.0                          # rad
     closed: -1.0                       # rad, fully closed (the joint limit is -1.047)
+    grasp: *grasp
   left_gripper:
     joint: gripper_left_joint
     frame: left_gripper
     open: 0.0
     closed: -1.0
+    grasp: *grasp
 
 feet:                                  # sole frames and contact boxes (metres)
   left: {frame: left_sole, size: [0.20, 0.13]}
   right: {frame: right_sole, size: [0.20, 0.13]}
+
+# The robot's proprioceptive sensors (the robot port, runtime/port/): joint encoders on every
+# actuated joint, gripper efforts, an IMU on the pelvis and a 6-axis force/torque sensor under
+# each sole. The URDF's imu_link hangs from torso_2_link; this IMU is on the pelvis, as HRP-2's
+# was and as the base estimator wants it (runtime/estimation/). The sole F/T sensors sit at the
+# sole frames (Talos's are in the ankles, 0.107 m above: a sensor at the sole reads the floor's
+# wrench on the foot about the sole's origin, whose centre of pressure is the foot's ZMP).
+sensors:
+  imu: {parent: base_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
+  force_torque:
+    left: {parent: left_sole_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
+    right: {parent: right_sole_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
+  # The noise of `--fault imu_noise=1` (a multiple of these figures; off by default): the
+  # datasheet of a MEMS AHRS of the class robots like Talos carry, the Movella (Xsens) MTi-300
+  # (datasheet, May 2023): roll/pitch 0.2 deg RMS, heading 1 deg RMS; gyroscope noise density
+  # 0.01 deg/s/√Hz, in-run bias stability 10 deg/h; accelerometer noise density 60 µg/√Hz,
+  # in-run bias stability 15 µg. The AHRS's attitude error is a filter's output, not white:
+  # a first-order Gauss-Markov process with the RMS above and the correlation time below (an
+  # assumption: the datasheet gives none). The biases are drawn once per run.
+  imu_noise:
+    tilt_rms: 0.0034907                # rad (0.2 deg)
+    heading_rms: 0.0174533             # rad (1 deg)
+    attitude_correlation: 0.5          # s
+    gyro_density: 0.00017453           # rad/s/√Hz (0.01 deg/s/√Hz)
+    gyro_bias: 0.0000485               # rad/s (10 deg/h)
+    accel_density: 0.000588            # m/s²/√Hz (60 µg/√Hz)
+    accel_bias: 0.000147               # m/s² (15 µg)
+
+# The base estimator (runtime/estimation/base.py): the floating base from the leg kinematics
+# anchored at the loaded sole and the IMU's tilt. The anchor passes to the other foot once it
+# carries more than anchor_share of the feet's vertical load (hysteresis around one half: a
+# foot that carries most of the weight is flat on the floor); the floor is flat at the height
+# the robot starts on. The base velocity is the estimated position's change, low-passed.
+estimation:
+  anchor_share: 0.6
+  velocity_cutoff: 10.0                # Hz
 
 # Joint position servos of the simulation (runtime/sim/servos.py): kp = τ_max/saturation from
 # the URDF effort limits, kv from the damping ratio, the rotors' reflected inertia (armature,

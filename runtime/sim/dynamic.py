@@ -46,6 +46,7 @@ class DynamicMode:
         self.closing: dict[str, bool] = {}
         self._monitors: dict[tuple[str, str], GraspMonitor] = {}
         self._contacts: dict[str, FootContact] | None = None
+        self.sensor_time = 0.0  # s: the instant data.sensordata describes (a step's start)
 
     def reset(self, q0: np.ndarray, actuated: np.ndarray) -> None:
         """Robot at ``q0`` (nq,) at rest, servos holding ``actuated`` (nu,), objects in hand."""
@@ -66,6 +67,7 @@ class DynamicMode:
             monitor.reset()
         mujoco.mj_forward(w.model, w.data)
         self._contacts = None
+        self.sensor_time = 0.0
 
     def _couple_fingers(self) -> None:
         """Set the finger joints from their gripper joint (the joint equalities at rest)."""
@@ -103,6 +105,7 @@ class DynamicMode:
             mujoco.mj_step(w.model, d)
         w.sync()
         self._contacts = None
+        self.sensor_time = t0 + (n - 1) * self.dt  # mj_step's sensors: its start's state
         self._update_grasps(t0 + n * self.dt)
         return n * self.dt
 

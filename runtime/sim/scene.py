@@ -10,6 +10,8 @@ What is added to :func:`runtime.robots.mujoco_model.load_mujoco_spec`'s robot:
 - the finger linkages (:mod:`runtime.sim.grippers`) and position servos (:mod:`runtime.sim.servos`);
 - the profile's cameras and the ``external`` video camera (:mod:`runtime.sim.cameras`);
 - sites ``frame:<name>`` at the profile's operational frames (grip centres, soles, ...);
+- the robot's sensors (:mod:`runtime.sim.sensors`): the IMU, the soles' force/torque sensors,
+  the joint encoders and the grippers' efforts;
 - the mission's objects and their hands (:mod:`runtime.sim.props`).
 
 Physics: ``implicitfast`` integration, elliptic friction cones, Newton solver, 1 ms steps.
@@ -33,6 +35,7 @@ from runtime.sim.errors import SimulationError
 from runtime.sim.grippers import add_finger_joints, read_urdf
 from runtime.sim.objects import ObjectSpec
 from runtime.sim.props import CONTACT_FLOOR, CONTACT_GRIP, PropNames, add_object
+from runtime.sim.sensors import add_sensors
 from runtime.sim.servos import ServoGains, add_servos
 
 __all__ = ["COLLISION_GROUP", "HIDDEN_GROUP", "Scene", "SceneConfig", "build_scene"]
@@ -66,10 +69,14 @@ class Scene:
 
 
 def build_scene(
-    profile: RobotProfile, objects: Sequence[ObjectSpec] = (), config: SceneConfig | None = None
+    profile: RobotProfile,
+    objects: Sequence[ObjectSpec] = (),
+    config: SceneConfig | None = None,
+    joints: Sequence[str] = (),
 ) -> Scene:
     """Build and compile the world; object names must be unique (any name: they have their
-    own MJCF namespace, :class:`runtime.sim.props.PropNames`)."""
+    own MJCF namespace, :class:`runtime.sim.props.PropNames`). ``joints``: the robot model's
+    actuated joints, in its order (their encoders; none without)."""
     config = config or SceneConfig()
     if not (0.0 < config.physics_dt <= 0.001):
         raise SimulationError(f"physics_dt must be in (0, 0.001] s, got {config.physics_dt!r}")
@@ -88,6 +95,8 @@ def build_scene(
     _enable_grip_contacts(spec, profile, fingers, config.grip)
     actuated = add_servos(spec, profile, config.gains)
     _add_frame_sites(spec, profile)
+    if profile.sensors is not None:
+        add_sensors(spec, profile, joints)
     for camera in profile.cameras.values():
         add_robot_camera(spec, camera)
     add_external_camera(spec, profile.model.base, _com_at_neutral(spec), config.external)

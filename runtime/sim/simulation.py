@@ -111,7 +111,7 @@ class Simulation(CameraViews):
         config = scene or SceneConfig()
         if config.physics_dt != physics_dt:
             config = replace(config, physics_dt=physics_dt)
-        self.scene = build_scene(profile, objects, config)
+        self.scene = build_scene(profile, objects, config, tuple(self.robot.joints))
         self.world = World(self.scene, self.robot)
         self.mode_name = mode
         self.seed = seed
@@ -208,8 +208,10 @@ class Simulation(CameraViews):
             support = self._measured_support()
         self.support = support
         self.support_foot = support_foot or (self.support_foot if support == "double" else support)
-        if self.stabilizer is not None:
-            controlled = self.stabilizer.correct(self, controlled)
+        if self.stabilizer is not None:  # on the truth: a simulation driven without a controller
+            side = self.support_foot if support == "double" else support
+            sole = self.world.frame_pose(self.robot.profile.feet[side].frame)
+            controlled = self.stabilizer.correct(controlled, self.com(), side, sole)
         if rates is not None:
             change = np.array(gripper_refs) - np.array(previous)
             rates = np.concatenate([rates, change / duration])

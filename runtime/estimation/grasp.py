@@ -1,0 +1,131 @@
+"""Whether a gripper holds something, from its own sensors (the paper: "torque sensors detect
+that the gripper is closed on the object").
+
+A gripper commanded closed whose fingers have stopped short of the closed position while its
+motor pushes them closed is closing on something. With q the gripper joint's position (rad),
+q̇ its change over the last reading period, e the motor's effort (N·m) and s = sign(q_closed −
+q_open) the closing direction, the grip is **stalled** when
+
+    |q̇| ≤ stall_speed,   s·(q_closed − q) > closed_margin,   s·e ≥ effort
+
+(the profile's :class:`~runtime.robots.profile.GraspSpec`). ``holding`` becomes true once the
+grip has been stalled for ``settle`` s and false once it has not been for ``settle`` s (the
+object slipped out: the fingers close on) or at once when the gripper is commanded open.
+*Which* object it holds is decided at the rising edge from the estimate of where the objects
+are: the one nearest the grip frame's origin (in the robot's own kinematics), if within
+``reach``; none nearer, and the gripper holds nothing the mission knows.
+
+The simulation's contact-based judgement (jaw forces, slip) is the ground truth this is
+evaluated against; the controller never sees it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+
+import numpy as np
+
+from runtime.port.records import GripperReading
+from runtime.robots.profile import GripperSpec
+from runtime.tasks.world import UnknownWorldName
+
+__all__ = ["GraspDetector"]
+
+
+class _Gripper:
+    """One gripper's debounced stall state and what it holds."""
+
+    def __init__(self, spec: GripperSpec) -> None:
+        self.spec = spec
+        self.direction = 1.0 if spec.closed > spec.open else -1.0  # s
+        self.previous: tuple[float, float] | None = None  # (t, q) of the last reading
+        self.stalled = False  # the debounced state
+        self.since: float | None = None  # when the raw state last differed from it
+        self.holds: str | None = None  # the object held
+
+    def stall(self, reading: GripperReading, closing: bool) -> bool:
+        """Whether ``reading`` shows a stalled grip (module docstring), the speed from the last."""
+        g, s = self.spec.grasp, self.direction
+        t, q = reading.t, reading.position
+        previous, self.previous = self.previous, (t, q)
+        if not closing or previous is None or t <= previous[0]:
+            return False
+        speed = abs(q - previous[1]) / (t - previous[0])
+        short = s * (self.spec.closed - q) > g.closed_margin
+        return speed <= g.stall_speed and short and s * reading.effort >= g.effort
+
+    def debounce(self, t: float, raw: bool, closing: bool) -> bool:
+        """The stall state after ``raw`` at ``t`` (s): changed once ``raw`` held for settle."""
+        if not closing:
+            self.stalled, self.since = False, None
+            return False
+        if raw == self.stalled:
+            self.since = None
+            return self.stalled
+        if self.since is None:
+            self.since = t
+        if t - self.since >= self.spec.grasp.settle - 1e-9:
+            self.stalled, self.since = raw, None
+        return self.stalled
+
+
+class GraspDetector:
+    """``holding(gripper, object)`` of every gripper of the profile and every object, from the
+    grippers' readings and the objects' estimates (module docstring)."""
+
+    def __init__(self, grippers: Mapping[str, GripperSpec], objects: Sequence[str]) -> None:
+        self._grippers = {name: _Gripper(spec) for name, spec in grippers.items()}
+        self.objects = tuple(objects)
+        # (gripper, object) -> holding now, every pair (read by the rules through the engine)
+        self.held: dict[tuple[str, str], bool] = {
+            (g, o): False for g in self._grippers for o in self.objects
+        }
+
+    def update(
+        self,
+        readings: Mapping[str, GripperReading],
+        commands: Mapping[str, str],
+        objects: Callable[[], Mapping[str, np.ndarray]],
+        grip: Callable[[str], np.ndarray],
+    ) -> dict[tuple[str, str], bool]:
+        """The pairs held after this tick's ``readings`` (gripper -> its reading), given the
+        grippers' last ``commands`` ("open"/"close"); at a stall's rising edge, ``objects()``
+        gives the objects' estimated positions (3,) m and ``grip(gripper)`` the grip frame's
+        origin (3,) m in the world, by the robot's own kinematics (asked then only)."""
+        held = self.held
+        for name, gripper in self._grippers.items():
+            reading = readings[name]
+            closing = commands.get(name) == "close"
+            raw = gripper.stall(reading, closing)
+            was = gripper.stalled
+            now = gripper.debounce(reading.t, raw, closing)
+            if now and not was:
+                gripper.holds = self._nearest(grip(name), objects(), gripper.spec.grasp.reach)
+            elif not now:
+                gripper.holds = None
+            for o in self.objects:
+                held[name, o] = gripper.holds == o
+        return held
+
+    @staticmethod
+    def _nearest(grip: np.ndarray, objects: Mapping[str, np.ndarray], reach: float) -> str | None:
+        best, gap = None, reach
+        gx, gy, gz = grip.tolist()
+        for name, p in objects.items():
+            px, py, pz = p.tolist()
+            d = math.sqrt((px - gx) ** 2 + (py - gy) ** 2 + (pz - gz) ** 2)
+            if d <= gap:
+                best, gap = name, d
+        return best
+
+    def holding(self, gripper: str, obj: str) -> bool:
+        """This tick's answer for one pair; an unknown gripper or object names the valid ones."""
+        now = self.held.get((gripper, obj))
+        if now is None:
+            if gripper not in self._grippers:
+                known = ", ".join(self._grippers) or "none"
+                raise UnknownWorldName(f"unknown gripper {gripper!r}; grippers: {known}")
+            known = ", ".join(self.objects) or "none"
+            raise UnknownWorldName(f"unknown object {obj!r}; objects: {known}")
+        return now
