@@ -51,6 +51,7 @@ from sotlang.compiler import compile_mission  # noqa: E402
 
 IMPORT_S = time.perf_counter() - T_IMPORT
 SHOWCASE = Path(__file__).resolve().parents[1] / "missions" / "grasp_while_walking.sot"
+ESTIMATOR_STAGE = "estimate: base, CoM, ZMP (estimator)"
 
 
 @dataclass
@@ -150,12 +151,16 @@ def _targets() -> list[tuple[Any, str, str]]:
     """(owner, attribute, stage) of every timed stage, outermost first."""
     import runtime.engine.engine as eng
     import runtime.stack.controller as ctl
+    from runtime.balance.stabilizer import Stabilizer
     from runtime.engine.logrow import LogRow
     from runtime.engine.recorder import Recorder
     from runtime.engine.world import EngineWorld
+    from runtime.estimation.base import BaseEstimator
+    from runtime.estimation.grasp import GraspDetector
     from runtime.perception.base import Perception
     from runtime.reports import plots
     from runtime.rules.engine import RuleEngine
+    from runtime.sim.port import SimulationPort
     from runtime.sim.render import OffscreenRenderer
     from runtime.sim.simulation import Simulation
     from runtime.tasks.base import TASK_KINDS
@@ -165,12 +170,16 @@ def _targets() -> list[tuple[Any, str, str]]:
         (eng.Engine, "tick", "tick: other"),
         (WalkingPattern, "leg_reference", "walking reference"),
         (eng, "KinematicState", "kinematic state (Pinocchio)"),
+        (SimulationPort, "read", "sense: port read (sensors)"),
+        (BaseEstimator, "update", ESTIMATOR_STAGE),
         (eng.Engine, "_sense", "sense: other"),
         (Simulation, "render", "sense: render cameras"),
         (Perception, "observe", "sense: perception observe (30 Hz)"),
         (Perception, "predict", "sense: perception predict"),
         (Perception, "estimates", "perception estimates"),
         (eng.Engine, "_observe_grasps", "grasp events"),
+        (GraspDetector, "update", "grasp detection (gripper sensors)"),
+        (Stabilizer, "correct", "balance stabiliser (on the estimate)"),
         (EngineWorld, "refresh", "rule world refresh"),
         (RuleEngine, "step", "rules: evaluation"),
         (eng, "apply_firings", "rules: actions"),
@@ -333,6 +342,13 @@ def report(result: RunResult, base_tick: float, base_solve: float) -> None:
         print(
             f"   in a worker: {name:53s} {calls:6d} calls, {1e3 * wall / calls:7.2f} ms wall "
             f"each, {1e3 * cpu / sim_s:7.1f} CPU ms/sim s (its thread)"
+        )
+    if ESTIMATOR_STAGE in result.own_cpu:
+        cpu = result.own_cpu[ESTIMATOR_STAGE] / result.calls[ESTIMATOR_STAGE]
+        wall = result.own[ESTIMATOR_STAGE] / result.calls[ESTIMATOR_STAGE]
+        print(
+            f"   the estimator's cost per tick: {1e6 * cpu:.1f} µs CPU ({1e6 * wall:.1f} µs wall), "
+            f"{100 * cpu * ticks / loop_cpu:.1f} % of the loop's CPU"
         )
     images = sum(result.own.get(k, 0.0) for k in _IMAGE_STAGES)
     images_cpu = sum(result.own_cpu.get(k, 0.0) for k in _IMAGE_STAGES)

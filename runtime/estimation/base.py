@@ -31,15 +31,13 @@ CoM is the model's at (ʷT_b, q_j); the ZMP is the feet's (:mod:`runtime.estimat
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 
 import numpy as np
 import pinocchio as pin
 
-from runtime.estimation.attitude import heading, rotation_z
+from runtime.estimation import base_kernel
 from runtime.estimation.estimate import RobotEstimate
-from runtime.estimation.zmp import zmp_from_wrenches
 from runtime.port.records import SensorReadings
 from runtime.robots.model import RobotModel
 from runtime.robots.profile import EstimationSpec
@@ -83,76 +81,79 @@ class BaseEstimator:
         self._q = np.array(q_start, dtype=float)  # (nq,) the base at the origin, joints
         start = pin.XYZQUATToSE3(self._q[:7])
         self._q[:7] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+        self._nv = int(model.nv)
         pin.framesForwardKinematics(model, self.data, np.array(q_start, dtype=float))
-        # every foot's world pose at the start; the first anchor is the first foot
+        # the first anchor is the first foot, where the run starts
         self.anchor = self.sides[0]
         sole = self.data.oMf[self._soles[self.anchor]]
-        self._anchor_R = sole.rotation.copy()  # ʷR_a (3, 3)
-        self._anchor_p = sole.translation.copy()  # ʷp_a (3,)
-        self.R = start.rotation.copy()  # ʷR_b of the last update
-        self.p = start.translation.copy()  # ʷp_b
-        self.velocity = np.zeros(3)  # low-passed ʷṗ_b, m/s
-        self._t: float | None = None  # the last readings' time (s)
-        self._previous = self.p  # ʷp_b at the last readings
+        self._sole_ids = tuple(self._soles[side] for side in self.sides)
+        # the kernel's arrays (runtime.estimation.base_kernel's layouts)
+        self._state = np.zeros(base_kernel.STATE)
+        self._state[1:10] = sole.rotation.ravel()  # ʷR_a, row-major
+        self._state[10:13] = sole.translation  # ʷp_a
+        self._params = np.zeros(base_kernel.PARAMS)
+        self._params[:9] = self._imu.ravel()
+        self._params[9:13] = (
+            self.spec.anchor_share,
+            self.floor,
+            _MIN_LOAD * self._weight,
+            self.spec.velocity_cutoff,
+        )
+        self._offsets = np.empty((len(self.sides), 4, 4))  # each force sensor in its sole frame
+        for i, side in enumerate(self.sides):
+            sensor, sole_frame = model.frames[self._sensors[side]], model.frames[self._soles[side]]
+            if sensor.parentJoint != sole_frame.parentJoint:
+                raise ValueError(f"the {side} foot's force sensor is not on its sole's link")
+            self._offsets[i] = (sole_frame.placement.inverse() * sensor.placement).homogeneous
+        self._placements = np.empty((len(self.sides), 4, 4))
+        self._wrench = np.empty((len(self.sides), 6))
+        self._out = np.empty(base_kernel.OUT)
+        self.R = start.rotation.copy()  # ʷR_b of the last update (3, 3)
+        self.p = start.translation.copy()  # ʷp_b (3,)
         self.estimate: RobotEstimate | None = None
         self.switches = 0  # anchor changes so far
+        base_kernel.prepare_kernel()
 
     def update(self, readings: SensorReadings) -> RobotEstimate:
-        """The estimate at the readings' time (module docstring)."""
+        """The estimate at the readings' time (module docstring; the arithmetic is
+        :func:`runtime.estimation.base_kernel.kinematic_inertial`'s)."""
         model, data = self.model, self.data
         q = self._q
         q[7:] = readings.encoders.position
         com_b = pin.centerOfMass(model, data, q, False)  # forward kinematics, base at the origin
-        x, y, z, w = readings.imu.orientation.tolist()
-        R_imu = _quaternion_matrix(x, y, z, w).dot(self._imu_t)  # ʷR_i · ᵇR_iᵀ
-        R_b, p_b, anchor = self._pose(R_imu)
-        feet = readings.feet
-        other = self._other(anchor)
-        loads = {side: float(f.force[2]) for side, f in feet.items()}
-        total = loads[anchor] + loads[other]
-        if total > _MIN_LOAD * self._weight and loads[other] > self.spec.anchor_share * total:
-            M = pin.updateFramePlacement(model, data, self._soles[other])
-            self._anchor_R = R_b.dot(M.rotation)
-            p = p_b + R_b.dot(M.translation)
-            p[2] = self.floor
-            self._anchor_p = p
-            self.anchor = other
+        soles, update = self._placements, pin.updateFramePlacement
+        for i, fid in enumerate(self._sole_ids):
+            soles[i] = update(model, data, fid).homogeneous
+        wrench, feet = self._wrench, readings.feet
+        for i, side in enumerate(self.sides):
+            reading = feet[side]
+            wrench[i, :3] = reading.force
+            wrench[i, 3:] = reading.torque
+        out, state = self._out, self._state
+        switched = base_kernel.kinematic_inertial(
+            soles,
+            self._offsets,
+            com_b,
+            readings.imu.orientation,
+            wrench,
+            state,
+            self._params,
+            readings.t,
+            out,
+        )
+        if switched:
             self.switches += 1
-            R_b, p_b, anchor = self._pose(R_imu)
-        self.R, self.p = R_b, p_b
-        t = readings.t
-        if self._t is not None and t > self._t:
-            dt = t - self._t
-            alpha = 1.0 - math.exp(-2.0 * math.pi * self.spec.velocity_cutoff * dt)
-            self.velocity = self.velocity + alpha * ((p_b - self._previous) / dt - self.velocity)
-        self._t, self._previous = t, p_b
+        self.anchor = self.sides[int(state[0])]
+        self.R, self.p = out[16:25].reshape(3, 3), out[:3]
         q_est = q.copy()
-        q_est[:3] = p_b
-        q_est[3:7] = pin.Quaternion(R_b).coeffs()
-        v = np.empty(model.nv)
-        v[:3] = R_b.T.dot(self.velocity)
+        q_est[:7] = out[:7]
+        v = np.empty(self._nv)
+        v[:3] = out[13:16]
         v[3:6] = self._imu.dot(readings.imu.angular_velocity)
         v[6:] = readings.encoders.velocity
-        com = R_b.dot(com_b) + p_b
-        zmp = zmp_from_wrenches(
-            (*self.frame_pose(self._sensors[side]), feet[side].force, feet[side].torque)
-            for side in self.sides
-        )
-        self.estimate = RobotEstimate(t, q_est, v, com, zmp, anchor)
+        self.estimate = RobotEstimate(readings.t, q_est, v, out[7:10], out[10:13], self.anchor)
+        self._out = np.empty(base_kernel.OUT)  # the estimate keeps its arrays (views of out)
         return self.estimate
-
-    def _pose(self, R_imu: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
-        """(ʷR_b, ʷp_b) from the IMU's orientation of the base and the anchor (docstring)."""
-        M = pin.updateFramePlacement(self.model, self.data, self._soles[self.anchor])
-        R_a = M.rotation  # ᵇR_a
-        R_kin = self._anchor_R.dot(R_a.T)
-        R_b = rotation_z(heading(R_kin) - heading(R_imu)).dot(R_imu)
-        p_b = self._anchor_p - R_b.dot(M.translation)
-        return R_b, p_b, self.anchor
-
-    def _other(self, side: str) -> str:
-        a, b = self.sides
-        return b if side == a else a
 
     def frame_pose(self, frame: int | str) -> tuple[np.ndarray, np.ndarray]:
         """World pose (R (3, 3), p (3,) m) of a frame of the model at the last update: its
@@ -163,16 +164,3 @@ class BaseEstimator:
 
     def frame_poses(self, frames: Mapping[str, int]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         return {name: self.frame_pose(fid) for name, fid in frames.items()}
-
-
-def _quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
-    """The rotation (3, 3) of the unit quaternion (x, y, z, w)."""
-    xx, yy, zz = x * x, y * y, z * z
-    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
-    return np.array(
-        [
-            [1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy)],
-            [2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx)],
-            [2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy)],
-        ]
-    )

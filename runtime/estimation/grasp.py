@@ -97,6 +97,13 @@ class GraspDetector:
         for name, gripper in self._grippers.items():
             reading = readings[name]
             closing = commands.get(name) == "close"
+            if not closing and not gripper.stalled:  # open and holding nothing: the usual tick
+                gripper.previous, gripper.since, gripper.holds = (
+                    (reading.t, reading.position),
+                    None,
+                    None,
+                )
+                continue
             raw = gripper.stall(reading, closing)
             was = gripper.stalled
             now = gripper.debounce(reading.t, raw, closing)

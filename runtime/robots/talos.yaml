@@ -131,12 +131,14 @@ sensors:
   # (datasheet, May 2023): roll/pitch 0.2 deg RMS, heading 1 deg RMS; gyroscope noise density
   # 0.01 deg/s/√Hz, in-run bias stability 10 deg/h; accelerometer noise density 60 µg/√Hz,
   # in-run bias stability 15 µg. The AHRS's attitude error is a filter's output, not white:
-  # a first-order Gauss-Markov process with the RMS above and the correlation time below (an
-  # assumption: the datasheet gives none). The biases are drawn once per run.
+  # a first-order Gauss-Markov process of the RMS above, whose changes over a short time are
+  # those its gyros' angle random walk allows (the AHRS integrates them between its slow
+  # accelerometer corrections): a correlation time τ = 2σ²/N_g² = 800 s for σ = 0.2 deg and
+  # N_g = 0.01 deg/s/√Hz (the datasheet gives none). The biases are drawn once per run.
   imu_noise:
     tilt_rms: 0.0034907                # rad (0.2 deg)
     heading_rms: 0.0174533             # rad (1 deg)
-    attitude_correlation: 0.5          # s
+    attitude_correlation: 800.0        # s
     gyro_density: 0.00017453           # rad/s/√Hz (0.01 deg/s/√Hz)
     gyro_bias: 0.0000485               # rad/s (10 deg/h)
     accel_density: 0.000588            # m/s²/√Hz (60 µg/√Hz)

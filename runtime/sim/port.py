@@ -81,9 +81,17 @@ class SimulationPort:
         # kinematic readings: the IMU site, the force sensors' sites, the grippers' servos
         self._imu_site = world.model.site("sensor:imu").id
         assert profile.sensors is not None
-        self._force_sites = {
-            side: world.model.site(f.name).id for side, f in profile.sensors.force_torque.items()
+        data = world.data  # live views of its arrays, kept (each attribute read builds one)
+        self._force_views = {
+            side: (
+                data.site_xmat[world.model.site(f.name).id].reshape(3, 3),
+                data.site_xpos[world.model.site(f.name).id],
+            )
+            for side, f in profile.sensors.force_torque.items()
         }
+        self._com = data.subtree_com[world.base_body]  # (3,) the robot's CoM, live
+        self._zero = np.zeros(3)  # an unloaded foot's force and torque (read-only)
+        self._zero.setflags(write=False)
         mount = robot.model.frames[robot.frame_id("sensor:imu")].placement
         self._imu_mount_t = mount.rotation.T.copy()  # (3, 3) base axes -> IMU axes
         self._mount_quaternion = pin.Quaternion(mount.rotation).coeffs().tolist()  # x, y, z, w
@@ -146,27 +154,22 @@ class SimulationPort:
         )
         accel *= GRAVITY
         gyro = self._imu_mount_t.dot(v[3:6])  # the base's ω (base axes) in the IMU's
-        feet = {}
-        zero = np.zeros(3)
         fixed = mode.support_foot
-        for side, site in self._force_sites.items():
-            if side != fixed:
-                feet[side] = WrenchReading(t, zero, zero)
-                continue
-            data = sim.world.data
-            Rs = data.site_xmat[site].reshape(3, 3)  # the sensor's axes in the world
-            px, py, _ = data.site_xpos[site].tolist()
-            cx, cy, _ = sim.world.com().tolist()
-            m = self._weight
-            # the weight m·g up, its moment about the sensor with the centre of pressure
-            # under the CoM: (c − p) × (0, 0, m·g), in the sensor's axes
-            force = Rs[2] * m
-            torque = Rs.T.dot(np.array([(cy - py) * m, -(cx - px) * m, 0.0]))
-            feet[side] = WrenchReading(t, force, torque)
+        zero = self._zero
+        feet = {side: WrenchReading(t, zero, zero) for side in self._sides if side != fixed}
+        Rs, p = self._force_views[fixed]  # the sensor's axes in the world, its origin (live)
+        px, py, _ = p.tolist()
+        cx, cy, _ = self._com.tolist()
+        m = self._weight
+        # the weight m·g up, its moment about the sensor with the centre of pressure under the
+        # CoM: (c − p) × (0, 0, m·g), both in the sensor's axes
+        force = Rs[2] * m
+        torque = Rs.T.dot(np.array([(cy - py) * m, -(cx - px) * m, 0.0]))
+        feet[fixed] = WrenchReading(t, force, torque)
         efforts = {}
         for name, drive in sim.grippers.items():
             kp, limit = self._servo[name]
-            e = kp * (drive.reference - float(q[self._gripper_q[name]]))
+            e = kp * (drive.reference - q.item(self._gripper_q[name]))
             efforts[name] = min(max(e, -limit), limit)
         return self._readings(t, q[7:], v[6:], quaternion, gyro, accel, feet, efforts)
 

@@ -108,15 +108,31 @@ def test_the_anchor_passes_to_the_loaded_foot_laid_on_the_floor(robot):
     assert estimator.update(readings(robot, q0, 0.015, air)).anchor == "right"
 
 
+def on_left_sole(robot, q, q0):
+    """``q`` with its base placed so that the left sole is where it is at ``q0``."""
+    start, now = sole(robot, q0, "left"), sole(robot, q, "left")
+    q = q.copy()
+    q[:7] = pin.SE3ToXYZQUAT(start * now.inverse() * pin.XYZQUATToSE3(q[:7]))
+    return q
+
+
 def test_the_velocity_is_the_low_passed_change_of_the_estimate(robot):
-    """The base moved at 0.2 m/s forward (its anchor carried along, as on a conveyor): the
-    filtered velocity converges to it, in the base's axes; the angular velocity is the gyro's."""
+    """The knees bend slowly on a still left foot: the filtered velocity is the base's, in
+    its axes, once the low-pass has settled."""
     q0 = robot.q_reference.copy()
     estimator = BaseEstimator(robot, q0)
-    dt, speed = 0.005, 0.2
+    knees = [robot.joint(f"leg_{s}_4_joint").idx_q for s in ("left", "right")]
+    dt, rate = 0.005, 0.1  # rad/s of knee
     for k in range(200):
-        r = readings(robot, q0, k * dt)
-        estimator._anchor_p = estimator._anchor_p + (np.array([speed * dt, 0, 0]) if k else 0)
-        estimate = estimator.update(r)
-    assert estimate.v[:3] == pytest.approx([speed, 0.0, 0.0], abs=1e-6)
+        q = q0.copy()
+        q[knees] += rate * k * dt
+        q = on_left_sole(robot, q, q0)
+        estimate = estimator.update(readings(robot, q, k * dt))
+    q_next = q0.copy()
+    q_next[knees] += rate * 200 * dt
+    q_next = on_left_sole(robot, q_next, q0)
+    velocity = (q_next[:3] - q[:3]) / dt  # m/s, world
+    R = pin.Quaternion(q[3:7]).toRotationMatrix()
+    assert np.linalg.norm(velocity) > 0.005
+    assert np.allclose(estimate.v[:3], R.T @ velocity, atol=5e-4)  # 1 %: the filter's lag
     assert math.isfinite(estimate.zmp[0])
