@@ -13,7 +13,11 @@
 ``step`` takes the references of the profile's ``controlled`` joints (30, rad, eq. (13) order) or
 a full Pinocchio configuration (nq,) whose joint part is used. Measurements (``q``, ``v``) follow
 Pinocchio's conventions (:mod:`runtime.robots.model`). Modes: ``dynamic`` (:mod:`.dynamic`, with
-the :mod:`.stabilizer` on the leg references) and ``kinematic`` (:mod:`.kinematic`).
+the :mod:`.stabilizer` on the leg references, fed this simulation's truth: for driving it
+without a controller, as tests do; a run's engine turns it off and balances on its estimate)
+and ``kinematic`` (:mod:`.kinematic`). The controller reaches it only through its robot port
+(:class:`runtime.sim.port.SimulationPort`: sensors in, commands out); the rest of this class
+is the ground truth, for the log and the judge.
 """
 
 from __future__ import annotations

@@ -199,3 +199,26 @@ def test_a_rule_s_end_is_not_the_time_limit_s_and_the_times_add_up(finished):
     parts = summary["setup_s"] + summary["loop_s"] + summary["record_s"]
     assert summary["wall_time_s"] == pytest.approx(parts)
     assert summary["real_time_factor"] == pytest.approx(summary["sim_time_s"] / summary["loop_s"])
+
+
+def test_the_log_keeps_the_truth_and_the_estimates_and_the_summary_their_gap(finished):
+    """``base``, ``com``, ``zmp`` (truth) beside ``base/estimate``, ``com/estimate``,
+    ``zmp/estimate`` (the controller's), the grasps by the grippers' sensors and by the
+    contacts; ``estimation`` compares each estimate with the truth at its tick's start."""
+    summary, out = finished
+    log = np.load(out / "log.npz")
+    n = summary["ticks"]
+    assert log["base/estimate"].shape == (n, 7)
+    assert log["com/estimate"].shape == log["zmp/estimate"].shape == (n, 3)
+    for gripper in ("left_gripper", "right_gripper"):
+        assert log[f"grasp/{gripper}/ball"].dtype == bool
+        assert log[f"grasp_truth/{gripper}/ball"].shape == (n,)
+    estimation = summary["estimation"]
+    for key in ("base_position_error_m", "tilt_error_deg", "heading_error_deg", "com_error_m"):
+        assert set(estimation[key]) == {"median", "p99", "max"}
+    # a kinematic world: the legs' kinematics and the IMU are exact
+    assert estimation["base_position_error_m"]["max"] < 1e-3
+    assert estimation["tilt_error_deg"]["max"] < 1e-6
+    shifted = np.linalg.norm(log["base/estimate"][1:, :3] - log["base"][:-1, :3], axis=1)
+    assert shifted.max() == pytest.approx(estimation["base_position_error_m"]["max"])
+    assert estimation["grasp_detection"] == []
