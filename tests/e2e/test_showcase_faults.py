@@ -1,5 +1,6 @@
 """The showcase survives camera faults (issue 7): 20 % of the frames dropped, 2 px of pixel
-noise, or the ball occluded for 0.5 s while walking — dynamic physics, camera perception."""
+noise, or the ball occluded for 0.5 s while walking — and the pelvis IMU's datasheet noise
+(issue 16: the base estimator lives with it) — dynamic physics, camera perception."""
 
 from __future__ import annotations
 
@@ -17,8 +18,8 @@ SHOWCASE = Path(__file__).resolve().parents[2] / "missions" / "grasp_while_walki
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "fault",
-    ["drop_frames=0.2", "pixel_noise=2", "occlusion=3 s..3.5 s"],
-    ids=["drop-20pc", "noise-2px", "occlusion-0.5s"],
+    ["drop_frames=0.2", "pixel_noise=2", "occlusion=3 s..3.5 s", "imu_noise=1"],
+    ids=["drop-20pc", "noise-2px", "occlusion-0.5s", "imu-datasheet"],
 )
 def test_the_showcase_still_succeeds(fault, tmp_path):
     name, value = fault.split("=")
@@ -29,6 +30,10 @@ def test_the_showcase_still_succeeds(fault, tmp_path):
     stats = summary["perception_stats"]
     if name == "drop_frames":
         assert 0.12 < stats["dropped"] / stats["frames"] < 0.28
+    if name == "imu_noise":  # the datasheet's 0.2 deg RMS of tilt, seen by the estimate
+        estimation = summary["estimation"]
+        assert 0.02 < estimation["tilt_error_deg"]["max"] < 1.0
+        assert estimation["base_position_error_m"]["max"] < 0.02
     if name == "occlusion":
         log = np.load(tmp_path / "log.npz")
         t = log["t"]
