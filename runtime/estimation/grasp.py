@@ -11,6 +11,11 @@ q_open) the closing direction, the grip is **stalled** when
 (the profile's :class:`~runtime.robots.profile.GraspSpec`). ``holding`` becomes true once the
 grip has been stalled for ``settle`` s and false once it has not been for ``settle`` s (the
 object slipped out: the fingers close on) or at once when the gripper is commanded open.
+``settle`` is the time a grip takes to be *established*, which is longer than the time to see a
+stall: a mission's rules move the arm on the rising edge, and a grip reported early (after a
+0.05 s stall, with the squeeze still building and the object still held by whoever offers it)
+is torn out of the jaws by that motion (tests/runtime/estimation/test_grasp.py replays such a
+recorded grip).
 *Which* object it holds is decided at the rising edge from the estimate of where the objects
 are: the one nearest the grip frame's origin (in the robot's own kinematics), if within
 ``reach``; none nearer, and the gripper holds nothing the mission knows.

@@ -89,12 +89,14 @@ cameras:                               # optical frames: Z forward, X right, Y d
 # commanded closed that has stopped (|q̇| under stall_speed, rad/s) short of its closed position
 # (by more than closed_margin, rad) while its motor pushes (|effort| over effort, N·m: the servo
 # saturates at 1 N·m about 0.1 s after the fingers are blocked) for settle (s) holds something:
-# the object whose estimate is nearest the grip frame, within reach (m).
+# the object whose estimate is nearest the grip frame, within reach (m). settle is the time a grip
+# takes to be established (0.1 s: the contact truth's firm grip in recorded runs), not the time
+# to see a stall (0.05 s said holding while the ball was still in the person's hand).
 grasp_detection: &grasp
   stall_speed: 0.05
   closed_margin: 0.05
   effort: 0.5
-  settle: 0.05
+  settle: 0.1
   reach: 0.08
 
 grippers:
