@@ -13,7 +13,11 @@
 ``step`` takes the references of the profile's ``controlled`` joints (30, rad, eq. (13) order) or
 a full Pinocchio configuration (nq,) whose joint part is used. Measurements (``q``, ``v``) follow
 Pinocchio's conventions (:mod:`runtime.robots.model`). Modes: ``dynamic`` (:mod:`.dynamic`, with
-the :mod:`.stabilizer` on the leg references) and ``kinematic`` (:mod:`.kinematic`).
+the :mod:`.stabilizer` on the leg references, fed this simulation's truth: for driving it
+without a controller, as tests do; a run's engine turns it off and balances on its estimate)
+and ``kinematic`` (:mod:`.kinematic`). The controller reaches it only through its robot port
+(:class:`runtime.sim.port.SimulationPort`: sensors in, commands out); the rest of this class
+is the ground truth, for the log and the judge.
 """
 
 from __future__ import annotations
@@ -111,7 +115,7 @@ class Simulation(CameraViews):
         config = scene or SceneConfig()
         if config.physics_dt != physics_dt:
             config = replace(config, physics_dt=physics_dt)
-        self.scene = build_scene(profile, objects, config)
+        self.scene = build_scene(profile, objects, config, tuple(self.robot.joints))
         self.world = World(self.scene, self.robot)
         self.mode_name = mode
         self.seed = seed
@@ -208,8 +212,10 @@ class Simulation(CameraViews):
             support = self._measured_support()
         self.support = support
         self.support_foot = support_foot or (self.support_foot if support == "double" else support)
-        if self.stabilizer is not None:
-            controlled = self.stabilizer.correct(self, controlled)
+        if self.stabilizer is not None:  # on the truth: a simulation driven without a controller
+            side = self.support_foot if support == "double" else support
+            sole = self.world.frame_pose(self.robot.profile.feet[side].frame)
+            controlled = self.stabilizer.correct(controlled, self.com(), side, sole)
         if rates is not None:
             change = np.array(gripper_refs) - np.array(previous)
             rates = np.concatenate([rates, change / duration])
