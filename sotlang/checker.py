@@ -17,7 +17,7 @@ from types import MappingProxyType
 from typing import Any
 
 from runtime.errors import ProfileError
-from runtime.robots.profile import RobotProfile, available_robots, load_profile
+from runtime.robots.profile import ROBOTS_ENV, RobotProfile, available_robots, load_profile
 from sotlang import ast, checked, codes
 from sotlang.calls import Binder
 from sotlang.declarations import (
@@ -213,7 +213,8 @@ def _robot(
             codes.UNKNOWN_ROBOT(
                 name.span,
                 f"unknown robot '{name.text}'; known robots: {', '.join(known) or 'none'}",
-                help=suggest(name.text, known),
+                help=suggest(name.text, known)
+                or f"a profile of your own is found with --robots DIR or ${ROBOTS_ENV}",
             )
         )
         return None, name.text

@@ -1,4 +1,5 @@
-"""The command line (DESIGN.md §5.1): ``lint``, ``fmt``, ``run``, ``sweep``, ``report``, ``lsp``.
+"""The command line (DESIGN.md §5.1): ``lint``, ``fmt``, ``run``, ``sweep``, ``report``, ``lsp``,
+``robots``, ``robot check``.
 
 Exit codes:
 
@@ -16,7 +17,12 @@ Exit codes:
 * ``report`` — 0 the page is written, 2 misuse (a directory that is missing, not a run's or a
   sweep's, or being written), 3 an internal fault;
 * ``lsp`` — 0 after the client's ``exit`` (following ``shutdown``), 2 misuse, 3 when pygls and
-  lsprotocol are not installed (the message says what to install) (:mod:`sotlang.lsp`).
+  lsprotocol are not installed (the message says what to install) (:mod:`sotlang.lsp`);
+* ``robots`` — 0; ``robot check`` — 0 nothing is wrong, 1 something is (each listed), 2 misuse
+  (:mod:`sotlang.robots_command`).
+
+``--robots DIR`` (lint, run, sweep, lsp, robots, robot check) adds a folder of robot profiles,
+searched before ``SOTLANG_ROBOTS``'s and the shipped ones; a folder that is not one is exit 2.
 
 Colour only on a terminal, never when ``NO_COLOR`` is set (``--color`` overrides).
 """
@@ -31,6 +37,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TextIO
 
+from runtime.robots.profile import ROBOTS_ENV
 from sotlang.diagnostics import (
     Diagnostic,
     Severity,
@@ -337,6 +344,17 @@ def _parser() -> argparse.ArgumentParser:
             help="colour the diagnostics (default: on a terminal, unless NO_COLOR)",
         )
 
+    def robots(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--robots",
+            action="append",
+            default=[],
+            type=Path,
+            metavar="DIR",
+            help=f"also look for robot profiles (NAME.yaml) in DIR, before ${ROBOTS_ENV}'s "
+            "folders and the shipped ones (docs/robots.md)",
+        )
+
     def sets(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--set",
@@ -345,6 +363,7 @@ def _parser() -> argparse.ArgumentParser:
             metavar="NAME=VALUE",
             help="override a 'const' of the mission, units checked (e.g. d_max=0.7m)",
         )
+        robots(p)
 
     lint = sub.add_parser("lint", help="check missions and report every problem")
     lint.add_argument("files", nargs="+", metavar="FILE", help="mission files ('-' for stdin)")
@@ -418,8 +437,28 @@ def _parser() -> argparse.ArgumentParser:
         "and 'sotlang fmt'. Exit 3 when pygls is not installed.",
     )
     lsp.add_argument("--stdio", action="store_true", help="accepted for editors; always stdio")
+    robots(lsp)
     lsp.set_defaults(handler=_lsp)
+
+    from sotlang.robots_command import add_robot_parsers
+
+    add_robot_parsers(sub, robots)
     return top
+
+
+def _use_robot_folders(folders: Sequence[Path]) -> str | None:
+    """Put ``--robots`` folders first in ``SOTLANG_ROBOTS`` (so that the processes a command
+    starts, a sweep's workers or the language server's, search them too); the error of a
+    folder that is not one, or None."""
+    for folder in folders:
+        if not folder.is_dir():
+            return f"--robots {folder}: not a directory"
+    if folders:
+        now = os.environ.get(ROBOTS_ENV, "")
+        os.environ[ROBOTS_ENV] = os.pathsep.join(
+            [*(str(f.resolve()) for f in folders), *([now] if now else [])]
+        )
+    return None
 
 
 def _version() -> str:
@@ -436,6 +475,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not faulthandler.is_enabled():  # a native crash prints where each thread was
         faulthandler.enable(all_threads=True)
     args = _parser().parse_args(argv)
+    problem = _use_robot_folders(getattr(args, "robots", []))
+    if problem is not None:
+        print(f"sotlang {args.command}: {problem}", file=sys.stderr)
+        return 2
     try:
         return int(args.handler(args))
     except SystemExit as exc:

@@ -20,8 +20,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from functools import cache
 
-from runtime.robots.assets import package_share
-from runtime.robots.profile import RobotProfile
+from runtime.robots.profile import ModelSource, RobotProfile
 
 __all__ = ["HINTS", "frames_moved_by", "groups_moving", "nearest_joint"]
 
@@ -29,12 +28,12 @@ _FIXED = {"fixed"}
 
 
 @cache
-def _parents(package: str, urdf: str) -> dict[str, tuple[str, str, bool]] | None:
+def _parents(model: ModelSource) -> dict[str, tuple[str, str, bool]] | None:
     """Child link -> (joint, parent link, whether the joint moves), or None if unreadable."""
     import xml.etree.ElementTree as ET  # here: a lint that needs no hint never loads it
 
     try:
-        root = ET.parse(package_share(package) / package / urdf).getroot()
+        root = ET.parse(model.urdf_path()).getroot()
     except Exception:  # not installed, unreadable, not XML: no hint, never a lint failure
         return None
     out: dict[str, tuple[str, str, bool]] = {}
@@ -50,7 +49,7 @@ def _parents(package: str, urdf: str) -> dict[str, tuple[str, str, bool]] | None
 def nearest_joint(profile: RobotProfile, frame: str) -> str | None:
     """The moving joint nearest to ``frame`` on its path to the root, or None."""
     spec = profile.frames.get(frame)
-    tree = _parents(profile.model.package, profile.model.urdf) if spec else None
+    tree = _parents(profile.model) if spec else None
     if spec is None or tree is None:
         return None
     link, seen = spec.parent, set()

@@ -15,10 +15,9 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.errors import ProfileError
-from runtime.robots.assets import package_share, resolve_package_uris
 from runtime.robots.profile import FrameSpec, RobotProfile, load_profile
 
-__all__ = ["JointSlot", "RobotModel", "load_robot"]
+__all__ = ["JointSlot", "RobotModel", "build_robot", "load_robot"]
 
 
 @dataclass(frozen=True)
@@ -104,11 +103,13 @@ class RobotModel:
 
 def load_robot(name: str = "talos") -> RobotModel:
     """Build the Pinocchio model of robot ``name`` from its profile (free-flyer base)."""
-    profile = load_profile(name)
-    share = package_share(profile.model.package)
-    urdf_path = share / profile.model.package / profile.model.urdf
-    srdf_path = share / profile.model.package / profile.model.srdf
-    urdf_text = resolve_package_uris(urdf_path.read_text(encoding="utf-8"), profile.model.package)
+    return build_robot(load_profile(name))
+
+
+def build_robot(profile: RobotProfile) -> RobotModel:
+    """Build the Pinocchio model a profile describes (free-flyer base, its frames added)."""
+    srdf_path = profile.model.srdf_path()
+    urdf_text = profile.model.urdf_text()
     model = pin.buildModelFromXML(urdf_text, pin.JointModelFreeFlyer())
     pin.loadReferenceConfigurations(model, str(srdf_path), False)
     if profile.model.posture not in model.referenceConfigurations:

@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from runtime.robots.assets import package_share, resolve_package_uris
 from runtime.robots.profile import RobotProfile
 
 __all__ = ["JointMap", "load_mujoco_spec"]
@@ -29,9 +28,7 @@ _COMPILER_TAG = (
 
 def load_mujoco_spec(profile: RobotProfile) -> mujoco.MjSpec:
     """A MuJoCo spec of the robot alone (no floor, no actuators), with a free joint at its base."""
-    share = package_share(profile.model.package)
-    urdf_path = share / profile.model.package / profile.model.urdf
-    text = resolve_package_uris(urdf_path.read_text(encoding="utf-8"), profile.model.package)
+    text = profile.model.urdf_text()
     head_end = text.index(">", text.index("<robot")) + 1
     text = text[:head_end] + _COMPILER_TAG + text[head_end:]
     spec = mujoco.MjSpec.from_string(text)

@@ -1,12 +1,18 @@
 """Robot profiles: the names and mounting poses a mission can refer to.
 
-A profile is a YAML file next to this module (``<name>.yaml``). Loading one needs only PyYAML, so
-that the language checker can resolve names without importing Pinocchio or MuJoCo; the kinematic
-model built from it lives in :mod:`runtime.robots.model`.
+A profile is a YAML file ``<name>.yaml`` holding no code (docs/robots.md). The shipped ones sit
+next to this module; a user's may sit in folders named by ``--robots DIR`` on the command line or
+by the ``SOTLANG_ROBOTS`` environment variable (folders separated by ``os.pathsep``), which are
+searched first, so a user's profile may stand in for a shipped one of the same name. A mission
+names its robot; it never names a file. Loading a profile needs only PyYAML, so that the language
+checker can resolve names without importing Pinocchio or MuJoCo; the kinematic model built from it
+lives in :mod:`runtime.robots.model`.
 """
 
 from __future__ import annotations
 
+import os
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
@@ -19,6 +25,7 @@ from runtime.errors import ProfileError
 
 __all__ = [
     "PROFILE_DIR",
+    "ROBOTS_ENV",
     "CameraSpec",
     "FootSpec",
     "FrameSpec",
@@ -28,10 +35,14 @@ __all__ = [
     "ServoGains",
     "ServoSpec",
     "available_robots",
+    "find_profile",
     "load_profile",
+    "load_profile_file",
+    "profile_dirs",
 ]
 
 PROFILE_DIR = Path(__file__).resolve().parent
+ROBOTS_ENV = "SOTLANG_ROBOTS"  # folders of a user's profiles, searched before PROFILE_DIR
 
 
 @dataclass(frozen=True)
@@ -93,13 +104,44 @@ class FootSpec:
 
 @dataclass(frozen=True)
 class ModelSource:
-    """Where the robot's model files come from (paths relative to the package's share folder)."""
+    """Where the robot's model files come from.
 
-    package: str
+    With ``package`` (a wheel such as example-robot-data that installs its files under
+    ``cmeel.prefix/share``), ``urdf`` and ``srdf`` are relative to that package's folder and the
+    URDF's ``package://<package>/`` URIs resolve there. Without one, they are relative to
+    ``root``, the profile's own folder (or absolute), and the URDF's relative mesh paths are
+    relative to the URDF's folder, as ROS reads them.
+    """
+
+    package: str | None
     urdf: str
     srdf: str
     posture: str
     base: str
+    root: Path  # the folder of the profile file
+
+    def _folder(self) -> Path:
+        if self.package is None:
+            return self.root
+        from runtime.robots.assets import package_share  # only when the files are read
+
+        return package_share(self.package) / self.package
+
+    def urdf_path(self) -> Path:
+        return self._folder() / self.urdf
+
+    def srdf_path(self) -> Path:
+        return self._folder() / self.srdf
+
+    def urdf_text(self) -> str:
+        """The URDF with its mesh references made absolute paths."""
+        path = self.urdf_path()
+        text = path.read_text(encoding="utf-8")
+        if self.package is None:
+            return _absolute_mesh_paths(text, path.parent)
+        from runtime.robots.assets import resolve_package_uris
+
+        return resolve_package_uris(text, self.package)
 
 
 @dataclass(frozen=True)
@@ -140,18 +182,50 @@ class RobotProfile:
     path: Path
 
 
+_RELATIVE_FILENAME = re.compile(r'filename="(?![a-z]+://)(?!/)([^"]+)"')
+
+
+def _absolute_mesh_paths(urdf: str, folder: Path) -> str:
+    """``filename="meshes/x.stl"`` -> ``filename="<folder>/meshes/x.stl"`` (URIs kept)."""
+    return _RELATIVE_FILENAME.sub(lambda m: f'filename="{(folder / m.group(1)).resolve()}"', urdf)
+
+
+def profile_dirs() -> tuple[Path, ...]:
+    """The folders searched for ``<name>.yaml``, first match wins: ``SOTLANG_ROBOTS``'s folders
+    in their order (``--robots`` prepends to it), then the shipped profiles'."""
+    user = [Path(p) for p in os.environ.get(ROBOTS_ENV, "").split(os.pathsep) if p]
+    return (*user, PROFILE_DIR)
+
+
 def available_robots() -> tuple[str, ...]:
-    """Names of the robots that have a profile, sorted."""
-    return tuple(sorted(p.stem for p in PROFILE_DIR.glob("*.yaml")))
+    """Names of the robots that have a profile in any searched folder, sorted."""
+    names = {p.stem for d in profile_dirs() if d.is_dir() for p in d.glob("*.yaml")}
+    return tuple(sorted(names))
+
+
+def find_profile(name: str) -> Path:
+    """The file of robot ``name``'s profile; :class:`ProfileError` lists the known robots."""
+    for folder in profile_dirs():
+        path = folder / f"{name}.yaml"
+        if path.is_file():
+            return path
+    known = ", ".join(available_robots()) or "none"
+    user = [str(d) for d in profile_dirs()[:-1]]
+    where = f" (searched {', '.join(user)} and the shipped profiles)" if user else ""
+    raise ProfileError(f"unknown robot {name!r}; known robots: {known}{where}")
+
+
+def load_profile(name: str) -> RobotProfile:
+    """Load the profile of robot ``name``; :class:`ProfileError` lists the known robots."""
+    return load_profile_file(find_profile(name))
 
 
 @cache
-def load_profile(name: str) -> RobotProfile:
-    """Load the profile of robot ``name``; :class:`ProfileError` lists the known robots."""
-    path = PROFILE_DIR / f"{name}.yaml"
+def load_profile_file(path: Path) -> RobotProfile:
+    """Load the profile in file ``path`` (a ``<name>.yaml`` whose ``name`` is its stem)."""
+    path = Path(path).resolve()
     if not path.is_file():
-        known = ", ".join(available_robots()) or "none"
-        raise ProfileError(f"unknown robot {name!r}; known robots: {known}")
+        raise ProfileError(f"{path}: no such profile file")
     try:
         raw = yaml.safe_load(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
@@ -163,8 +237,23 @@ def load_profile(name: str) -> RobotProfile:
 
 
 def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
+    if not isinstance(raw, dict):
+        raise ProfileError(f"{path}: a profile is a mapping of sections (name, model, ...)")
+    if raw.get("name") != path.stem:
+        raise ProfileError(
+            f"{path}: its name is {raw.get('name')!r}; a profile's name is its file's stem "
+            f"({path.stem!r}), the name a mission's robot line uses"
+        )
     m = raw["model"]
-    model = ModelSource(m["package"], m["urdf"], m["srdf"], m["posture"], m["base"])
+    package = m.get("package")
+    model = ModelSource(
+        None if package is None else str(package),
+        m["urdf"],
+        m["srdf"],
+        m["posture"],
+        m["base"],
+        path.parent,
+    )
     groups = _expand_groups(raw["joint_groups"], path)
     frames = {
         n: FrameSpec(n, f["parent"], _vec3(f["xyz"]), _vec3(f["rpy"]))

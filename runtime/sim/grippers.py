@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import mujoco
 
-from runtime.robots.assets import package_share
 from runtime.robots.profile import RobotProfile
 
 __all__ = ["MimicJoint", "add_finger_joints", "mimic_joints", "read_urdf"]
@@ -40,8 +39,7 @@ class MimicJoint:
 
 def read_urdf(profile: RobotProfile) -> ET.Element:
     """The parsed URDF of the profile's robot."""
-    share = package_share(profile.model.package)
-    return ET.parse(share / profile.model.package / profile.model.urdf).getroot()
+    return ET.parse(profile.model.urdf_path()).getroot()
 
 
 def mimic_joints(urdf: ET.Element, leader: str) -> list[MimicJoint]:

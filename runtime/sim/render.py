@@ -122,6 +122,41 @@ class OffscreenRenderer:
         mujoco.mjr_readPixels(buffer, None, rect, self._context)
         return np.flipud(buffer).copy()
 
+    def segment(self, data: mujoco.MjData, camera_id: int, width: int, height: int) -> np.ndarray:
+        """Which geom each pixel of camera ``camera_id`` shows: (height, width) int, -1 for the
+        background (MuJoCo's segmentation rendering: each geom drawn in a colour that encodes
+        its index in the scene, without lighting)."""
+        self._gl.make_current()
+        self._camera.fixedcamid = camera_id
+        mujoco.mjv_updateScene(
+            self._model,
+            data,
+            self._option,
+            None,
+            self._camera,
+            mujoco.mjtCatBit.mjCAT_ALL,
+            self._scene,
+        )
+        flags = self._scene.flags
+        flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        try:
+            rect = mujoco.MjrRect(0, 0, width, height)
+            mujoco.mjr_render(rect, self._scene, self._context)
+            rgb = np.empty((height, width, 3), np.uint8)
+            mujoco.mjr_readPixels(rgb, None, rect, self._context)
+        finally:
+            flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = False
+            flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = False
+        rgb = np.flipud(rgb).astype(np.int64)
+        segid = rgb[:, :, 0] + (rgb[:, :, 1] << 8) + (rgb[:, :, 2] << 16) - 1  # -1: background
+        geoms = np.full(self._scene.ngeom + 1, -1, dtype=np.int64)
+        for i in range(self._scene.ngeom):
+            g = self._scene.geoms[i]
+            if g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
+                geoms[i] = g.objid
+        return np.where((segid >= 0) & (segid < self._scene.ngeom), geoms[segid.clip(0)], -1)
+
     def close(self) -> None:
         """Free the OpenGL resources (the renderer cannot be used afterwards)."""
         if self._gl is not None:

@@ -49,7 +49,8 @@ def test_every_actuated_joint_has_one_servo_group():
 def test_a_joint_without_a_servo_group_is_a_profile_error(tmp_path, monkeypatch):
     raw = yaml.safe_load(load_profile("talos").path.read_text(encoding="utf-8"))
     raw["servos"]["arms"]["joints"] = ["right_arm"]  # the left arm has no servo now
+    raw["name"] = "one_armed"
     (tmp_path / "one_armed.yaml").write_text(yaml.safe_dump(raw), encoding="utf-8")
-    monkeypatch.setattr(profile, "PROFILE_DIR", tmp_path)
+    monkeypatch.setenv(profile.ROBOTS_ENV, str(tmp_path))
     with pytest.raises(ProfileError, match="without one: arm_left_1_joint"):
         load_profile("one_armed")
