@@ -6,6 +6,7 @@ import pytest
 
 import sotlang
 from runtime.errors import MissingDependencyError
+from runtime.robots import assets
 from sotlang import kinematic_tree
 from sotlang.diagnostics import Diagnostic
 
@@ -152,7 +153,7 @@ def test_without_the_robot_model_files_there_is_no_hint_and_no_failure(
         raise MissingDependencyError(f"{package} is not installed")
 
     kinematic_tree._parents.cache_clear()
-    monkeypatch.setattr(kinematic_tree, "package_share", missing)
+    monkeypatch.setattr(assets, "package_share", missing)  # what the profile's model reads
     try:
         (d,) = lint("task t = posture(head, 0 deg) gain 1 /s\nstack t\n")
         assert d.code == "E303" and helps(d) == []
