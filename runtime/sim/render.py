@@ -101,15 +101,7 @@ class OffscreenRenderer:
         groups[COLLISION_GROUP] = not style.detailed
         groups[HIDDEN_GROUP] = False
         groups[PERSON_GROUP] = style.person
-        mujoco.mjv_updateScene(
-            self._model,
-            data,
-            self._option,
-            None,
-            self._camera,
-            mujoco.mjtCatBit.mjCAT_ALL,
-            self._scene,
-        )
+        self._update_scene(data)
         flags = self._scene.flags
         flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = style.skybox
         flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = style.reflection
@@ -128,15 +120,7 @@ class OffscreenRenderer:
         its index in the scene, without lighting)."""
         self._gl.make_current()
         self._camera.fixedcamid = camera_id
-        mujoco.mjv_updateScene(
-            self._model,
-            data,
-            self._option,
-            None,
-            self._camera,
-            mujoco.mjtCatBit.mjCAT_ALL,
-            self._scene,
-        )
+        self._update_scene(data)
         flags = self._scene.flags
         flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
         flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
@@ -156,6 +140,18 @@ class OffscreenRenderer:
             if g.objtype == mujoco.mjtObj.mjOBJ_GEOM:
                 geoms[i] = g.objid
         return np.where((segid >= 0) & (segid < self._scene.ngeom), geoms[segid.clip(0)], -1)
+
+    def _update_scene(self, data: mujoco.MjData) -> None:
+        """The scene of ``data`` seen from the current camera, with the current options."""
+        mujoco.mjv_updateScene(
+            self._model,
+            data,
+            self._option,
+            None,
+            self._camera,
+            mujoco.mjtCatBit.mjCAT_ALL,
+            self._scene,
+        )
 
     def close(self) -> None:
         """Free the OpenGL resources (the renderer cannot be used afterwards)."""
