@@ -81,8 +81,7 @@ def _robots(args: argparse.Namespace) -> int:
             continue
         summary = (
             f"{len(p.joint_groups['controlled'])} controlled joints, "
-            f"{len(p.cameras)} camera{'s' if len(p.cameras) != 1 else ''} "
-            f"({', '.join(p.cameras) or 'none'}), "
+            f"{_count(len(p.cameras), 'camera')} ({', '.join(p.cameras) or 'none'}), "
             f"grippers {', '.join(p.grippers) or 'none'}"
         )
         rows.append((name, _where(path), f"{_first_sentence(p.description)}; {summary}"))
@@ -176,7 +175,7 @@ def _urdf_names(profile: RobotProfile, report: _Report) -> dict[str, set[str]] |
         report.bad(f"URDF of {profile.name}: {exc}")
         return None
     srdf = profile.model.srdf_path()
-    if not srdf.is_file():
+    if srdf is not None and not srdf.is_file():
         report.bad(f"SRDF {srdf}: no such file")
     links = {e.get("name", "") for e in root.findall("link")}  # not a transmission's joints
     joints = {e.get("name", ""): e.get("type", "fixed") for e in root.findall("joint")}
@@ -193,6 +192,8 @@ def _names(profile: RobotProfile, urdf: dict[str, set[str]], report: _Report) ->
     wanted += [("link", f"frame {f.name}'s parent", f.parent) for f in profile.frames.values()]
     wanted += [("link", f"camera {c.name}'s parent", c.parent) for c in profile.cameras.values()]
     wanted += [("joint", f"gripper {g.name}'s joint", g.joint) for g in profile.grippers.values()]
+    if not isinstance(profile.model.posture, str):
+        wanted += [("joint", "model.posture", j) for j in profile.model.posture]
     places: dict[tuple[str, str], list[str]] = {}
     for kind, where, name in wanted:
         if name not in urdf[kind]:
@@ -209,11 +210,17 @@ def _names(profile: RobotProfile, urdf: dict[str, set[str]], report: _Report) ->
             missing += 1
             report.bad(f"foot {foot.side}: frame {foot.frame!r} is not one of the profile's")
     if not missing:
-        report.ok(
-            f"every name is in the URDF: {len(profile.joint_groups)} joint groups, "
-            f"{len(profile.frames)} frames, {len(profile.cameras)} cameras, "
-            f"{len(profile.grippers)} grippers"
+        counts = (
+            _count(len(profile.joint_groups), "joint group"),
+            _count(len(profile.frames), "frame"),
+            _count(len(profile.cameras), "camera"),
+            _count(len(profile.grippers), "gripper"),
         )
+        report.ok(f"every name is in the URDF: {', '.join(counts)}")
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _did_you_mean(name: str, choices: Iterable[str]) -> str:
@@ -230,10 +237,15 @@ def _pinocchio(profile: RobotProfile, report: _Report) -> Any:
         report.bad(f"Pinocchio model: {type(exc).__name__}: {exc}")
         return None
     m = robot.model
+    posture = profile.model.posture
+    start = (
+        f"posture {posture!r} from the SRDF"
+        if isinstance(posture, str)
+        else f"the profile's posture ({len(posture)} joints given)"
+    )
     report.ok(
-        f"Pinocchio model: nq {m.nq}, nv {m.nv}, {m.njoints - 1} joints, posture "
-        f"{profile.model.posture!r} from the SRDF, {len(profile.frames) + len(profile.cameras)} "
-        f"frames added"
+        f"Pinocchio model: nq {m.nq}, nv {m.nv}, {m.njoints - 1} joints, {start}, "
+        f"{len(profile.frames) + len(profile.cameras)} frames added"
     )
     return robot
 

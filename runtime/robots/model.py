@@ -108,19 +108,43 @@ def load_robot(name: str = "talos") -> RobotModel:
 
 def build_robot(profile: RobotProfile) -> RobotModel:
     """Build the Pinocchio model a profile describes (free-flyer base, its frames added)."""
-    srdf_path = profile.model.srdf_path()
-    urdf_text = profile.model.urdf_text()
-    model = pin.buildModelFromXML(urdf_text, pin.JointModelFreeFlyer())
-    pin.loadReferenceConfigurations(model, str(srdf_path), False)
-    if profile.model.posture not in model.referenceConfigurations:
-        raise ProfileError(
-            f"{srdf_path} has no posture {profile.model.posture!r}; "
-            f"it has: {', '.join(k for k in model.referenceConfigurations)}"
-        )
-    q_ref = np.array(model.referenceConfigurations[profile.model.posture], dtype=float)
+    model = pin.buildModelFromXML(profile.model.urdf_text(), pin.JointModelFreeFlyer())
+    q_ref = _posture(model, profile)
     for spec in (*profile.frames.values(), *(c.as_frame() for c in profile.cameras.values())):
         _add_frame(model, spec)
     return RobotModel(profile, model, q_ref)
+
+
+def _posture(model: pin.Model, profile: RobotProfile) -> np.ndarray:
+    """The configuration (nq,) runs start in: the SRDF's named posture, or the profile's joint
+    positions (the others at 0, or at the nearer limit when 0 is outside it), the base at the
+    origin."""
+    posture, srdf = profile.model.posture, profile.model.srdf_path()
+    if isinstance(posture, str):
+        assert srdf is not None  # the profile's loader refuses a named posture without an SRDF
+        pin.loadReferenceConfigurations(model, str(srdf), False)
+        if posture not in model.referenceConfigurations:
+            raise ProfileError(
+                f"{srdf} has no posture {posture!r}; "
+                f"it has: {', '.join(k for k in model.referenceConfigurations)}"
+            )
+        return np.array(model.referenceConfigurations[posture], dtype=float)
+    q = pin.neutral(model)
+    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+    q[7:] = np.clip(q[7:], lo[7:], hi[7:])
+    for joint, value in posture.items():
+        if not model.existJointName(joint) or model.joints[model.getJointId(joint)].nq != 1:
+            raise ProfileError(
+                f"{profile.path}: model.posture names {joint!r}, not a 1-DoF joint of the URDF"
+            )
+        i = model.joints[model.getJointId(joint)].idx_q
+        if not lo[i] - 1e-9 <= value <= hi[i] + 1e-9:
+            raise ProfileError(
+                f"{profile.path}: model.posture puts {joint} at {value:g} rad, outside its "
+                f"limits [{lo[i]:g}, {hi[i]:g}]"
+            )
+        q[i] = value
+    return q
 
 
 def _add_frame(model: pin.Model, spec: FrameSpec) -> None:

@@ -111,12 +111,16 @@ class ModelSource:
     URDF's ``package://<package>/`` URIs resolve there. Without one, they are relative to
     ``root``, the profile's own folder (or absolute), and the URDF's relative mesh paths are
     relative to the URDF's folder, as ROS reads them.
+
+    ``posture`` is where a run starts: the name of one of the SRDF's reference configurations,
+    or, for a robot that ships no SRDF (``srdf`` None), the joint positions themselves
+    (joint -> rad; a joint not given is at 0, or at the nearer limit when 0 is outside them).
     """
 
     package: str | None
     urdf: str
-    srdf: str
-    posture: str
+    srdf: str | None
+    posture: str | Mapping[str, float]
     base: str
     root: Path  # the folder of the profile file
 
@@ -130,8 +134,8 @@ class ModelSource:
     def urdf_path(self) -> Path:
         return self._folder() / self.urdf
 
-    def srdf_path(self) -> Path:
-        return self._folder() / self.srdf
+    def srdf_path(self) -> Path | None:
+        return None if self.srdf is None else self._folder() / self.srdf
 
     def urdf_text(self) -> str:
         """The URDF with its mesh references made absolute paths."""
@@ -245,12 +249,19 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
             f"({path.stem!r}), the name a mission's robot line uses"
         )
     m = raw["model"]
-    package = m.get("package")
+    package, srdf, posture = m.get("package"), m.get("srdf"), m["posture"]
+    if isinstance(posture, Mapping):
+        posture = {str(j): float(v) for j, v in posture.items()}
+    elif srdf is None:
+        raise ProfileError(
+            f"{path}: model.posture {posture!r} names a posture of the SRDF, but model.srdf is "
+            "not given; give the SRDF, or the posture's joint positions (joint: rad)"
+        )
     model = ModelSource(
         None if package is None else str(package),
         m["urdf"],
-        m["srdf"],
-        m["posture"],
+        None if srdf is None else str(srdf),
+        posture if isinstance(posture, Mapping) else str(posture),
         m["base"],
         path.parent,
     )

@@ -5,12 +5,13 @@ import copy
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
 from runtime.errors import ProfileError
 from runtime.robots import profile as profiles
-from runtime.robots.profile import ROBOTS_ENV, available_robots, load_profile
+from runtime.robots.profile import ROBOTS_ENV, available_robots, load_profile, load_profile_file
 from sotlang.cli import main
 
 TALOS = yaml.safe_load(load_profile("talos").path.read_text(encoding="utf-8"))
@@ -145,3 +146,38 @@ def test_robot_check_sees_a_camera_that_looks_at_the_robot(tmp_path, capsys):
 def test_robot_check_of_no_such_robot_is_misuse(capsys):
     assert main(["robot", "check", "hrp9"]) == 2
     assert "unknown robot 'hrp9'" in capsys.readouterr().err
+
+
+def test_a_robot_without_an_srdf_gives_its_posture_joint_by_joint(tmp_path):
+    from runtime.robots.model import build_robot
+
+    def inline(raw):
+        del raw["model"]["srdf"]
+        raw["model"]["posture"] = {"leg_left_4_joint": 0.5, "arm_right_4_joint": -1.0}
+
+    robot = build_robot(load_profile_file(write_profile(tmp_path, "nosrdf", inline)))
+    q = robot.q_reference
+    assert q[robot.joint("leg_left_4_joint").idx_q] == 0.5
+    assert q[robot.joint("arm_right_4_joint").idx_q] == -1.0
+    lo, hi = robot.model.lowerPositionLimit, robot.model.upperPositionLimit
+    assert np.all((lo[7:] <= q[7:]) & (q[7:] <= hi[7:]))  # a joint whose range excludes 0 too
+
+
+@pytest.mark.parametrize(
+    ("posture", "srdf", "message"),
+    [
+        ({"knee": 0.5}, False, "model.posture names 'knee', not a 1-DoF joint of the URDF"),
+        ({"leg_left_4_joint": 9.0}, False, "puts leg_left_4_joint at 9 rad, outside its limits"),
+        ("half_sitting", False, "names a posture of the SRDF, but model.srdf is not given"),
+    ],
+)
+def test_a_posture_that_cannot_be_is_a_profile_error(tmp_path, posture, srdf, message):
+    from runtime.robots.model import build_robot
+
+    def inline(raw):
+        if not srdf:
+            del raw["model"]["srdf"]
+        raw["model"]["posture"] = posture
+
+    with pytest.raises(ProfileError, match=re.escape(message)):
+        build_robot(load_profile_file(write_profile(tmp_path, "bad", inline)))
