@@ -302,8 +302,6 @@ def _cameras(profile: RobotProfile, robot: Any, out: Path | None, report: _Repor
         return
     if len(profile.cameras) < 2:
         report.note("one camera: the camera perception needs two (E705); use perception oracle")
-    if "left" not in profile.cameras:
-        report.note("no camera named 'left': the video's inset and the key frames use it")
     try:
         from runtime.sim.camera_check import render_cameras
 

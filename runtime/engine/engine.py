@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from runtime.engine.frames import (
-    KEY_VIEWS,
     REPORTS_BACKLOG,
+    key_views,
     occlude,
     write_key_frames,
     write_video_frame,
@@ -95,8 +95,10 @@ class Engine:
             )
         self._next_camera = 0.0
         self._next_video = 0.0
-        self._last_left: np.ndarray | None = None  # the left image of the last frame delivered
-        self._left_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
+        self._inset = plan.cameras[0]  # the video's inset and the key frames' robot camera
+        self._key_views = key_views(self._inset)
+        self._last_inset: np.ndarray | None = None  # its image of the last frame delivered
+        self._inset_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
         self._delivered = -np.inf  # capture time of the last frame delivered
         self.pixels: dict[str, np.ndarray] = {}  # channel -> image point, of frames delivered now
         threads = options.vision_thread
@@ -109,7 +111,7 @@ class Engine:
         if self._cameras is not None:
             self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
         if self._reports is not None:
-            self._reports.start(KEY_VIEWS)
+            self._reports.start(self._key_views)
         self._log_row = LogRow(self)  # the log's channels, named once
         # (gripper, its frame, object, key of grippers_held): _observe_grasps's loop, made once
         self._grasp_pairs = tuple(
@@ -194,9 +196,9 @@ class Engine:
         delivered = perception.last_delivered()
         if delivered is not None and delivered > self._delivered:
             self._delivered = delivered
-            self._last_left = self._left_images.pop(delivered, self._last_left)
-            for old in [k for k in list(self._left_images) if k < delivered]:
-                del self._left_images[old]
+            self._last_inset = self._inset_images.pop(delivered, self._last_inset)
+            for old in [k for k in list(self._inset_images) if k < delivered]:
+                del self._inset_images[old]
             self.pixels = {
                 ch.pixel(cam, name): pixels.get(cam, NAN2)
                 for name, pixels in perception.pixels().items()
@@ -223,8 +225,8 @@ class Engine:
             if hidden:
                 views = [occlude(view, self.plan.objects, truth) for view in views]
             for view in views:
-                if view.name == "left" and view.image is not None:
-                    self._left_images[t] = view.image  # the video's inset, once delivered
+                if view.name == self._inset and view.image is not None:
+                    self._inset_images[t] = view.image  # the video's inset, once delivered
             return views
 
         perception.observe(t, make_views, truth, hidden, executor=self._cameras)
@@ -358,20 +360,20 @@ class Engine:
                 )
 
     def _video(self, t: float) -> None:
-        """A video frame, due at ``video_fps``: the external view with the left image the
-        filter last received as the inset (rendered now when perception renders none).
+        """A video frame, due at ``video_fps``: the external view with the inset camera's image
+        the filter last received as the inset (rendered now when perception renders none).
         With a video worker, both are rendered from a snapshot and written there, in order."""
         if not self.options.video or t + 1e-9 < self._next_video:
             return
         self._next_video += 1.0 / self.options.video_fps
-        inset = self._last_left
+        inset = self._last_inset
         if self._reports is None:
-            left = inset if inset is not None else self.sim.render("left")
-            self.on_video(self.sim.render_external(), left)
+            image = inset if inset is not None else self.sim.render(self._inset)
+            self.on_video(self.sim.render_external(), image)
             return
         self._reports.throttle(REPORTS_BACKLOG)
-        images = self._reports.grab(("external",) if inset is not None else KEY_VIEWS)
-        self._reports.submit(write_video_frame, self.on_video, images, inset)
+        images = self._reports.grab(("external",) if inset is not None else self._key_views)
+        self._reports.submit(write_video_frame, self.on_video, images, inset, self._inset)
 
     def close(self) -> None:
         """Close the viewer window and the camera worker, if any (the run directory is the
@@ -395,11 +397,12 @@ class Engine:
             self.on_frames(label, self.key_images())
             return
         self._reports.throttle(REPORTS_BACKLOG)
-        self._reports.submit(write_key_frames, self.on_frames, label, self._reports.grab(KEY_VIEWS))
+        grabbed = self._reports.grab(self._key_views)
+        self._reports.submit(write_key_frames, self.on_frames, label, grabbed)
 
     def key_images(self) -> dict[str, np.ndarray]:
-        """The external view and the left camera's image now (paper Figs. 6–7)."""
-        return {"external": self.sim.render_external(), "left": self.sim.render("left")}
+        """The external view and the inset camera's image now (paper Figs. 6–7)."""
+        return {"external": self.sim.render_external(), self._inset: self.sim.render(self._inset)}
 
     def _judge(self, effects: RuleEffects) -> None:
         if effects.outcome is not None:

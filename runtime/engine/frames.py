@@ -14,10 +14,15 @@ import numpy as np
 from runtime.engine.plan import ObjectPlan
 from runtime.perception.pinhole import CameraView
 
-__all__ = ["KEY_VIEWS", "REPORTS_BACKLOG", "occlude", "write_key_frames", "write_video_frame"]
+__all__ = ["REPORTS_BACKLOG", "key_views", "occlude", "write_key_frames", "write_video_frame"]
 
-KEY_VIEWS = ("external", "left")  # the key frames' views; the video's without an inset
 REPORTS_BACKLOG = 4  # frames waiting in the reports worker, at most (each holds a snapshot)
+
+
+def key_views(inset: str) -> tuple[str, str]:
+    """The key frames' views: the external one and camera ``inset``, the first of the mission's
+    perception (Talos's ``left``), which is also the video's inset."""
+    return ("external", inset)
 
 
 def write_key_frames(
@@ -33,10 +38,12 @@ def write_video_frame(
     write: Callable[[np.ndarray, np.ndarray | None], None],
     images: Callable[[], dict[str, np.ndarray]],
     inset: np.ndarray | None,
+    camera: str,
 ) -> None:
-    """Render a grabbed video frame and write it (in the reports worker's thread)."""
+    """Render a grabbed video frame and write it (in the reports worker's thread); the inset is
+    ``camera``'s image rendered with it when none was delivered."""
     rendered = images()
-    write(rendered["external"], inset if inset is not None else rendered["left"])
+    write(rendered["external"], inset if inset is not None else rendered[camera])
 
 
 def occlude(

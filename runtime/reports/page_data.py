@@ -121,8 +121,8 @@ class _Builder:
 def _image(b: _Builder, views: Sequence[ImageView] | None) -> list[dict[str, Any]]:
     log = b.log
     if views is None:
-        name = _first(log, "pixel/left/")
-        title = f"{ch.parse(name)[2]} in the left image"
+        name = _first(log, "pixel/")  # the first camera's first object
+        title = f"{ch.parse(name)[2]} in the {ch.parse(name)[1]} image"
     else:
         if not views:
             raise _Skip("the mission has no centring task")

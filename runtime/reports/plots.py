@@ -150,11 +150,12 @@ def plot_image(
     log: Log, events: Events, fig: Any, views: Sequence[ImageView] | None = None
 ) -> None:
     """The object in the image (paper Fig. 3). ``views``: the mission's centring tasks (their
-    object and camera); None, for a log without a plan: the first object in the left image."""
+    object and camera); None, for a log without a plan: the first object in the first camera's
+    image."""
     _need(log, "t")
     if views is None:
-        name = _first(log, "pixel/left/")
-        title = f"{ch.parse(name)[2]} in the left image"
+        name = _first(log, "pixel/")  # the first camera's first object
+        title = f"{ch.parse(name)[2]} in the {ch.parse(name)[1]} image"
     else:
         view = image_view(log, views)
         name = ch.pixel(view.camera, view.object)

@@ -1,4 +1,4 @@
-"""The run's video: the external view with the left camera's image inset (DESIGN.md §5.3).
+"""The run's video: the external view with a robot camera's image inset (DESIGN.md §5.3).
 
 Encoded by OpenCV's bundled FFmpeg as MPEG-4 Part 2 (``mp4v``), the codec available without a
 system FFmpeg; frames are RGB ``(H, W, 3) uint8`` as MuJoCo renders them.

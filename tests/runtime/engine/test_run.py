@@ -199,3 +199,41 @@ def test_a_rule_s_end_is_not_the_time_limit_s_and_the_times_add_up(finished):
     parts = summary["setup_s"] + summary["loop_s"] + summary["record_s"]
     assert summary["wall_time_s"] == pytest.approx(parts)
     assert summary["real_time_factor"] == pytest.approx(summary["sim_time_s"] / summary["loop_s"])
+
+
+@pytest.mark.parametrize("threaded", [True, False])
+def test_the_inset_and_the_key_frames_follow_the_missions_first_camera(tmp_path, threaded):
+    """A mission whose perception names ``right`` first: the key frames and the video's inset
+    are the right camera's, not a camera called ``left`` (a robot may have none)."""
+    import dataclasses
+
+    import cv2
+
+    from runtime.reports.video import compose_inset
+
+    insets = {}
+    for first in ("right", "left"):
+        other = "left" if first == "right" else "right"
+        plan = dataclasses.replace(look_plan(), cameras=(first, other))
+        out = tmp_path / first
+        options = RunOptions(
+            out=out,
+            mode="kinematic",
+            perception="camera",
+            plots=False,
+            video_fps=10.0,
+            max_time=0.3,
+            vision_thread=threaded,
+        )
+        run_mission(plan, options)
+        frames = sorted(p.name for p in (out / "frames").glob("*.png"))
+        assert f"t000.00s_start_{first}.png" in frames
+        assert not any(f.endswith(f"_{other}.png") for f in frames)
+        key = cv2.imread(str(out / "frames" / f"t000.00s_start_{first}.png"))
+        insets[first] = (key, _video_frames(out / "video.mp4")[0])
+    for first, (key, video) in insets.items():
+        other_key = insets["left" if first == "right" else "right"][0]
+        mine = compose_inset(video, key).astype(float)
+        theirs = compose_inset(video, other_key).astype(float)
+        # the video frame's inset is nearer its own camera's image than the other camera's
+        assert np.abs(mine - video).mean() < np.abs(theirs - video).mean()

@@ -86,7 +86,7 @@ def test_a_log_without_channels_leaves_panels_out_with_the_reason() -> None:
         del log[name]
     data = page_data(log, [])
     assert data["skipped"] == {
-        "image": "the log has no pixel/left/* channel",
+        "image": "the log has no pixel/* channel",
         "joints": "the log has no qdot",
         "zmp": "the log has no zmp",
     }

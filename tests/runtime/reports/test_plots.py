@@ -48,8 +48,24 @@ def test_missing_channels_skip_with_a_reason(tmp_path):
     del log["pixel/left/ball"]
     written, skipped = write_plots(log, [], tmp_path)
     assert "zmp_com.png" in skipped and "zmp" in skipped["zmp_com.png"]
-    assert "pixel/left/" in skipped["image.png"]
+    assert "the log has no pixel/* channel" in skipped["image.png"]
     assert len(written) == len(FIGURES) - 2
+
+
+def test_without_a_plan_the_image_figure_takes_the_first_cameras_object():
+    """A robot with no camera called left (G1's rgb): its first pixel channel is drawn."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    log = synthetic_log()
+    log["pixel/rgb/ball"] = log.pop("pixel/left/ball")
+    log["pixel_estimate/rgb/ball"] = log.pop("pixel_estimate/left/ball")
+    fig = plt.figure()
+    plot_image(log, [], fig, None)
+    assert fig.axes[0].get_title() == "ball in the rgb image (paper Fig. 3)"
+    plt.close(fig)
 
 
 def _two_views_log(n=400):
