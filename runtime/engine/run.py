@@ -213,6 +213,7 @@ def _static_channels(recorder: Recorder, engine: Engine) -> None:
         if set(joints) <= set(engine.c.controlled):
             cols = [engine.c.controlled.index(j) for j in joints]
             log.set_static(f"group/{group}", np.array(cols, dtype=np.int64))
+    log.set_static("figure/joint_velocities", list(engine.robot.profile.figure_groups))
 
 
 def _summary(

@@ -7,7 +7,7 @@ channels and shapes them, as :mod:`runtime.reports.plots` does for the PNG figur
 - ``image``, ``image_rate`` — the centring task's object in its camera's image, filtered and
   measured (px), and the filtered point's rate (px/s) (Fig. 3);
 - ``gripper``, ``gripper_rate`` — the object in the gripper frame (m, m/s) (Fig. 4);
-- ``joints`` — chest, head and right-arm joint velocities (rad/s) (Fig. 5);
+- ``joints`` — the velocities (rad/s) of the profile's figure groups (Fig. 5);
 - ``zmp_x``, ``zmp_y``, ``zmp_top`` — ZMP reference, measured ZMP and CoM over time (m), and
   from above.
 
@@ -28,7 +28,7 @@ import numpy as np
 
 from runtime.io.events import jsonable
 from runtime.reports import channels as ch
-from runtime.reports.plots import ImageView, image_view
+from runtime.reports.plots import ImageView, figure_joints, image_view
 
 __all__ = ["DIGITS", "MAX_EVENTS", "MAX_POINTS", "page_data", "rounded", "stacks_over_time"]
 
@@ -175,14 +175,14 @@ def _gripper(b: _Builder) -> list[dict[str, Any]]:
 def _joints(b: _Builder) -> list[dict[str, Any]]:
     _need(b.log, "qdot", "controlled_joints")
     qdot = np.asarray(b.log["qdot"], float)
-    names = [str(n) for n in b.log["controlled_joints"]]
-    shown = [(i, n) for i, n in enumerate(names) if n.startswith(("torso", "head", "arm_right"))]
-    if not shown:
-        raise _Skip("no chest, head or right-arm joints among the controlled joints")
+    try:
+        shown, title = figure_joints(b.log)
+    except ValueError as exc:
+        raise _Skip(str(exc)) from None
     return [
         b.lines(
             "joints",
-            "Joint velocities: chest, head, right arm (paper Fig. 5)",
+            title,
             "rad/s",
             [(n.removesuffix("_joint"), qdot[:, i]) for i, n in shown],
         )

@@ -5,7 +5,8 @@
 - ``image.png`` — the centring task's object in its camera's image, pixels and pixel velocity
   (Fig. 3): with several centring tasks, the one longest in the stack (:func:`image_view`);
 - ``gripper.png`` — the object in the gripper frame, position and velocity (Fig. 4);
-- ``joint_velocities.png`` — chest, head and arm joint velocities (Fig. 5);
+- ``joint_velocities.png`` — the velocities of the joint groups the robot's profile names for
+  it (Fig. 5: Talos's chest, head, right arm);
 - ``zmp_com.png`` — ZMP reference, measured ZMP and CoM, over time and from above.
 
 Each figure is a function of the log; one that lacks its channels is skipped with a reason.
@@ -26,7 +27,15 @@ import numpy as np
 
 from runtime.reports import channels as ch
 
-__all__ = ["FIGURES", "MARGINS", "ImageView", "centring_views", "image_view", "write_plots"]
+__all__ = [
+    "FIGURES",
+    "MARGINS",
+    "ImageView",
+    "centring_views",
+    "figure_joints",
+    "image_view",
+    "write_plots",
+]
 
 Log = Mapping[str, np.ndarray]
 Events = list[dict[str, Any]]
@@ -195,19 +204,39 @@ def plot_gripper(log: Log, events: Events, fig: Any) -> None:
     _mark_events(ax1, events)
 
 
+def figure_joints(log: Log) -> tuple[list[tuple[int, str]], str]:
+    """The joints of the joint-velocity figure (paper Fig. 5): (column of ``qdot``, name) of
+    the robot profile's ``figures.joint_velocities`` groups, and the figure's title. A log
+    written before the profile said (no ``figure/joint_velocities``) shows Talos's chest, head
+    and right arm, by their names. ValueError when none of them is in the log."""
+    names = [str(n) for n in log["controlled_joints"]]
+    if "figure/joint_velocities" not in log:
+        prefixes = ("torso", "head", "arm_right")
+        shown = [(i, n) for i, n in enumerate(names) if n.startswith(prefixes)]
+        label = "chest, head, right arm"
+    else:
+        groups = [str(g) for g in log["figure/joint_velocities"]]
+        cols = [int(c) for g in groups if f"group/{g}" in log for c in log[f"group/{g}"]]
+        shown = [(c, names[c]) for c in dict.fromkeys(cols)]
+        label = ", ".join(groups)
+    if not shown:
+        raise ValueError(f"no {label} joints among the controlled joints")
+    return shown, f"Joint velocities: {label} (paper Fig. 5)"
+
+
 def plot_joint_velocities(log: Log, events: Events, fig: Any) -> None:
     _need(log, "t", "qdot", "controlled_joints")
     t, qdot = log["t"], np.asarray(log["qdot"], float)
-    names = [str(n) for n in log["controlled_joints"]]
-    shown = [(i, n) for i, n in enumerate(names) if n.startswith(("torso", "head", "arm_right"))]
-    if not shown:
-        raise _Skip("no chest, head or right-arm joints among the controlled joints")
+    try:
+        shown, title = figure_joints(log)
+    except ValueError as exc:
+        raise _Skip(str(exc)) from None
     ax = fig.add_subplot(1, 1, 1)
     for i, n in shown:
         ax.plot(t, qdot[:, i], lw=0.8, label=n.removesuffix("_joint"))
     ax.set_ylabel("rad/s")
     ax.set_xlabel("time (s)")
-    ax.set_title("Joint velocities: chest, head, right arm (paper Fig. 5)")
+    ax.set_title(title)
     ax.legend(fontsize=6, ncol=4)
     _mark_events(ax, events)
 

@@ -184,6 +184,9 @@ class RobotProfile:
     feet: Mapping[str, FootSpec]
     servos: Mapping[str, ServoSpec]  # servo group -> joints and gains, in actuator order
     path: Path
+    #: The joint groups the reports draw in the joint-velocity figure (the paper's Fig. 5:
+    #: chest, head, right arm on Talos); default: every controlled joint.
+    figure_groups: tuple[str, ...] = ("controlled",)
 
 
 _RELATIVE_FILENAME = re.compile(r'filename="(?![a-z]+://)(?!/)([^"]+)"')
@@ -294,6 +297,13 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         if g.frame not in frames:
             raise ProfileError(f"{path}: gripper {g.name!r} names unknown frame {g.frame!r}")
     servos = _servos(raw["servos"], groups, grippers, path)
+    figure = tuple(raw.get("figures", {}).get("joint_velocities", ("controlled",)))
+    for g in figure:
+        if g not in groups or not set(groups[g]) <= set(groups["controlled"]):
+            raise ProfileError(
+                f"{path}: figures.joint_velocities names {g!r}, not a joint group of "
+                "controlled joints"
+            )
     return RobotProfile(
         raw["name"],
         str(raw.get("description", "")).strip(),
@@ -305,6 +315,7 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         feet,
         servos,
         path,
+        figure,
     )
 
 

@@ -108,6 +108,11 @@ feet:                                  # sole frames and contact boxes (metres)
 # joints' subtree (not the legs: a stance leg carries the robot, which g(q) of its own links
 # does not know). The legs are stiff (0.005 rad: 60 000 N·m/rad at the 300 N·m knee) so that
 # the balance stabiliser's corrections are followed.
+# The joint-velocity figure of the run's page and plots/joint_velocities.png: the paper's Fig. 5
+# (chest, head and the arm that grasps).
+figures:
+  joint_velocities: [torso, neck, right_arm]
+
 servos:
   legs:     {joints: [legs], saturation: 0.005, damping_ratio: 1.0, armature: 0.10,
              integral_rate: 0.0, integral_limit: 0.0}

@@ -181,3 +181,12 @@ def test_a_posture_that_cannot_be_is_a_profile_error(tmp_path, posture, srdf, me
 
     with pytest.raises(ProfileError, match=re.escape(message)):
         build_robot(load_profile_file(write_profile(tmp_path, "bad", inline)))
+
+
+def test_the_figures_groups_are_groups_of_controlled_joints(tmp_path):
+    def figure(raw):
+        raw["figures"] = {"joint_velocities": ["torso", "right_hand"]}
+
+    with pytest.raises(ProfileError, match=r"figures\.joint_velocities names 'right_hand'"):
+        load_profile_file(write_profile(tmp_path, "fig", figure))
+    assert load_profile("talos").figure_groups == ("torso", "neck", "right_arm")

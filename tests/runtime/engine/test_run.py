@@ -51,6 +51,7 @@ def test_log_channels(finished):
     summary, out = finished
     log = np.load(out / "log.npz")
     n = summary["ticks"]
+    assert list(log["figure/joint_velocities"]) == ["torso", "neck", "right_arm"]  # Talos's
     for name, shape in {
         "t": (n,),
         "q": (n, 39),

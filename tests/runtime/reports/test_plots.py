@@ -1,6 +1,7 @@
 """Every figure draws from a complete log, and one without its channels is skipped, not fatal."""
 
 import numpy as np
+import pytest
 
 from runtime.reports.plots import (
     FIGURES,
@@ -66,6 +67,28 @@ def test_without_a_plan_the_image_figure_takes_the_first_cameras_object():
     plot_image(log, [], fig, None)
     assert fig.axes[0].get_title() == "ball in the rgb image (paper Fig. 3)"
     plt.close(fig)
+
+
+def test_the_joint_velocity_figure_draws_the_profiles_groups():
+    """The groups the log says (the profile's ``figures.joint_velocities``), whatever the joints'
+    names; a log from before the profile said keeps Talos's chest, head and right arm."""
+    from runtime.reports.plots import figure_joints
+
+    log = synthetic_log()
+    assert figure_joints(log) == (
+        [(1, "torso_1_joint"), (2, "head_1_joint"), (3, "arm_right_1_joint")],
+        "Joint velocities: chest, head, right arm (paper Fig. 5)",
+    )
+    log["controlled_joints"] = np.array(["hip", "waist_yaw", "wrist", "elbow"])
+    log["figure/joint_velocities"] = np.array(["waist", "arm"])
+    log["group/waist"], log["group/arm"] = np.array([1]), np.array([3, 2])
+    assert figure_joints(log) == (
+        [(1, "waist_yaw"), (3, "elbow"), (2, "wrist")],
+        "Joint velocities: waist, arm (paper Fig. 5)",
+    )
+    log["figure/joint_velocities"] = np.array(["legs"])  # a group the log does not have
+    with pytest.raises(ValueError, match="no legs joints among the controlled joints"):
+        figure_joints(log)
 
 
 def _two_views_log(n=400):
