@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from runtime.errors import ProfileError
+from runtime.reports.printable import printable
 from runtime.robots.profile import (
     PROFILE_DIR,
     RobotProfile,
@@ -87,8 +88,8 @@ def _robots(args: argparse.Namespace) -> int:
         rows.append((name, _where(path), f"{_first_sentence(p.description)}; {summary}"))
     width = max(len(r[0]) for r in rows)
     for name, where, text in rows:
-        print(f"{name:<{width}}  {text}")
-        print(f"{'':<{width}}  {where}")
+        print(f"{name:<{width}}  {printable(text)}")
+        print(f"{'':<{width}}  {printable(where)}")
     return 0
 
 
@@ -111,14 +112,14 @@ class _Report:
         self.problems = 0
 
     def ok(self, what: str) -> None:
-        print(f"  ok    {what}")
+        print(f"  ok    {printable(what)}")
 
     def bad(self, what: str) -> None:
         self.problems += 1
-        print(f"  FAIL  {what}")
+        print(f"  FAIL  {printable(what)}")
 
     def note(self, what: str) -> None:
-        print(f"  note  {what}")
+        print(f"  note  {printable(what)}")
 
 
 def _check(args: argparse.Namespace) -> int:
@@ -126,12 +127,12 @@ def _check(args: argparse.Namespace) -> int:
     try:
         path = Path(target) if target.endswith((".yaml", ".yml")) else find_profile(target)
     except ProfileError as exc:
-        print(f"sotlang robot check: {exc}", file=sys.stderr)
+        print(f"sotlang robot check: {printable(str(exc))}", file=sys.stderr)
         return 2
     if not path.is_file():
-        print(f"sotlang robot check: {path}: no such file", file=sys.stderr)
+        print(f"sotlang robot check: {printable(str(path))}: no such file", file=sys.stderr)
         return 2
-    print(f"robot profile {path}")
+    print(f"robot profile {printable(str(path))}")
     report = _Report()
     try:
         profile = load_profile_file(path.resolve())

@@ -239,8 +239,15 @@ def load_profile_file(path: Path) -> RobotProfile:
         raise ProfileError(f"{path}: not valid YAML: {exc}") from exc
     try:
         return _build(raw, path)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ProfileError(f"{path}: malformed profile: {exc!r}") from exc
+    except KeyError as exc:
+        raise ProfileError(
+            f"{path}: malformed profile: no {exc.args[0]!r} where one is needed "
+            "(docs/robots.md lists each section's fields)"
+        ) from exc
+    except (AttributeError, TypeError, ValueError) as exc:  # a section of a wrong shape
+        raise ProfileError(
+            f"{path}: malformed profile: a section or value of the wrong shape ({exc})"
+        ) from exc
 
 
 def _build(raw: dict[str, Any], path: Path) -> RobotProfile:

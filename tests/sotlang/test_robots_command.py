@@ -190,3 +190,20 @@ def test_the_figures_groups_are_groups_of_controlled_joints(tmp_path):
     with pytest.raises(ProfileError, match=r"figures\.joint_velocities names 'right_hand'"):
         load_profile_file(write_profile(tmp_path, "fig", figure))
     assert load_profile("talos").figure_groups == ("torso", "neck", "right_arm")
+
+
+def test_a_malformed_profile_is_listed_broken_and_checked_with_the_reason(tmp_path, capsys):
+    (tmp_path / "odd.yaml").write_text(
+        'name: odd\ndescription: "evil \\x1b[2J. x"\nmodel: [1, 2]\n', encoding="utf-8"
+    )
+    assert main(["robots", "--robots", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "odd" in out and "(broken: " in out and "wrong shape" in out
+    (tmp_path / "gap.yaml").write_text("name: gap\nmodel: {urdf: x}\n", encoding="utf-8")
+    assert main(["robot", "check", str(tmp_path / "gap.yaml")]) == 1
+    out = capsys.readouterr().out
+    assert "no 'srdf' where one is needed" in out or "no 'posture' where one is needed" in out
+    write_profile(tmp_path, "evil", lambda raw: raw.update(description="\x1b[2J. Clear."))
+    assert main(["robots", "--robots", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "\\x1b[2J" in out  # shown escaped, never sent
