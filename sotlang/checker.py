@@ -17,7 +17,13 @@ from types import MappingProxyType
 from typing import Any
 
 from runtime.errors import ProfileError
-from runtime.robots.profile import ROBOTS_ENV, RobotProfile, available_robots, load_profile
+from runtime.robots.profile import (
+    ROBOTS_ENV,
+    RobotProfile,
+    available_robots,
+    load_profile,
+    profile_dirs,
+)
 from sotlang import ast, checked, codes
 from sotlang.calls import Binder
 from sotlang.declarations import (
@@ -191,6 +197,13 @@ def _structure(
                 seen[type(s)] = s
 
 
+def _where_profiles_are(name: str) -> str:
+    searched = [str(d) for d in profile_dirs()[:-1]]
+    if searched:
+        return f"no {name}.yaml in {', '.join(searched)} (a profile's file is named after it)"
+    return f"a profile of your own is found with --robots DIR or ${ROBOTS_ENV}"
+
+
 def _robot(
     module: ast.Module, parsed: ParseResult, diags: list[Diagnostic]
 ) -> tuple[RobotProfile | None, str]:
@@ -213,8 +226,7 @@ def _robot(
             codes.UNKNOWN_ROBOT(
                 name.span,
                 f"unknown robot '{name.text}'; known robots: {', '.join(known) or 'none'}",
-                help=suggest(name.text, known)
-                or f"a profile of your own is found with --robots DIR or ${ROBOTS_ENV}",
+                help=suggest(name.text, known) or _where_profiles_are(name.text),
             )
         )
         return None, name.text

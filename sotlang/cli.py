@@ -477,7 +477,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     problem = _use_robot_folders(getattr(args, "robots", []))
     if problem is not None:
-        print(f"sotlang {args.command}: {problem}", file=sys.stderr)
+        action = getattr(args, "action", None)  # robot check
+        print(f"sotlang {args.command}{f' {action}' if action else ''}: {problem}", file=sys.stderr)
         return 2
     try:
         return int(args.handler(args))

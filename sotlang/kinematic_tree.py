@@ -19,21 +19,30 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
+from pathlib import Path
 
-from runtime.robots.profile import ModelSource, RobotProfile
+from runtime.robots.profile import RobotProfile
 
 __all__ = ["HINTS", "frames_moved_by", "groups_moving", "nearest_joint"]
 
 _FIXED = {"fixed"}
 
 
+def _urdf_path(profile: RobotProfile) -> Path | None:
+    """The profile's URDF, or None when its package is not installed (no hint then)."""
+    try:
+        return profile.model.urdf_path()
+    except Exception:  # a missing package: hints are a help, never a lint failure
+        return None
+
+
 @cache
-def _parents(model: ModelSource) -> dict[str, tuple[str, str, bool]] | None:
+def _parents(urdf: Path) -> dict[str, tuple[str, str, bool]] | None:
     """Child link -> (joint, parent link, whether the joint moves), or None if unreadable."""
     import xml.etree.ElementTree as ET  # here: a lint that needs no hint never loads it
 
     try:
-        root = ET.parse(model.urdf_path()).getroot()
+        root = ET.parse(urdf).getroot()
     except Exception:  # not installed, unreadable, not XML: no hint, never a lint failure
         return None
     out: dict[str, tuple[str, str, bool]] = {}
@@ -49,7 +58,8 @@ def _parents(model: ModelSource) -> dict[str, tuple[str, str, bool]] | None:
 def nearest_joint(profile: RobotProfile, frame: str) -> str | None:
     """The moving joint nearest to ``frame`` on its path to the root, or None."""
     spec = profile.frames.get(frame)
-    tree = _parents(profile.model) if spec else None
+    urdf = _urdf_path(profile) if spec else None
+    tree = _parents(urdf) if urdf is not None else None
     if spec is None or tree is None:
         return None
     link, seen = spec.parent, set()

@@ -94,7 +94,7 @@ def _robots(args: argparse.Namespace) -> int:
 
 
 def _where(path: Path) -> str:
-    return "shipped" if path.parent == PROFILE_DIR else str(path)
+    return f"shipped: {path}" if path.parent == PROFILE_DIR else str(path)
 
 
 def _first_sentence(text: str) -> str:
@@ -201,7 +201,7 @@ def _names(profile: RobotProfile, urdf: dict[str, set[str]], report: _Report) ->
             places.setdefault((kind, name), []).append(where)
     missing = len(places)
     for (kind, name), found in places.items():
-        first = found[0] + (f" (and {len(found) - 1} more)" if len(found) > 1 else "")
+        first = found[0] + (f" (and {', '.join(found[1:])})" if len(found) > 1 else "")
         if kind == "joint" and name in urdf["all_joints"]:
             report.bad(f"{first}: {name!r} is a fixed joint of the URDF; it cannot move")
         else:

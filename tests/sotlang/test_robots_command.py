@@ -73,6 +73,10 @@ def test_a_mission_names_a_users_robot_only_when_its_folder_is_given(tmp_path, c
     out = capsys.readouterr().out
     assert "error[E204]: unknown robot 'mytalos'" in out
     assert main(["lint", "--robots", str(tmp_path / "robots"), str(mission)]) == 0
+    mission.write_text(MISSION.format(robot="unitree_g1"), encoding="utf-8")
+    assert main(["lint", "--robots", str(tmp_path / "robots"), str(mission)]) == 1
+    out = capsys.readouterr().out
+    assert f"no unitree_g1.yaml in {tmp_path / 'robots'}" in out
 
 
 def test_a_folder_that_is_not_one_is_misuse(tmp_path, capsys):
@@ -126,7 +130,10 @@ def test_robot_check_lists_every_name_the_urdf_lacks_at_once(tmp_path, capsys):
     path = write_profile(tmp_path, "broken", break_it)
     assert main(["robot", "check", str(path)]) == 1
     out = capsys.readouterr().out
-    assert "joint group right_arm (and 2 more): 'arm_right_8_joint' is not in the URDF" in out
+    assert (
+        "joint group right_arm (and joint group upper_body, joint group controlled): "
+        "'arm_right_8_joint' is not in the URDF" in out
+    )
     assert "did you mean 'arm_right_7_joint'" in out
     assert "frame head's parent: 'head_3_link' is not in the URDF" in out
     assert "2 problems found" in out
@@ -207,3 +214,24 @@ def test_a_malformed_profile_is_listed_broken_and_checked_with_the_reason(tmp_pa
     assert main(["robots", "--robots", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "\x1b" not in out and "\\x1b[2J" in out  # shown escaped, never sent
+
+
+def test_a_frame_where_a_group_is_expected_on_a_profile_with_its_own_posture(tmp_path, capsys):
+    """The hint that finds the joint group moving a frame reads the URDF by its path (a
+    profile whose posture is a mapping cannot be a cache's key: lint failed with E000)."""
+
+    def inline(raw):
+        del raw["model"]["srdf"]
+        raw["model"]["posture"] = {"leg_left_4_joint": 0.5}
+
+    write_profile(tmp_path / "robots", "own", inline)
+    mission = tmp_path / "m.sot"
+    mission.write_text(
+        MISSION.format(robot="own").replace(
+            "posture(right_arm, (0, 0, 0, -1.2, 0, 0, 0) rad)", "posture(head, 0 deg)"
+        ),
+        encoding="utf-8",
+    )
+    assert main(["lint", "--robots", str(tmp_path / "robots"), str(mission)]) == 1
+    out = capsys.readouterr().out
+    assert "error[E303]" in out and "E000" not in out and "neck" in out
