@@ -33,6 +33,18 @@
     return e;
   }
 
+  // A plot's box of the given height (px) with its two canvases: the base (the curves,
+  // redrawn when the view changes) and the overlay (the cursor and a drag, on every move).
+  function plotCanvases(height) {
+    const box = el("div", "plot");
+    box.style.height = height + "px";
+    const base = el("canvas", "base");
+    const overlay = el("canvas", "overlay");
+    box.appendChild(base);
+    box.appendChild(overlay);
+    return { box, base, overlay };
+  }
+
   function fmt(v, digits) {
     if (v === null || v === undefined || !isFinite(v)) return "—";
     const a = Math.abs(v);
@@ -99,12 +111,7 @@
       this.section.appendChild(el("h3", null, spec.title + (spec.unit ? " (" + spec.unit + ")" : "")));
       this.legend = el("div", "legend");
       this.section.appendChild(this.legend);
-      this.box = el("div", "plot");
-      this.box.style.height = height + "px";
-      this.base = el("canvas", "base");
-      this.overlay = el("canvas", "overlay");
-      this.box.appendChild(this.base);
-      this.box.appendChild(this.overlay);
+      ({ box: this.box, base: this.base, overlay: this.overlay } = plotCanvases(height));
       this.section.appendChild(this.box);
       parent.appendChild(this.section);
       this.height = height;
@@ -397,13 +404,8 @@
         this.legend.appendChild(item);
       });
       this.section.appendChild(this.legend);
-      this.box = el("div", "plot");
       this.height = 260;
-      this.box.style.height = this.height + "px";
-      this.base = el("canvas", "base");
-      this.overlay = el("canvas", "overlay");
-      this.box.appendChild(this.base);
-      this.box.appendChild(this.overlay);
+      ({ box: this.box, base: this.base, overlay: this.overlay } = plotCanvases(this.height));
       this.section.appendChild(this.box);
       parent.appendChild(this.section);
     }
