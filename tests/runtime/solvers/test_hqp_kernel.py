@@ -55,6 +55,15 @@ def test_advance_without_bounds_is_eq1(stack):
         np.testing.assert_allclose(J @ Z, 0.0, atol=1e-10)
 
 
+def _level_problem(ws, k, r, lower, upper):
+    """The level's QP built into ``ws`` (no weight on the unused directions, a joint whose row
+    of W is within 1e-12 of 0 does not move); its number of rows."""
+    return level_problem(
+        k, r, ws.x, lower, upper, 0.0, 1e-12,
+        ws.W, ws.s, ws.c, ws.h, ws.f, ws.G, ws.lo, ws.hi, ws.rows,
+    )  # fmt: skip
+
+
 @settings(max_examples=40, deadline=None)
 @given(stacks)
 def test_the_level_qp_is_the_levels_least_squares(stack):
@@ -66,24 +75,7 @@ def test_the_level_qp_is_the_levels_least_squares(stack):
     lower, upper = np.full(n, -bound), np.full(n, bound)
     ws, (i, k, r) = advance_from_top(levels, n, lower, upper)
     assert i == 0  # the first level's step leaves the bounds
-    p = level_problem(
-        k,
-        r,
-        ws.x,
-        lower,
-        upper,
-        0.0,
-        1e-12,
-        ws.W,
-        ws.s,
-        ws.c,
-        ws.h,
-        ws.f,
-        ws.G,
-        ws.lo,
-        ws.hi,
-        ws.rows,
-    )
+    p = _level_problem(ws, k, r, lower, upper)
     J, v = levels[0]
     W = Workspace.matrix(ws.W, n, k)
     b = v - J @ ws.x
@@ -101,24 +93,7 @@ def test_settle_keeps_the_level_and_its_active_bounds():
     levels = [(rng.normal(size=(2, n)), 10 * rng.normal(size=2))]
     lower, upper = np.full(n, -0.5), np.full(n, 0.5)
     ws, (_, k, r) = advance_from_top(levels, n, lower, upper)
-    p = level_problem(
-        k,
-        r,
-        ws.x,
-        lower,
-        upper,
-        0.0,
-        1e-12,
-        ws.W,
-        ws.s,
-        ws.c,
-        ws.h,
-        ws.f,
-        ws.G,
-        ws.lo,
-        ws.hi,
-        ws.rows,
-    )
+    p = _level_problem(ws, k, r, lower, upper)
     y = np.zeros(k)
     lam = np.zeros(p)
     lam[[1, 4]] = [1.0, -1.0]  # two rows active, at their upper and lower bounds
