@@ -287,9 +287,10 @@ def _mujoco(profile: RobotProfile, robot: Any, report: _Report) -> None:
         report.bad(f"joint limits differ (Pinocchio vs MuJoCo): {'; '.join(limits)}")
     pin_mass = float(sum(i.mass for i in pm.inertias))
     mj_mass = float(np.sum(model.body_mass))
-    if abs(pin_mass - mj_mass) > 0.01 * max(pin_mass, 1e-9):
+    same_mass = abs(pin_mass - mj_mass) <= 0.01 * max(pin_mass, 1e-9)  # within 1 %
+    if not same_mass:
         report.bad(f"total mass differs: Pinocchio {pin_mass:.3f} kg, MuJoCo {mj_mass:.3f} kg")
-    if not (only_pin or only_mj or limits) and abs(pin_mass - mj_mass) <= 0.01 * pin_mass:
+    if not (only_pin or only_mj or limits) and same_mass:
         report.ok(
             f"MuJoCo model: the same {len(pin_joints)} joints and limits, "
             f"mass {mj_mass:.2f} kg (Pinocchio {pin_mass:.2f} kg)"
