@@ -51,6 +51,7 @@ def test_log_channels(finished):
     summary, out = finished
     log = np.load(out / "log.npz")
     n = summary["ticks"]
+    assert list(log["figure/joint_velocities"]) == ["torso", "neck", "right_arm"]  # Talos's
     for name, shape in {
         "t": (n,),
         "q": (n, 39),
@@ -222,3 +223,41 @@ def test_the_log_keeps_the_truth_and_the_estimates_and_the_summary_their_gap(fin
     shifted = np.linalg.norm(log["base/estimate"][1:, :3] - log["base"][:-1, :3], axis=1)
     assert shifted.max() == pytest.approx(estimation["base_position_error_m"]["max"])
     assert estimation["grasp_detection"] == []
+
+
+@pytest.mark.parametrize("threaded", [True, False])
+def test_the_inset_and_the_key_frames_follow_the_missions_first_camera(tmp_path, threaded):
+    """A mission whose perception names ``right`` first: the key frames and the video's inset
+    are the right camera's, not a camera called ``left`` (a robot may have none)."""
+    import dataclasses
+
+    import cv2
+
+    from runtime.reports.video import compose_inset
+
+    insets = {}
+    for first in ("right", "left"):
+        other = "left" if first == "right" else "right"
+        plan = dataclasses.replace(look_plan(), cameras=(first, other))
+        out = tmp_path / first
+        options = RunOptions(
+            out=out,
+            mode="kinematic",
+            perception="camera",
+            plots=False,
+            video_fps=10.0,
+            max_time=0.3,
+            vision_thread=threaded,
+        )
+        run_mission(plan, options)
+        frames = sorted(p.name for p in (out / "frames").glob("*.png"))
+        assert f"t000.00s_start_{first}.png" in frames
+        assert not any(f.endswith(f"_{other}.png") for f in frames)
+        key = cv2.imread(str(out / "frames" / f"t000.00s_start_{first}.png"))
+        insets[first] = (key, _video_frames(out / "video.mp4")[0])
+    for first, (key, video) in insets.items():
+        other_key = insets["left" if first == "right" else "right"][0]
+        mine = compose_inset(video, key).astype(float)
+        theirs = compose_inset(video, other_key).astype(float)
+        # the video frame's inset is nearer its own camera's image than the other camera's
+        assert np.abs(mine - video).mean() < np.abs(theirs - video).mean()
