@@ -16,6 +16,17 @@ stall: a mission's rules move the arm on the rising edge, and a grip reported ea
 0.05 s stall, with the squeeze still building and the object still held by whoever offers it)
 is torn out of the jaws by that motion (tests/runtime/estimation/test_grasp.py replays such a
 recorded grip).
+
+**The wrist.** When the profile gives a ``max_load`` and the robot has a force sensor in that
+gripper's wrist, the rising edge also waits until the force F it reads is within ``max_load`` of
+the force at the close command, ‖F − F_close‖ ≤ max_load: the hand carries the object and
+nothing else pushes on it. Fingers that jam the object against the palm while the person who
+offers it still holds it stall exactly as a grip does (the motor saturated, the fingers short of
+closed), but the arm then pushes on that person's hold: 13–140 N at the wrist in recorded sweep
+runs, against the ball's 1 N once the person let go. The paper's hand-over is a person letting
+go of a firm grip; the wrist is how the robot feels it. Once established, the grip is kept by
+the stall alone (the hand's own weight turns in the sensor's axes as the arm moves on).
+
 *Which* object it holds is decided at the rising edge from the estimate of where the objects
 are: the one nearest the grip frame's origin (in the robot's own kinematics), if within
 ``reach``; none nearer, and the gripper holds nothing the mission knows.
@@ -48,6 +59,8 @@ class _Gripper:
         self.stalled = False  # the debounced state
         self.since: float | None = None  # when the raw state last differed from it
         self.holds: str | None = None  # the object held
+        self.baseline: np.ndarray | None = None  # (3,) N: the wrist's force at the close command
+        self.gripping = False  # stalled, and not pushing when the stall was established
 
     def stall(self, reading: GripperReading, closing: bool) -> bool:
         """Whether ``reading`` shows a stalled grip (module docstring), the speed from the last."""
@@ -59,6 +72,17 @@ class _Gripper:
         speed = abs(q - previous[1]) / (t - previous[0])
         short = s * (self.spec.closed - q) > g.closed_margin
         return speed <= g.stall_speed and short and s * reading.effort >= g.effort
+
+    def pushing(self, reading: GripperReading) -> bool:
+        """Whether the wrist's force has changed by more than ``max_load`` since the close
+        command (never without a wrist sensor or a ``max_load``)."""
+        limit, force = self.spec.grasp.max_load, reading.wrist_force
+        if limit is None or force is None:
+            return False
+        if self.baseline is None:
+            self.baseline = force.copy()
+        fx, fy, fz = (force - self.baseline).tolist()
+        return math.sqrt(fx * fx + fy * fy + fz * fz) > limit
 
     def debounce(self, t: float, raw: bool, closing: bool) -> bool:
         """The stall state after ``raw`` at ``t`` (s): changed once ``raw`` held for settle."""
@@ -108,14 +132,15 @@ class GraspDetector:
                     None,
                     None,
                 )
+                gripper.baseline = None if reading.wrist_force is None else reading.wrist_force
                 continue
             raw = gripper.stall(reading, closing)
-            was = gripper.stalled
-            now = gripper.debounce(reading.t, raw, closing)
-            if now and not was:
+            stalled = gripper.debounce(reading.t, raw, closing)
+            if not stalled:
+                gripper.gripping, gripper.holds = False, None
+            elif not gripper.gripping and not gripper.pushing(reading):  # the rising edge
+                gripper.gripping = True
                 gripper.holds = self._nearest(grip(name), objects(), gripper.spec.grasp.reach)
-            elif not now:
-                gripper.holds = None
             for o in self.objects:
                 held[name, o] = gripper.holds == o
         return held

@@ -113,7 +113,11 @@ def build_robot(profile: RobotProfile) -> RobotModel:
     model = pin.buildModelFromXML(profile.model.urdf_text(), pin.JointModelFreeFlyer())
     q_ref = _posture(model, profile)
     sensors = profile.sensors
-    sensor_frames = (sensors.imu, *sensors.force_torque.values()) if sensors is not None else ()
+    sensor_frames = (
+        (sensors.imu, *sensors.force_torque.values(), *sensors.wrists.values())
+        if sensors is not None
+        else ()
+    )
     for spec in (
         *profile.frames.values(),
         *(c.as_frame() for c in profile.cameras.values()),

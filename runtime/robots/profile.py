@@ -14,7 +14,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -98,6 +98,9 @@ class GraspSpec:
     effort: float = 0.5
     settle: float = 0.05
     reach: float = 0.08
+    # N: with a wrist force/torque sensor, the most the force it reads may have changed since
+    # the close command (the hand carrying the object, not pushing on what still holds it)
+    max_load: float | None = None
 
 
 @dataclass(frozen=True)
@@ -210,11 +213,14 @@ class ImuNoiseSpec:
 @dataclass(frozen=True)
 class SensorSpec:
     """Where the proprioceptive sensors are: the IMU's frame and each foot's 6-axis force/torque
-    sensor frame (side -> frame; z up out of the sole), with the IMU's datasheet noise."""
+    sensor frame (side -> frame; z up out of the sole), with the IMU's datasheet noise, and the
+    grippers' wrist force sensors (gripper -> frame on the body that carries the hand: the
+    force between it and its parent)."""
 
     imu: FrameSpec
     force_torque: Mapping[str, FrameSpec]
     imu_noise: ImuNoiseSpec = ImuNoiseSpec()
+    wrists: Mapping[str, FrameSpec] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -370,7 +376,7 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         if g.frame not in frames:
             raise ProfileError(f"{path}: gripper {g.name!r} names unknown frame {g.frame!r}")
     servos = _servos(raw["servos"], groups, grippers, path)
-    sensors = _sensors(raw["sensors"], feet, path) if "sensors" in raw else None
+    sensors = _sensors(raw["sensors"], feet, grippers, path) if "sensors" in raw else None
     estimation = EstimationSpec(**{k: float(v) for k, v in raw.get("estimation", {}).items()})
     figure = tuple(raw.get("figures", {}).get("joint_velocities", ("controlled",)))
     for g in figure:
@@ -396,9 +402,15 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
     )
 
 
-def _sensors(raw: Mapping[str, Any], feet: Mapping[str, FootSpec], path: Path) -> SensorSpec:
-    """The ``sensors:`` section: the IMU's frame ``sensor:imu`` and one force/torque frame
-    ``sensor:<side>_force`` per foot (frames added to the models under these names)."""
+def _sensors(
+    raw: Mapping[str, Any],
+    feet: Mapping[str, FootSpec],
+    grippers: Mapping[str, GripperSpec],
+    path: Path,
+) -> SensorSpec:
+    """The ``sensors:`` section: the IMU's frame ``sensor:imu``, one force/torque frame
+    ``sensor:<side>_force`` per foot and the wrists' ``sensor:<gripper>_wrist`` (frames added to
+    the models under these names)."""
 
     def frame(name: str, f: Mapping[str, Any]) -> FrameSpec:
         return FrameSpec(name, f["parent"], _vec3(f["xyz"]), _vec3(f["rpy"]))
@@ -410,7 +422,14 @@ def _sensors(raw: Mapping[str, Any], feet: Mapping[str, FootSpec], path: Path) -
             f"got {', '.join(force) or 'none'}"
         )
     noise = ImuNoiseSpec(**{k: float(v) for k, v in raw.get("imu_noise", {}).items()})
-    return SensorSpec(frame("sensor:imu", raw["imu"]), force, noise)
+    wrists = {g: frame(f"sensor:{g}_wrist", f) for g, f in raw.get("wrists", {}).items()}
+    unknown = sorted(set(wrists) - set(grippers))
+    if unknown:
+        raise ProfileError(
+            f"{path}: sensors.wrists names {', '.join(unknown)}, not a gripper; grippers: "
+            f"{', '.join(grippers) or 'none'}"
+        )
+    return SensorSpec(frame("sensor:imu", raw["imu"]), force, noise, wrists)
 
 
 def _servos(

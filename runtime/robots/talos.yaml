@@ -91,13 +91,17 @@ cameras:                               # optical frames: Z forward, X right, Y d
 # saturates at 1 N·m about 0.1 s after the fingers are blocked) for settle (s) holds something:
 # the object whose estimate is nearest the grip frame, within reach (m). settle is the time a grip
 # takes to be established (0.1 s: the contact truth's firm grip in recorded runs), not the time
-# to see a stall (0.05 s said holding while the ball was still in the person's hand).
+# to see a stall (0.05 s said holding while the ball was still in the person's hand). max_load
+# (N): the grip is established only once the wrist's force is within it of its value at the close
+# command (fingers that pin the ball to the palm while the person still holds it stall too, but
+# the arm then pushes 13-140 N on the person's hold; the ball weighs 1 N).
 grasp_detection: &grasp
   stall_speed: 0.05
   closed_margin: 0.05
   effort: 0.5
   settle: 0.1
   reach: 0.08
+  max_load: 5.0
 
 grippers:
   right_gripper:
@@ -128,6 +132,11 @@ sensors:
   force_torque:
     left: {parent: left_sole_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
     right: {parent: right_sole_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
+  # Talos's wrist force/torque sensors: the URDF's wrist_*_ft_tool_link carries the gripper;
+  # a force sensor there reads the force between the hand (1.28 kg) and the arm
+  wrists:
+    right_gripper: {parent: wrist_right_ft_tool_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
+    left_gripper: {parent: wrist_left_ft_tool_link, xyz: [0.0, 0.0, 0.0], rpy: [0.0, 0.0, 0.0]}
   # The noise of `--fault imu_noise=1` (a multiple of these figures; off by default): the
   # datasheet of a MEMS AHRS of the class robots like Talos carry, the Movella (Xsens) MTi-300
   # (datasheet, May 2023): roll/pitch 0.2 deg RMS, heading 1 deg RMS; gyroscope noise density

@@ -6,13 +6,15 @@ the robot is. Its readings, by mode:
 - **dynamic**: MuJoCo's sensor elements (:mod:`runtime.sim.sensors`): ``sensordata`` as the last
   physics step computed it (stamped with that step's start, one physics step before the
   simulation's clock). The force/torque sensors read the ankle's force on the sole body; the
-  floor's wrench on the foot is its opposite.
+  floor's wrench on the foot is its opposite. A wrist's force sensor reads the arm's force on the
+  hand as MuJoCo gives it.
 - **kinematic**: the kinematic world has no dynamics, so its sensors report what a robot standing
   still in that posture would: the encoders are the applied joints and their finite-difference
   rates, the IMU's attitude is its site's, its gyro the finite-difference angular velocity, its
   accelerometer gravity alone (a − g with a = 0); the foot the world keeps fixed carries the whole
   weight m·g, its centre of pressure under the CoM (the static ZMP), the other foot nothing; a
-  gripper's effort is its servo's law, kp·(reference − q) within ±τ_max (the profile's gains).
+  gripper's effort is its servo's law, kp·(reference − q) within ±τ_max (the profile's gains),
+  and a wrist force sensor reads nothing (None).
 
 Sensor noise and bias (faults) are added by :class:`runtime.sim.sensor_noise.SensorNoise`.
 """
@@ -138,7 +140,10 @@ class SimulationPort:
         }
         imu = d[self._imu]  # (6,) gyro, accelerometer
         efforts = {name: float(d[a]) for name, a in lay.efforts.items()}
-        return self._readings(t, position, velocity, quaternion, imu[:3], imu[3:], feet, efforts)
+        wrists = {g: d[span].copy() for g, span in lay.wrists.items()}  # a slice is a view
+        return self._readings(
+            t, position, velocity, quaternion, imu[:3], imu[3:], feet, efforts, wrists
+        )
 
     def _read_kinematic(self) -> SensorReadings:
         sim = self.sim
@@ -171,7 +176,8 @@ class SimulationPort:
             kp, limit = self._servo[name]
             e = kp * (drive.reference - q.item(self._gripper_q[name]))
             efforts[name] = min(max(e, -limit), limit)
-        return self._readings(t, q[7:], v[6:], quaternion, gyro, accel, feet, efforts)
+        # no contact forces in a kinematic world: the wrists read nothing (None)
+        return self._readings(t, q[7:], v[6:], quaternion, gyro, accel, feet, efforts, {})
 
     def _readings(
         self,
@@ -183,6 +189,7 @@ class SimulationPort:
         accel: np.ndarray,
         feet: Mapping[str, WrenchReading],
         efforts: Mapping[str, float],
+        wrists: Mapping[str, np.ndarray],
     ) -> SensorReadings:
         """The records of one read (the arrays are new: the records' own)."""
         noise = self.noise
@@ -190,7 +197,7 @@ class SimulationPort:
             position, velocity = noise.encoders(position, velocity)
             quaternion, gyro, accel = noise.imu_reading(quaternion, gyro, accel)
         grippers = {
-            name: GripperReading(t, position.item(i), efforts[name])
+            name: GripperReading(t, position.item(i), efforts[name], wrists.get(name))
             for name, i in self._gripper_joint.items()
         }
         return SensorReadings(

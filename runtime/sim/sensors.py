@@ -10,6 +10,9 @@
   force the parent exerts on the child; the sole's body is the child of the ankle, so the
   reading is the ankle's force on the sole body: minus the floor's (and minus the 10 g sole
   link's weight). :class:`SensorLayout` turns it into the floor's wrench on the foot;
+- at each gripper's wrist (``sensors.wrists``) a site ``sensor:<gripper>_wrist`` with a ``force``
+  sensor: the force between the hand's body and its parent, in the site's axes (the hand's
+  weight and inertia plus whatever pushes on the hand);
 - a ``jointpos`` and a ``jointvel`` of every actuated joint (the robot model's joint order) and
   an ``actuatorfrc`` of every gripper's actuator (the motor's effort, N·m).
 
@@ -69,6 +72,9 @@ def add_sensors(spec: mujoco.MjSpec, profile: RobotProfile, joints: Sequence[str
         _site(spec, frame)
         _sensor(spec, f"{side}:force", S.mjSENS_FORCE, Obj.mjOBJ_SITE, frame.name)
         _sensor(spec, f"{side}:torque", S.mjSENS_TORQUE, Obj.mjOBJ_SITE, frame.name)
+    for hand, frame in sensors.wrists.items():
+        _site(spec, frame)
+        _sensor(spec, f"{hand}:wrist_force", S.mjSENS_FORCE, Obj.mjOBJ_SITE, frame.name)
     for joint in joints:
         _sensor(spec, f"encoder:{joint}", S.mjSENS_JOINTPOS, Obj.mjOBJ_JOINT, joint)
     for joint in joints:
@@ -94,6 +100,7 @@ class SensorLayout:
     encoders: np.ndarray  # (nj,) addresses, model joint order
     rates: np.ndarray  # (nj,)
     efforts: dict[str, int]  # gripper -> address
+    wrists: dict[str, slice]  # gripper -> its wrist force (3,)
 
     @staticmethod
     def of(model: mujoco.MjModel, profile: RobotProfile, joints: Sequence[str]) -> SensorLayout:
@@ -109,4 +116,5 @@ class SensorLayout:
             np.array([_span(model, f"encoder:{j}").start for j in joints], dtype=int),
             np.array([_span(model, f"encoder_rate:{j}").start for j in joints], dtype=int),
             {name: _span(model, f"effort:{name}").start for name in profile.grippers},
+            {g: _span(model, f"{g}:wrist_force") for g in profile.sensors.wrists},
         )
