@@ -132,6 +132,9 @@ class Engine:
             for o in plan.objects
         )
         self._grip_frames = {g: spec.frame for g, spec in self.robot.profile.grippers.items()}
+        sensors = self.robot.profile.sensors
+        # gripper -> its wrist force sensor's frame (the grasp detector's world axes)
+        self._wrist_frames = {g: f.name for g, f in sensors.wrists.items()} if sensors else {}
         self._camera_frames = {cam: self.robot.frame_id(cam) for cam in plan.cameras}
         self._soles = {side: foot.frame for side, foot in self.robot.profile.feet.items()}
         self._held_before = dict(self.grippers_held)  # the pairs held at the last tick
@@ -381,7 +384,14 @@ class Engine:
         def grip(gripper: str) -> np.ndarray:
             return state.pose(frames[gripper])[1]
 
-        held = self.c.grasps.update(readings.grippers, self.gripper_commands, objects, grip)
+        wrists = self._wrist_frames
+
+        def wrist(gripper: str) -> np.ndarray:
+            return state.pose(wrists[gripper])[0]
+
+        held = self.c.grasps.update(
+            readings.grippers, self.gripper_commands, objects, grip, wrist if wrists else None
+        )
         before = self._held_before
         for gripper, frame, name, key in self._grasp_pairs:
             now = held[key]

@@ -59,7 +59,8 @@ class _Gripper:
         self.stalled = False  # the debounced state
         self.since: float | None = None  # when the raw state last differed from it
         self.holds: str | None = None  # the object held
-        self.baseline: np.ndarray | None = None  # (3,) N: the wrist's force at the close command
+        # (3,) N: the wrist's force at the close command, in the world's axes
+        self.baseline: np.ndarray | None = None
         self.gripping = False  # stalled, and not pushing when the stall was established
 
     def stall(self, reading: GripperReading, closing: bool) -> bool:
@@ -73,15 +74,23 @@ class _Gripper:
         short = s * (self.spec.closed - q) > g.closed_margin
         return speed <= g.stall_speed and short and s * reading.effort >= g.effort
 
-    def pushing(self, reading: GripperReading) -> bool:
-        """Whether the wrist's force has changed by more than ``max_load`` since the close
-        command (never without a wrist sensor or a ``max_load``)."""
-        limit, force = self.spec.grasp.max_load, reading.wrist_force
-        if limit is None or force is None:
+    def world_force(
+        self, name: str, reading: GripperReading, wrist: Callable[[str], np.ndarray] | None
+    ) -> np.ndarray | None:
+        """The wrist's force (3,) N in the world's axes, if the grip is judged by the wrist (a
+        ``max_load``, a wrist reading and the sensor's orientation ``wrist(name)``)."""
+        force = reading.wrist_force
+        if self.spec.grasp.max_load is None or force is None or wrist is None:
+            return None
+        return wrist(name).dot(force)
+
+    def pushing(self, world_force: np.ndarray | None) -> bool:
+        """Whether the wrist's force (3,) N, in the world's axes, has changed by more than
+        ``max_load`` since the close command (never without one of the two)."""
+        limit, baseline = self.spec.grasp.max_load, self.baseline
+        if limit is None or baseline is None or world_force is None:
             return False
-        if self.baseline is None:
-            self.baseline = force.copy()
-        fx, fy, fz = (force - self.baseline).tolist()
+        fx, fy, fz = (world_force - baseline).tolist()
         return math.sqrt(fx * fx + fy * fy + fz * fz) > limit
 
     def debounce(self, t: float, raw: bool, closing: bool) -> bool:
@@ -117,11 +126,16 @@ class GraspDetector:
         commands: Mapping[str, str],
         objects: Callable[[], Mapping[str, np.ndarray]],
         grip: Callable[[str], np.ndarray],
+        wrist: Callable[[str], np.ndarray] | None = None,
     ) -> dict[tuple[str, str], bool]:
         """The pairs held after this tick's ``readings`` (gripper -> its reading), given the
         grippers' last ``commands`` ("open"/"close"); at a stall's rising edge, ``objects()``
         gives the objects' estimated positions (3,) m and ``grip(gripper)`` the grip frame's
-        origin (3,) m in the world, by the robot's own kinematics (asked then only)."""
+        origin (3,) m in the world, by the robot's own kinematics (asked then only).
+        ``wrist(gripper)`` is the orientation (3, 3) of its wrist force sensor in the world, by
+        the same kinematics: the readings are compared in the world's axes, where the hand's
+        weight stays put however the hand turns (asked at the close command and while a stall
+        waits for its grip)."""
         held = self.held
         for name, gripper in self._grippers.items():
             reading = readings[name]
@@ -132,13 +146,17 @@ class GraspDetector:
                     None,
                     None,
                 )
-                gripper.baseline = None if reading.wrist_force is None else reading.wrist_force
+                gripper.baseline = None  # taken at the next close command
                 continue
+            if gripper.baseline is None:  # the close command's tick
+                gripper.baseline = gripper.world_force(name, reading, wrist)
             raw = gripper.stall(reading, closing)
             stalled = gripper.debounce(reading.t, raw, closing)
             if not stalled:
                 gripper.gripping, gripper.holds = False, None
-            elif not gripper.gripping and not gripper.pushing(reading):  # the rising edge
+            elif not gripper.gripping and not gripper.pushing(
+                gripper.world_force(name, reading, wrist)
+            ):  # the rising edge (with a wrist: once the hand carries the object alone)
                 gripper.gripping = True
                 gripper.holds = self._nearest(grip(name), objects(), gripper.spec.grasp.reach)
             for o in self.objects:

@@ -12,15 +12,20 @@ SPEC = GripperSpec("g", "j", "f", 0.0, -1.0, GraspSpec(0.05, 0.05, 0.5, 0.05, 0.
 DT = 0.005
 
 
-def run(detector, trace, commands, objects, grip=(0.0, 0.0, 0.0)):
-    """Feed (t, q, effort) readings; returns each tick's holding(g, ball)."""
+def run(detector, trace, commands, objects, grip=(0.0, 0.0, 0.0), wrist=None, turn=None):
+    """Feed (t, q, effort) readings, with ``wrist(t)``'s force (3,) N in the sensor's axes if
+    given and ``turn(t)`` the sensor's orientation (3, 3) (default: the world's axes); returns
+    each tick's holding(g, ball)."""
     out = []
     for t, q, effort in trace:
+        force = None if wrist is None else np.asarray(wrist(t), float)
+        rotation = np.eye(3) if turn is None else turn(t)
         held = detector.update(
-            {"g": GripperReading(t, q, effort)},
+            {"g": GripperReading(t, q, effort, force)},
             commands,
             lambda: {k: np.asarray(v, float) for k, v in objects.items()},
             lambda g: np.asarray(grip, float),
+            lambda g, rotation=rotation: rotation,
         )
         out.append(held["g", "ball"])
     return out
@@ -139,3 +144,93 @@ def test_a_recorded_grip_is_holding_within_50_ms_of_the_contact_truth():
     first = trace[held.index(True)][0]
     assert HELD_TRUTH - 1e-9 <= first <= HELD_TRUTH + 0.05
     assert all(held[held.index(True) :])
+
+
+HAND = np.array([0.0, 0.0, -12.6])  # N: a 1.28 kg hand's weight in the wrist sensor's axes
+WRIST = GripperSpec("g", "j", "f", 0.0, -1.0, GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08, 5.0))
+
+
+def test_a_stall_while_the_arm_pushes_on_the_persons_hold_is_established_once_they_let_go():
+    """The fingers jam the ball against the palm from 0.1 s; the arm pushes 40 N on the
+    person's hold until the person lets go at 0.5 s; then the hand carries the ball (1 N)."""
+    trace = closing_on(-0.1, ticks=200)
+
+    def wrist(t):
+        return HAND + ((40.0, 0.0, 0.0) if 0.1 <= t < 0.5 else (0.0, 0.0, -1.0) if t >= 0.5 else 0)
+
+    held = run(GraspDetector({"g": WRIST}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)},
+               wrist=wrist)  # fmt: skip
+    first = trace[held.index(True)][0]
+    assert first == pytest.approx(0.5, abs=1e-9)  # the first reading after the release
+    assert all(held[held.index(True) :])
+    # without max_load the same readings hold once the stall has settled, pushing or not
+    plain = run(GraspDetector({"g": SPEC}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)},
+                wrist=wrist)  # fmt: skip
+    assert trace[plain.index(True)][0] < 0.5
+
+
+def about_x(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def test_the_hand_turning_while_the_stall_waits_is_not_a_push():
+    """The hand turns 40 degrees while the arm pushes on the person's hold: its own weight
+    turns in the sensor's axes by 8.6 N, which the world's axes undo; the grip is established
+    once the person lets go, and only by the world's axes."""
+    trace = closing_on(-0.1, ticks=200)
+    weight = np.array([0.0, 0.0, -12.6])  # N, world
+
+    def turn(t):
+        return about_x(np.radians(40.0) * min(max((t - 0.2) / 0.4, 0.0), 1.0))
+
+    def wrist(t):  # the sensor's reading: Rᵀ (weight + the push or the ball's 1 N)
+        push = (40.0, 0.0, 0.0) if 0.1 <= t < 0.5 else (0.0, 0.0, -1.0) if t >= 0.5 else 0.0
+        return turn(t).T @ (weight + push)
+
+    def held(turn):
+        detector = GraspDetector({"g": WRIST}, ["ball"])
+        return run(detector, trace, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist, turn=turn)
+
+    world = held(turn)
+    assert trace[world.index(True)][0] == pytest.approx(0.5, abs=1e-9)
+    assert not any(held(None))  # the sensor's own axes: the hand's turned weight is a push
+
+
+def test_an_established_grip_is_kept_when_the_hand_turns():
+    """Once held, the wrist's force may change (the hand's own weight turning in the sensor's
+    axes as the arm carries the ball away): the stall alone keeps the grip."""
+    trace = closing_on(-0.1, ticks=200)
+
+    def wrist(t):
+        return HAND if t < 0.6 else HAND + np.array([9.0, 0.0, 3.0])
+
+    held = run(GraspDetector({"g": WRIST}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)},
+               wrist=wrist)  # fmt: skip
+    assert held[-1] and all(held[held.index(True) :])
+
+
+# The right wrist's force (N, sensor axes) in run 66 of the sweep above on the robot port without
+# the wrist check: at the close command (4.905 s), then from 5.324 s, when the stall alone said
+# holding (the hand turned by less than a degree in between: the sensor's axes stand for the
+# world's); the fingers had jammed the ball against the palm while the person still held it, the
+# rules moved the arm away and the ball stayed with the person.
+JAM_BASELINE = (-13.14268, -0.33550, 1.87980)
+JAM = [(-13.47066, -22.14064, -33.11003), (-13.85084, -22.37153, -33.44639),
+       (-14.10668, -22.46202, -33.87760), (-14.23179, -22.58018, -34.22095),
+       (-14.44178, -22.81019, -34.47267), (-14.74972, -23.01857, -34.81002)]  # fmt: skip
+
+
+def test_run_66s_jammed_fingers_are_not_holding():
+    detector = GraspDetector({"g": talos_gripper()}, ["ball"])
+    open_tick = [(4.900, 0.0, 0.0)]
+    assert run(detector, open_tick, {"g": "open"}, {"ball": (0, 0, 0)},
+               wrist=lambda t: JAM_BASELINE) == [False]  # fmt: skip
+    # the close command, then 0.4 s stalled at -0.21 rad
+    stalled = [(4.905, 0.0, 0.0)] + [(5.224 + k * DT, -0.21, -1.0) for k in range(80)]
+
+    def wrist(t):
+        return JAM_BASELINE if t < 5.0 else JAM[min(max(round((t - 5.324) / DT), 0), len(JAM) - 1)]
+
+    held = run(detector, stalled, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist)
+    assert not any(held)

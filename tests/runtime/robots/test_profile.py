@@ -54,3 +54,16 @@ def test_a_joint_without_a_servo_group_is_a_profile_error(tmp_path, monkeypatch)
     monkeypatch.setenv(profile.ROBOTS_ENV, str(tmp_path))
     with pytest.raises(ProfileError, match="without one: arm_left_1_joint"):
         load_profile("one_armed")
+
+
+def test_a_wrist_sensor_of_no_gripper_names_the_grippers(tmp_path, monkeypatch):
+    raw = yaml.safe_load(load_profile("talos").path.read_text(encoding="utf-8"))
+    raw["sensors"]["wrists"]["right_hand"] = raw["sensors"]["wrists"].pop("right_gripper")
+    raw["name"] = "handed"
+    (tmp_path / "handed.yaml").write_text(yaml.safe_dump(raw), encoding="utf-8")
+    monkeypatch.setenv(profile.ROBOTS_ENV, str(tmp_path))
+    with pytest.raises(ProfileError, match=r"wrists names right_hand.*right_gripper"):
+        load_profile("handed")
+    talos = load_profile("talos")
+    assert talos.sensors.wrists["right_gripper"].name == "sensor:right_gripper_wrist"
+    assert talos.grippers["right_gripper"].grasp.max_load == 5.0

@@ -42,6 +42,10 @@ def test_dynamic_readings_are_the_last_physics_steps_sensors(robot, standing):
         R_sole = sim.world.frame_pose(robot.profile.feet[side].frame).rotation
         assert np.allclose(R_sole @ f.force, sim.foot_contacts()[side].force, atol=1.5)
     assert set(r.grippers) == set(robot.profile.grippers)
+    for name, frame in robot.profile.sensors.wrists.items():  # each wrist carries its hand
+        hand = sim.world.model.body(frame.parent)
+        weight = float(hand.subtreemass[0]) * 9.81
+        assert np.linalg.norm(r.grippers[name].wrist_force) == pytest.approx(weight, rel=2e-2)
 
 
 def test_the_feet_sensors_give_the_contacts_zmp(robot, standing):
@@ -89,6 +93,7 @@ def test_kinematic_readings_are_the_world_a_robot_standing_on_its_fixed_foot_fee
         sim.step(q)
     grip = SimulationPort(sim).read().grippers["right_gripper"]
     assert grip.effort == 0.0 and grip.position < -0.09
+    assert grip.wrist_force is None  # no contact forces in a kinematic world
 
 
 def test_imu_noise_has_the_datasheets_levels_and_the_seeds_draws(robot):
