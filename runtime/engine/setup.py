@@ -25,6 +25,7 @@ from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
 from runtime.engine.view import external_view
 from runtime.errors import RuntimeFault
 from runtime.estimation import BaseEstimator, GraspDetector
+from runtime.estimation.base import GRAVITY
 from runtime.perception import ObjectSpec as PerceivedObject
 from runtime.perception import Perception, PerceptionNoise, make_perception
 from runtime.robots.model import RobotModel, load_robot
@@ -247,7 +248,9 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
         sim=sim,
         port=SimulationPort(sim, _sensor_noise(robot, options, plan, seed)),
         estimator=BaseEstimator(robot, q0),
-        grasps=GraspDetector(robot.profile.grippers, [o.name for o in plan.objects]),
+        grasps=GraspDetector(
+            robot.profile.grippers, [o.name for o in plan.objects], _hand_weights(robot)
+        ),
         stabilizer=stabilizer,
         providers=providers,
         chained=chained,
@@ -324,3 +327,11 @@ def _grippers_of(plan: MissionPlan, robot: RobotModel) -> tuple[str, ...]:
             if isinstance(value, str) and value in grippers:
                 used[value] = None
     return tuple(used)
+
+
+def _hand_weights(robot: RobotModel) -> dict[str, float]:
+    """Gripper -> the weight (N) its wrist force sensor carries holding nothing (the grasp
+    detector's reference: runtime/estimation/grasp.py)."""
+    sensors = robot.profile.sensors
+    wrists = sensors.wrists if sensors is not None else {}
+    return {g: robot.subtree_mass(f.parent) * GRAVITY for g, f in wrists.items()}

@@ -18,14 +18,16 @@ is torn out of the jaws by that motion (tests/runtime/estimation/test_grasp.py r
 recorded grip).
 
 **The wrist.** When the profile gives a ``max_load`` and the robot has a force sensor in that
-gripper's wrist, the rising edge also waits until the force F it reads is within ``max_load`` of
-the force at the close command, ‖F − F_close‖ ≤ max_load: the hand carries the object and
-nothing else pushes on it. Fingers that jam the object against the palm while the person who
-offers it still holds it stall exactly as a grip does (the motor saturated, the fingers short of
-closed), but the arm then pushes on that person's hold: 13–140 N at the wrist in recorded sweep
-runs, against the ball's 1 N once the person let go. The paper's hand-over is a person letting
-go of a firm grip; the wrist is how the robot feels it. Once established, the grip is kept by
-the stall alone (the hand's own weight turns in the sensor's axes as the arm moves on).
+gripper's wrist, the rising edge also waits until the force F it reads, turned into the world's
+axes by the robot's own kinematics, is within ``max_load`` of the hand's own weight W (the
+links below the sensor, from the robot model): ‖F − W·e_z‖ ≤ max_load, the hand carries the
+object and nothing else pushes on it. Fingers that jam the object against the palm while the
+person who offers it still holds it stall exactly as a grip does (the motor saturated, the
+fingers short of closed), but the arm then pushes on that person's hold: 13–140 N at the wrist
+in recorded sweep runs, against the ball's 1 N once the person let go. The paper's hand-over is
+a person letting go of a firm grip; the wrist is how the robot feels it. (Against the force at
+the close command instead of W, a hand that already pressed on the ball then never read the
+hand's own weight again.) Once established, the grip is kept by the stall alone.
 
 *Which* object it holds is decided at the rising edge from the estimate of where the objects
 are: the one nearest the grip frame's origin (in the robot's own kinematics), if within
@@ -59,8 +61,7 @@ class _Gripper:
         self.stalled = False  # the debounced state
         self.since: float | None = None  # when the raw state last differed from it
         self.holds: str | None = None  # the object held
-        # (3,) N: the wrist's force at the close command, in the world's axes
-        self.baseline: np.ndarray | None = None
+        self.weight: float | None = None  # N: the hand's own weight, when a wrist sensor has it
         self.gripping = False  # stalled, and not pushing when the stall was established
 
     def stall(self, reading: GripperReading, closing: bool) -> bool:
@@ -80,18 +81,23 @@ class _Gripper:
         """The wrist's force (3,) N in the world's axes, if the grip is judged by the wrist (a
         ``max_load``, a wrist reading and the sensor's orientation ``wrist(name)``)."""
         force = reading.wrist_force
-        if self.spec.grasp.max_load is None or force is None or wrist is None:
+        if (
+            self.spec.grasp.max_load is None
+            or force is None
+            or wrist is None
+            or self.weight is None
+        ):
             return None
         return wrist(name).dot(force)
 
     def pushing(self, world_force: np.ndarray | None) -> bool:
-        """Whether the wrist's force (3,) N, in the world's axes, has changed by more than
-        ``max_load`` since the close command (never without one of the two)."""
-        limit, baseline = self.spec.grasp.max_load, self.baseline
-        if limit is None or baseline is None or world_force is None:
+        """Whether the wrist's force (3,) N, in the world's axes, is more than ``max_load`` from
+        the hand's own weight (never without a force or a weight)."""
+        limit, weight = self.spec.grasp.max_load, self.weight
+        if limit is None or weight is None or world_force is None:
             return False
-        fx, fy, fz = (world_force - baseline).tolist()
-        return math.sqrt(fx * fx + fy * fy + fz * fz) > limit
+        fx, fy, fz = world_force.tolist()
+        return math.sqrt(fx * fx + fy * fy + (fz - weight) ** 2) > limit
 
     def debounce(self, t: float, raw: bool, closing: bool) -> bool:
         """The stall state after ``raw`` at ``t`` (s): changed once ``raw`` held for settle."""
@@ -112,8 +118,17 @@ class GraspDetector:
     """``holding(gripper, object)`` of every gripper of the profile and every object, from the
     grippers' readings and the objects' estimates (module docstring)."""
 
-    def __init__(self, grippers: Mapping[str, GripperSpec], objects: Sequence[str]) -> None:
+    def __init__(
+        self,
+        grippers: Mapping[str, GripperSpec],
+        objects: Sequence[str],
+        hand_weights: Mapping[str, float] | None = None,
+    ) -> None:
+        """``hand_weights``: gripper -> the weight (N) its wrist force sensor carries when the
+        hand holds nothing (the links below the sensor, by the robot model)."""
         self._grippers = {name: _Gripper(spec) for name, spec in grippers.items()}
+        for name, weight in (hand_weights or {}).items():
+            self._grippers[name].weight = weight
         self.objects = tuple(objects)
         # (gripper, object) -> holding now, every pair (read by the rules through the engine)
         self.held: dict[tuple[str, str], bool] = {
@@ -134,8 +149,7 @@ class GraspDetector:
         origin (3,) m in the world, by the robot's own kinematics (asked then only).
         ``wrist(gripper)`` is the orientation (3, 3) of its wrist force sensor in the world, by
         the same kinematics: the readings are compared in the world's axes, where the hand's
-        weight stays put however the hand turns (asked at the close command and while a stall
-        waits for its grip)."""
+        weight stays put however the hand turns (asked while a stall waits for its grip)."""
         held = self.held
         for name, gripper in self._grippers.items():
             reading = readings[name]
@@ -146,10 +160,7 @@ class GraspDetector:
                     None,
                     None,
                 )
-                gripper.baseline = None  # taken at the next close command
                 continue
-            if gripper.baseline is None:  # the close command's tick
-                gripper.baseline = gripper.world_force(name, reading, wrist)
             raw = gripper.stall(reading, closing)
             stalled = gripper.debounce(reading.t, raw, closing)
             if not stalled:

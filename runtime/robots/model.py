@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
@@ -88,6 +89,31 @@ class RobotModel:
         if not self.model.existFrame(name):
             raise ProfileError(f"robot {self.profile.name!r} has no frame {name!r}")
         return int(self.model.getFrameId(name))
+
+    def subtree_mass(self, link: str) -> float:
+        """The mass (kg) of URDF link ``link`` and of every link below it, from the URDF's
+        inertials (Pinocchio merges fixed links into their joint's body, so a link's own mass
+        is no longer apart there): what a force sensor on that link carries, a hand's."""
+        root = ElementTree.fromstring(self.profile.model.urdf_text())
+        masses = {
+            e.get("name"): float(m.get("value", 0.0))
+            if (m := e.find("inertial/mass")) is not None
+            else 0.0
+            for e in root.iter("link")
+        }
+        if link not in masses:
+            raise ProfileError(f"robot {self.profile.name!r}: its URDF has no link {link!r}")
+        children: dict[str, list[str]] = {}
+        for j in root.iter("joint"):
+            parent, child = j.find("parent"), j.find("child")
+            if parent is not None and child is not None:
+                children.setdefault(parent.get("link", ""), []).append(child.get("link", ""))
+        total, stack = 0.0, [link]
+        while stack:
+            name = stack.pop()
+            total += masses.get(name, 0.0)
+            stack.extend(children.get(name, ()))
+        return total
 
     @cached_property
     def position_limits(self) -> tuple[np.ndarray, np.ndarray]:

@@ -146,7 +146,7 @@ def test_a_recorded_grip_is_holding_within_50_ms_of_the_contact_truth():
     assert all(held[held.index(True) :])
 
 
-HAND = np.array([0.0, 0.0, -12.6])  # N: a 1.28 kg hand's weight in the wrist sensor's axes
+HAND = np.array([0.0, 0.0, 12.6])  # N: a 1.28 kg hand held up, in the world's axes
 WRIST = GripperSpec("g", "j", "f", 0.0, -1.0, GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08, 5.0))
 
 
@@ -156,16 +156,15 @@ def test_a_stall_while_the_arm_pushes_on_the_persons_hold_is_established_once_th
     trace = closing_on(-0.1, ticks=200)
 
     def wrist(t):
-        return HAND + ((40.0, 0.0, 0.0) if 0.1 <= t < 0.5 else (0.0, 0.0, -1.0) if t >= 0.5 else 0)
+        return HAND + ((40.0, 0.0, 0.0) if 0.1 <= t < 0.5 else (0.0, 0.0, 1.0) if t >= 0.5 else 0)
 
-    held = run(GraspDetector({"g": WRIST}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)},
-               wrist=wrist)  # fmt: skip
+    detector = GraspDetector({"g": WRIST}, ["ball"], {"g": 12.6})
+    held = run(detector, trace, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist)
     first = trace[held.index(True)][0]
     assert first == pytest.approx(0.5, abs=1e-9)  # the first reading after the release
     assert all(held[held.index(True) :])
-    # without max_load the same readings hold once the stall has settled, pushing or not
-    plain = run(GraspDetector({"g": SPEC}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)},
-                wrist=wrist)  # fmt: skip
+    # without a wrist the stall alone holds once it has settled, the person's hold or not
+    plain = run(GraspDetector({"g": SPEC}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)})
     assert trace[plain.index(True)][0] < 0.5
 
 
@@ -179,17 +178,17 @@ def test_the_hand_turning_while_the_stall_waits_is_not_a_push():
     turns in the sensor's axes by 8.6 N, which the world's axes undo; the grip is established
     once the person lets go, and only by the world's axes."""
     trace = closing_on(-0.1, ticks=200)
-    weight = np.array([0.0, 0.0, -12.6])  # N, world
+    weight = HAND
 
     def turn(t):
         return about_x(np.radians(40.0) * min(max((t - 0.2) / 0.4, 0.0), 1.0))
 
     def wrist(t):  # the sensor's reading: Rᵀ (weight + the push or the ball's 1 N)
-        push = (40.0, 0.0, 0.0) if 0.1 <= t < 0.5 else (0.0, 0.0, -1.0) if t >= 0.5 else 0.0
+        push = (40.0, 0.0, 0.0) if 0.1 <= t < 0.5 else (0.0, 0.0, 1.0) if t >= 0.5 else 0.0
         return turn(t).T @ (weight + push)
 
     def held(turn):
-        detector = GraspDetector({"g": WRIST}, ["ball"])
+        detector = GraspDetector({"g": WRIST}, ["ball"], {"g": 12.6})
         return run(detector, trace, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist, turn=turn)
 
     world = held(turn)
@@ -205,32 +204,39 @@ def test_an_established_grip_is_kept_when_the_hand_turns():
     def wrist(t):
         return HAND if t < 0.6 else HAND + np.array([9.0, 0.0, 3.0])
 
-    held = run(GraspDetector({"g": WRIST}, ["ball"]), trace, {"g": "close"}, {"ball": (0, 0, 0)},
-               wrist=wrist)  # fmt: skip
+    detector = GraspDetector({"g": WRIST}, ["ball"], {"g": 12.6})
+    held = run(detector, trace, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist)
     assert held[-1] and all(held[held.index(True) :])
 
 
-# The right wrist's force (N, sensor axes) in run 66 of the sweep above on the robot port without
-# the wrist check: at the close command (4.905 s), then from 5.324 s, when the stall alone said
-# holding (the hand turned by less than a degree in between: the sensor's axes stand for the
-# world's); the fingers had jammed the ball against the palm while the person still held it, the
-# rules moved the arm away and the ball stayed with the person.
-JAM_BASELINE = (-13.14268, -0.33550, 1.87980)
-JAM = [(-13.47066, -22.14064, -33.11003), (-13.85084, -22.37153, -33.44639),
-       (-14.10668, -22.46202, -33.87760), (-14.23179, -22.58018, -34.22095),
-       (-14.44178, -22.81019, -34.47267), (-14.74972, -23.01857, -34.81002)]  # fmt: skip
+# The right wrist's force (N, in the world's axes) in run 66 of the sweep above, the fingers
+# stalled at -0.21 rad: JAM from 5.324 s, when the stall alone said holding (without the wrist
+# check the rules then moved the arm away and the ball stayed with the person: the fingers had
+# jammed it against the palm while the person still held it); RELEASE from 6.884 s, when the arm
+# had gone on servoing, the ball had seated between the jaws and the person let go at 6.895 s
+# (the contact truth's rising edge). The hand below the sensor weighs 1.28407 kg (its URDF).
+TALOS_HAND = 1.28407 * 9.81
+JAM = [(38.091, 8.258, 15.775), (38.255, 8.328, 15.999), (38.441, 8.355, 16.231),
+       (38.671, 8.339, 16.422), (38.836, 8.286, 16.562), (39.006, 8.261, 16.662)]  # fmt: skip
+RELEASE = [(39.594, -6.502, -0.780), (38.880, -6.468, -0.329), (38.512, -6.555, -0.526),
+           (37.959, -6.612, -0.634), (6.739, -1.232, 6.948), (4.655, -1.101, 8.096),
+           (3.247, -0.917, 8.977)]  # fmt: skip
 
 
-def test_run_66s_jammed_fingers_are_not_holding():
-    detector = GraspDetector({"g": talos_gripper()}, ["ball"])
-    open_tick = [(4.900, 0.0, 0.0)]
-    assert run(detector, open_tick, {"g": "open"}, {"ball": (0, 0, 0)},
-               wrist=lambda t: JAM_BASELINE) == [False]  # fmt: skip
-    # the close command, then 0.4 s stalled at -0.21 rad
-    stalled = [(4.905, 0.0, 0.0)] + [(5.224 + k * DT, -0.21, -1.0) for k in range(80)]
+def test_run_66s_jammed_fingers_are_not_holding_and_its_release_is():
+    def grip(forces, t0):
+        detector = GraspDetector({"g": talos_gripper()}, ["ball"], {"g": TALOS_HAND})
+        trace = [(t0 - 0.2 + k * DT, -0.21, -1.0) for k in range(40 + len(forces))]
+        start = len(trace) - len(forces)
 
-    def wrist(t):
-        return JAM_BASELINE if t < 5.0 else JAM[min(max(round((t - 5.324) / DT), 0), len(JAM) - 1)]
+        def wrist(t):  # the first recorded force until t0, then one per tick
+            return forces[max(0, round((t - t0) / DT))]
 
-    held = run(detector, stalled, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist)
-    assert not any(held)
+        held = run(detector, trace, {"g": "close"}, {"ball": (0, 0, 0)}, wrist=wrist)
+        return held[start:], [t for t, _, _ in trace[start:]]
+
+    jam, _ = grip(JAM, 5.324)
+    assert not any(jam)
+    release, times = grip(RELEASE, 6.884)
+    first = times[release.index(True)]
+    assert first == pytest.approx(6.914)  # 19 ms after the contact truth's 6.895 s

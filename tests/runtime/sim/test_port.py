@@ -45,6 +45,7 @@ def test_dynamic_readings_are_the_last_physics_steps_sensors(robot, standing):
     for name, frame in robot.profile.sensors.wrists.items():  # each wrist carries its hand
         hand = sim.world.model.body(frame.parent)
         weight = float(hand.subtreemass[0]) * 9.81
+        assert robot.subtree_mass(frame.parent) == pytest.approx(hand.subtreemass[0])  # URDF's
         assert np.linalg.norm(r.grippers[name].wrist_force) == pytest.approx(weight, rel=2e-2)
 
 
