@@ -42,7 +42,10 @@ def test_a_grasp_runs_on_the_grippers_sensors_and_the_estimated_base(tmp_path, m
     assert estimation["tilt_error_deg"]["max"] < 0.2
     (grasp,) = estimation["grasp_detection"]
     assert grasp["detected_t"] == pytest.approx(held)
-    assert abs(grasp["latency_s"]) < 0.12  # the contacts' truth and the stall, apart
+    # the contacts' truth and the detector, apart: the kinematic world's truth is the first
+    # touch of both jaws, the detector's grip waits for the servo's effort to build (≈ 0.05 s)
+    # and for the profile's settle (Talos: 0.1 s)
+    assert abs(grasp["latency_s"]) < 0.2
     log = np.load(tmp_path / "log.npz")
     detected = log["grasp/right_gripper/ball"]
     truth = log["grasp_truth/right_gripper/ball"]
