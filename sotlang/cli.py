@@ -452,6 +452,11 @@ def _use_robot_folders(folders: Sequence[Path]) -> str | None:
     starts, a sweep's workers or the language server's, search them too); the error of a
     folder that is not one, or None."""
     for folder in folders:
+        if folder.is_file():
+            return (
+                f"--robots {folder}: a file; --robots names the folder that holds profiles "
+                f"(--robots {folder.parent})"
+            )
         if not folder.is_dir():
             return f"--robots {folder}: not a directory"
     if folders:

@@ -301,7 +301,15 @@ def load_profile_file(path: Path) -> RobotProfile:
     try:
         raw = yaml.safe_load(path.read_text(encoding="utf-8"))
     except yaml.YAMLError as exc:
-        raise ProfileError(f"{path}: not valid YAML: {exc}") from exc
+        mark = getattr(exc, "problem_mark", None)
+        if mark is None:  # no position: yaml's whole message
+            raise ProfileError(f"{path}: not valid YAML: {exc}") from exc
+        problem = getattr(exc, "problem", None) or "syntax error"
+        context = getattr(exc, "context", None)
+        raise ProfileError(
+            f"{path}:{mark.line + 1}:{mark.column + 1}: not valid YAML: {problem}"
+            + (f" ({context})" if context else "")
+        ) from exc
     try:
         return _build(raw, path)
     except KeyError as exc:

@@ -82,6 +82,21 @@ def test_a_mission_names_a_users_robot_only_when_its_folder_is_given(tmp_path, c
 def test_a_folder_that_is_not_one_is_misuse(tmp_path, capsys):
     assert main(["robots", "--robots", str(tmp_path / "nowhere")]) == 2
     assert "--robots" in capsys.readouterr().err
+    profile = tmp_path / "g1.yaml"
+    profile.write_text("name: g1\n", encoding="utf-8")
+    assert main(["robots", "--robots", str(profile)]) == 2
+    assert f"a file; --robots names the folder that holds profiles (--robots {tmp_path})" in (
+        capsys.readouterr().err
+    )
+
+
+def test_a_profile_that_is_not_yaml_says_where(tmp_path):
+    path = tmp_path / "broken.yaml"
+    path.write_text("name: broken\nmodel: {urdf: a.urdf\n", encoding="utf-8")
+    with pytest.raises(
+        ProfileError, match=r"broken\.yaml:3:1: not valid YAML: expected ',' or '}'"
+    ):
+        load_profile_file(path)
 
 
 def test_an_unknown_robot_names_the_folders_searched(tmp_path, monkeypatch):
