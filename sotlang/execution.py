@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from runtime.choices import MODES, PERCEPTIONS, SOLVERS
 from sotlang.checked import CheckedMission
 from sotlang.printable import printable
 from sotlang.seed import MAX_SEED, parse_seed
@@ -25,15 +26,12 @@ __all__ = [
     "MAX_SEED",
     "MODES",
     "PERCEPTIONS",
+    "SOLVERS",
     "RunOptions",
     "default_run_dir",
     "execute",
     "seed_argument",
 ]
-
-MODES = ("dynamic", "kinematic")
-PERCEPTIONS = ("camera", "oracle")
-SOLVERS = ("nullspace", "hqp")
 
 
 def seed_argument(text: str) -> int:

@@ -5,14 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from runtime.choices import MODES, PERCEPTIONS, SOLVERS
 from runtime.engine.faults import Faults
 from runtime.errors import RuntimeFault
 from runtime.solvers.level_qp import DEFAULT_QP_SOLVER
 
-__all__ = ["DEFAULT_MAX_TIME", "MODES", "SOLVERS", "RunOptions", "time_limit"]
+__all__ = ["DEFAULT_MAX_TIME", "MODES", "PERCEPTIONS", "SOLVERS", "RunOptions", "time_limit"]
 
-MODES = ("dynamic", "kinematic")
-SOLVERS = ("nullspace", "hqp")
 DEFAULT_MAX_TIME = 120.0
 """s: the time limit of a run whose mission sets none (outcome ``failure`` when it is reached
 without a rule ending the mission); the final paragraph names it when it ends a run."""
@@ -58,6 +57,7 @@ class RunOptions:
     def __post_init__(self) -> None:
         for label, value, choices in (
             ("mode", self.mode, MODES),
+            ("perception", self.perception, PERCEPTIONS),
             ("solver", self.solver, SOLVERS),
         ):
             if value not in choices:

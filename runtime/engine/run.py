@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from runtime.analysis.run_warnings import run_warnings
+from runtime.choices import LABELS
 from runtime.engine.engine import Engine
 from runtime.engine.estimation_errors import estimation_errors
 from runtime.engine.metrics import mission_metrics, timing_stats
@@ -46,14 +47,6 @@ from runtime.engine.rules_apply import Outcome
 from runtime.errors import RuntimeFault
 
 __all__ = ["LABELS", "Progress", "run_mission"]
-
-LABELS = {
-    "camera": "camera (rendered stereo images, OpenCV segmentation, Kalman filter)",
-    "oracle": "oracle (true positions projected geometrically, no pixels)",
-    "dynamic": "dynamic (full MuJoCo physics)",
-    "kinematic": "kinematic (MuJoCo as a kinematic world; support foot held fixed, no physics)",
-}
-"""How summaries label each mode and perception: a fast run is never taken for the real one."""
 
 
 @dataclass(frozen=True)
