@@ -34,7 +34,7 @@ from runtime.engine.frames import (
 from runtime.engine.logrow import NAN2, LogRow
 from runtime.engine.options import RunOptions, time_limit
 from runtime.engine.plan import MissionPlan
-from runtime.engine.rules_apply import Outcome, RuleEffects, apply_firings
+from runtime.engine.rules_apply import Outcome, RuleContext, RuleEffects, apply_firings
 from runtime.engine.setup import Components, build_components
 from runtime.engine.viewer import LiveViewer
 from runtime.engine.world import EngineWorld
@@ -42,11 +42,14 @@ from runtime.errors import RuntimeFault
 from runtime.estimation import RobotEstimate
 from runtime.io.ticklog import TickLog
 from runtime.perception.pinhole import CameraView
-from runtime.port.records import RobotCommand, SensorReadings
+from runtime.port.records import GripperCommand, RobotCommand, SensorReadings
 from runtime.reports import channels as ch
-from runtime.robots.state import KinematicState
+from runtime.robots.state import KinematicState, group_columns
+from runtime.rules.actions import PopBestOf
 from runtime.sim.camera_worker import CameraWorker
+from runtime.stack.best_of import BestOf, pop_best_of
 from runtime.stack.controller import TickResult
+from runtime.stack.stack import Stack
 
 __all__ = ["Engine", "EngineFault"]
 
@@ -142,7 +145,9 @@ class Engine:
         assert initial is not None  # the update that gave q_ref
         self.estimate: RobotEstimate = initial  # this tick's
         # the last command of each gripper (they start open): a rule repeating it changes nothing
-        self.gripper_commands: dict[str, str] = dict.fromkeys(self.robot.profile.grippers, "open")
+        self.gripper_commands: dict[str, GripperCommand] = dict.fromkeys(
+            self.robot.profile.grippers, "open"
+        )
         self.on_event: Callable[[dict], None] = lambda record: None
         self.log: TickLog | None = None  # where each tick's row is written, in place
         self.on_tick: Callable[[dict], None] | None = None  # a listener of each row, as a dict
@@ -287,11 +292,41 @@ class Engine:
             sigma = faults.actuator_noise * self.c.effort_limits
             self.sim.set_joint_torques(self._rng.normal(0.0, 1.0, sigma.size) * sigma)
 
+    def _rule_context(self, t: float) -> RuleContext:
+        """What this tick's rule actions may read and change (:class:`RuleContext`)."""
+        controller, rules, timers = self.c.controller, self.c.rules, self.world.timers
+        return RuleContext(
+            t=t,
+            tick=self.k,
+            stack=self.stack,
+            phase=self.phase,
+            phases=self.plan.phases,
+            gripper_commands=self.gripper_commands,
+            commanded=timers.commanded,
+            set_gain=controller.set_gain,
+            enter_rules=rules.enter,
+            best_of=self._best_of,
+        )
+
+    def _best_of(self, a: PopBestOf, stack: Stack) -> BestOf:
+        """A ``pop best of`` chosen on this tick's solve of ``stack`` (the tick's edits so far
+        included): each candidate's Δq̇ᵢ of eq. (1) at this tick's state, not the last tick's
+        result, which the first tick has not and which solved another stack after an edit."""
+        state = self.world.state  # this tick's, refreshed before the rules ran
+        assert state is not None
+        controller = self.c.controller
+        present = any(t in stack for t in a.tasks)
+        contributions = controller.contributions(stack, state, self.world) if present else {}
+        columns = group_columns(self.robot, a.group) if a.group else None
+        return pop_best_of(
+            a.tasks, contributions, controller.limits, self.q_ref, self.qdot, a.horizon, columns
+        )
+
     def _rules(self, t: float) -> RuleEffects:
         firings = self.c.rules.step(self.world, self.phase)
         starting = self.plan.first_phase if self.k == 0 else None
         before = self.stack.tasks
-        effects = apply_firings(self, firings, starting)
+        effects = apply_firings(self._rule_context(t), firings, starting)
         self._admit_walks(effects)
         self.stack = effects.stack
         if self.stack.tasks != before:

@@ -16,11 +16,11 @@ actions of the rules of that tick.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, MutableMapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
-from runtime.robots.state import group_columns
+from runtime.port.records import GripperCommand
 from runtime.rules.actions import (
     Action,
     Close,
@@ -36,14 +36,13 @@ from runtime.rules.actions import (
 )
 from runtime.rules.engine import Firing, Rule
 from runtime.rules.expr import Const
-from runtime.stack.best_of import pop_best_of
+from runtime.stack.best_of import BestOf
 from runtime.stack.stack import Stack
 
 if TYPE_CHECKING:
-    from runtime.engine.engine import Engine
     from runtime.engine.plan import PhasePlan
 
-__all__ = ["Outcome", "RuleEffects", "apply_firings"]
+__all__ = ["Outcome", "RuleContext", "RuleEffects", "apply_firings"]
 
 
 @dataclass(frozen=True)
@@ -59,7 +58,7 @@ class RuleEffects:
     """What the firings of one tick changed."""
 
     stack: Stack
-    grippers: dict[str, Literal["open", "close"]] = field(default_factory=dict)
+    grippers: dict[str, GripperCommand] = field(default_factory=dict)
     outcome: Outcome | None = None
     events: list[dict[str, Any]] = field(default_factory=list)
     key_frame: bool = False  # a stack or gripper change worth a key image
@@ -67,18 +66,40 @@ class RuleEffects:
     phase: str | None = None  # the phase entered on this tick, if one was
 
 
+@dataclass(frozen=True)
+class RuleContext:
+    """What the actions of one tick's rules read and change, and nothing else of the run: the
+    time, the stack they start from, the phases, the grippers' commands, and the few
+    operations on the rest of the controller an action asks for. The engine makes one per tick;
+    a test can make one by hand."""
+
+    t: float  # s
+    tick: int
+    stack: Stack  # the stack the tick's edits start from
+    phase: str | None  # the phase the mission is in (None: none yet, or a mission without)
+    phases: Mapping[str, PhasePlan]
+    # gripper -> its last command, changed in place (the grasp detector reads the same mapping)
+    gripper_commands: MutableMapping[str, GripperCommand]
+    # (gripper, command, t): a changed command, for since(close G) and since(open G)
+    commanded: Callable[[str, GripperCommand, float], None]
+    set_gain: Callable[[str, float], None]  # (task, 1/s)
+    enter_rules: Callable[[str], None]  # a phase entered: its rules start again from false
+    # the choice of a `pop best of` on this tick's solve of the stack as the edits left it
+    best_of: Callable[[PopBestOf, Stack], BestOf]
+
+
 @dataclass
 class _Context:
-    engine: Engine
+    rules: RuleContext
     firing: Firing
     effects: RuleEffects
 
     def record(self, action: str, task: str | None, changed: bool, message: str = "") -> None:
-        e = self.engine
+        r = self.rules
         self.effects.events.append(
             {
-                "t": e.t,
-                "tick": e.k,
+                "t": r.t,
+                "tick": r.tick,
                 "rule": self.firing.rule.line,
                 "rule_text": self.firing.rule.text,
                 "action": action,
@@ -111,18 +132,8 @@ def _pop(a: Pop, c: _Context) -> None:
 
 def _pop_best_of(a: PopBestOf, c: _Context) -> None:
     """Choose on this tick's solve of the stack as it is now (the edits of this tick so far
-    included): each candidate's Δq̇ᵢ of eq. (1) at this tick's state, not the last tick's
-    result, which the first tick has not and which solved another stack after an edit."""
-    e = c.engine
-    stack = c.effects.stack
-    state = e.world.state  # this tick's, refreshed before the rules ran
-    assert state is not None
-    present = any(t in stack for t in a.tasks)
-    contributions = e.c.controller.contributions(stack, state, e.world) if present else {}
-    columns = group_columns(e.robot, a.group) if a.group else None
-    best = pop_best_of(
-        a.tasks, contributions, e.c.controller.limits, e.q_ref, e.qdot, a.horizon, columns
-    )
+    included): :attr:`RuleContext.best_of`."""
+    best = c.rules.best_of(a, c.effects.stack)
     scores = ", ".join(f"{n} {s:+.3g} rad/s" for n, s in best.scores.items())
     if best.task is None:
         facts = (
@@ -151,22 +162,22 @@ def _open(a: Open, c: _Context) -> None:
     _command(a.gripper, "open", c)
 
 
-def _command(gripper: str, command: Literal["open", "close"], c: _Context) -> None:
+def _command(gripper: str, command: GripperCommand, c: _Context) -> None:
     """A gripper command; repeating the gripper's last one is recorded as no change (no key
     frame), as a push of a task already in the stack is."""
-    commands = c.engine.gripper_commands
+    commands = c.rules.gripper_commands
     changed = commands.get(gripper) != command
     commands[gripper] = command
     c.effects.grippers[gripper] = command
     if changed:
-        c.engine.world.timers.commanded(gripper, command, c.engine.t)
+        c.rules.commanded(gripper, command, c.rules.t)
     done = "closed" if command == "close" else "open"
     note = "" if changed else f": already {done}, no change"
     c.record(command, None, changed, f"{command} {gripper}{note}")
 
 
 def _set_gain(a: SetGain, c: _Context) -> None:
-    c.engine.c.controller.set_gain(a.task, a.gain)
+    c.rules.set_gain(a.task, a.gain)
     c.record("set gain", a.task, True, a.text())
 
 
@@ -206,26 +217,27 @@ _APPLY: dict[type, Callable[[Any, _Context], None]] = {
 
 
 def apply_firings(
-    engine: Engine, firings: Sequence[Firing], starting: PhasePlan | None = None
+    rules: RuleContext, firings: Sequence[Firing], starting: PhasePlan | None = None
 ) -> RuleEffects:
     """Apply every action of ``firings`` in order, then the first ``go to``; the stack starts
-    from the engine's. ``starting``: the mission's first phase, entered first (its first tick)."""
-    effects = RuleEffects(engine.stack)
+    from ``rules.stack``. ``starting``: the mission's first phase, entered first (its first
+    tick)."""
+    effects = RuleEffects(rules.stack)
     if starting is not None:
         rule = Rule(Const(True), (), line=starting.line, text=f"phase {starting.name}")
         start = Firing(rule, ("the mission starts",))
-        _enter(starting, None, _Context(engine, start, effects), first=True)
+        _enter(starting, None, _Context(rules, start, effects), first=True)
     for firing in firings:
-        context = _Context(engine, firing, effects)
+        context = _Context(rules, firing, effects)
         for action in firing.rule.actions:
             _apply(action, context)
     if effects.go_to is not None:
         name, firing = effects.go_to
-        context = _Context(engine, firing, effects)
+        context = _Context(rules, firing, effects)
         if effects.outcome is not None:  # the mission ends with this tick: no phase after it
             context.record("go to", None, False, f"go to {name}: {_ENDED.format(effects.outcome)}")
         else:
-            _enter(engine.plan.phases[name], engine.phase, context)
+            _enter(rules.phases[name], rules.phase, context)
     return effects
 
 
@@ -234,11 +246,11 @@ def _enter(phase: PhasePlan, left: str | None, c: _Context, first: bool = False)
     reset (but for the ``first`` phase, whose rules have just run their first tick)."""
     if phase.stack is not None:
         c.effects.stack = Stack.of(phase.stack)
-    e = c.engine
+    r = c.rules
     c.effects.events.append(
         {
-            "t": e.t,
-            "tick": e.k,
+            "t": r.t,
+            "tick": r.tick,
             "rule": c.firing.rule.line,
             "rule_text": c.firing.rule.text,
             "action": "phase",
@@ -256,7 +268,7 @@ def _enter(phase: PhasePlan, left: str | None, c: _Context, first: bool = False)
     c.effects.key_frame = True
     c.effects.phase = phase.name
     if not first:
-        e.c.rules.enter(phase.name)
+        r.enter_rules(phase.name)
     if phase.entry:
         entry = Firing(
             Rule(
@@ -264,7 +276,7 @@ def _enter(phase: PhasePlan, left: str | None, c: _Context, first: bool = False)
             ),
             (f"entering phase {phase.name}",),
         )
-        context = _Context(e, entry, c.effects)
+        context = _Context(r, entry, c.effects)
         for action in phase.entry:
             _apply(action, context)
 

@@ -1,5 +1,6 @@
-"""``pop best of`` decides on this tick's solve: it acts at the first tick (no last result
-yet), and pops nothing when no candidate moves the joints toward the limit."""
+"""The rules' actions: ``pop best of`` decides on this tick's solve (it acts at the first tick,
+with no last result yet, and pops nothing when no candidate moves the joints toward the limit);
+and every action on a context made by hand, with no engine, no simulation and no robot."""
 
 from __future__ import annotations
 
@@ -11,7 +12,13 @@ from engine_plans import look_plan
 
 from runtime.engine import ObjectPlan, RunOptions, TaskPlan
 from runtime.engine.engine import Engine
+from runtime.engine.plan import PhasePlan
+from runtime.engine.rules_apply import RuleContext, apply_firings
 from runtime.rules import Call, Compare, Const, Fail, GoTo, PopBestOf, Rule, Succeed
+from runtime.rules.actions import Close, Log, Push, SetGain
+from runtime.rules.engine import Firing
+from runtime.stack.best_of import BestOf
+from runtime.stack.stack import Stack
 
 
 def _first_tick(tmp_path, ball: tuple[float, float, float]) -> list[dict]:
@@ -89,3 +96,78 @@ def test_the_first_end_of_a_tick_is_the_outcome_and_the_others_say_so(tmp_path):
     assert "already ended on this tick (success" in ends["fail"]["message"]
     assert not ends["go to"]["changed"] and "go to after" in ends["go to"]["message"]
     assert not [e for e in events if e["action"] == "phase"]
+
+
+def context(calls, stack=("walk", "gaze"), phase=None, phases=None, commands=None):
+    """A RuleContext at t = 2.5 s, tick 500, whose operations are noted in ``calls``."""
+    return RuleContext(
+        t=2.5,
+        tick=500,
+        stack=Stack.of(stack),
+        phase=phase,
+        phases=phases or {},
+        gripper_commands=commands if commands is not None else {"hand": "open"},
+        commanded=lambda g, c, t: calls.append(("commanded", g, c, t)),
+        set_gain=lambda task, gain: calls.append(("gain", task, gain)),
+        enter_rules=lambda name: calls.append(("enter", name)),
+        best_of=lambda a, stack: (
+            calls.append(("best of", a.tasks, tuple(stack)))
+            or BestOf("gaze", {"gaze": 0.4, "walk": 0.1}, ("neck_1",))
+        ),
+    )
+
+
+def firing(*actions, line=7):
+    return Firing(Rule(Const(True), actions, line=line, text="when ..."), ("because",))
+
+
+def test_a_tick_s_actions_in_order_with_their_records():
+    calls = []
+    commands = {"hand": "open"}
+    effects = apply_firings(
+        context(calls, commands=commands),
+        [
+            firing(Push("reach", after="walk"), Close("hand"), SetGain("reach", 3.0)),
+            firing(Close("hand"), Log("again"), Succeed(), line=9),
+        ],
+    )
+    assert effects.stack.tasks == ("walk", "reach", "gaze")
+    assert commands == {"hand": "close"} and effects.grippers == {"hand": "close"}
+    # the second close repeats the first: no change, no second command time
+    assert calls == [("commanded", "hand", "close", 2.5), ("gain", "reach", 3.0)]
+    assert effects.outcome is not None and effects.outcome.status == "success"
+    assert [(e["action"], e["changed"], e["rule"]) for e in effects.events] == [
+        ("push", True, 7),
+        ("close", True, 7),
+        ("set gain", True, 7),
+        ("close", False, 9),
+        ("log", False, 9),
+        ("succeed", True, 9),
+    ]
+    assert all(e["t"] == 2.5 and e["tick"] == 500 for e in effects.events)
+    assert effects.key_frame
+
+
+def test_pop_best_of_asks_on_the_stack_the_tick_s_edits_left():
+    calls = []
+    effects = apply_firings(
+        context(calls), [firing(Push("reach"), PopBestOf(("gaze", "walk"), 0.2))]
+    )
+    assert calls == [("best of", ("gaze", "walk"), ("walk", "gaze", "reach"))]
+    assert effects.stack.tasks == ("walk", "reach")
+    assert (
+        effects.events[-1]["message"] == "scores toward the limit: gaze +0.4 rad/s, walk +0.1 rad/s"
+    )
+
+
+def test_go_to_enters_the_phase_last_with_its_stack_and_its_rules_reset():
+    calls = []
+    phases = {"carry": PhasePlan("carry", ("walk", "hold"), (Log("carrying"),), line=12)}
+    effects = apply_firings(
+        context(calls, phase="grasp", phases=phases), [firing(GoTo("carry"), Push("reach"))]
+    )
+    assert effects.phase == "carry" and effects.stack.tasks == ("walk", "hold")
+    assert calls == [("enter", "carry")]
+    phase, log = effects.events[-2:]
+    assert (phase["action"], phase["phase"], phase["from"]) == ("phase", "carry", "grasp")
+    assert (log["action"], log["message"], log["rule"]) == ("log", "carrying", 12)
