@@ -54,15 +54,15 @@ __all__ = ["GraspDetector"]
 class _Gripper:
     """One gripper's debounced stall state and what it holds."""
 
-    def __init__(self, spec: GripperSpec) -> None:
+    def __init__(self, spec: GripperSpec, weight: float | None) -> None:
         self.spec = spec
         self.direction = 1.0 if spec.closed > spec.open else -1.0  # s
         self.previous: tuple[float, float] | None = None  # (t, q) of the last reading
         self.stalled = False  # the debounced state
         self.since: float | None = None  # when the raw state last differed from it
         self.holds: str | None = None  # the object held
-        self.weight: float | None = None  # N: the hand's own weight, when a wrist sensor has it
-        self.gripping = False  # stalled, and not pushing when the stall was established
+        self.weight = weight  # N: the hand's own weight on its wrist sensor (None: no sensor)
+        self.gripping = False  # the grip established: stalled, the wrist not pushed at its edge
 
     def stall(self, reading: GripperReading, closing: bool) -> bool:
         """Whether ``reading`` shows a stalled grip (module docstring), the speed from the last."""
@@ -75,28 +75,16 @@ class _Gripper:
         short = s * (self.spec.closed - q) > g.closed_margin
         return speed <= g.stall_speed and short and s * reading.effort >= g.effort
 
-    def world_force(
+    def pushing(
         self, name: str, reading: GripperReading, wrist: Callable[[str], np.ndarray] | None
-    ) -> np.ndarray | None:
-        """The wrist's force (3,) N in the world's axes, if the grip is judged by the wrist (a
-        ``max_load``, a wrist reading and the sensor's orientation ``wrist(name)``)."""
-        force = reading.wrist_force
-        if (
-            self.spec.grasp.max_load is None
-            or force is None
-            or wrist is None
-            or self.weight is None
-        ):
-            return None
-        return wrist(name).dot(force)
-
-    def pushing(self, world_force: np.ndarray | None) -> bool:
-        """Whether the wrist's force (3,) N, in the world's axes, is more than ``max_load`` from
-        the hand's own weight (never without a force or a weight)."""
-        limit, weight = self.spec.grasp.max_load, self.weight
-        if limit is None or weight is None or world_force is None:
+    ) -> bool:
+        """Whether the wrist's force, turned into the world's axes by the sensor's orientation
+        ``wrist(name)``, is more than ``max_load`` from the hand's own weight (never without a
+        ``max_load``, a wrist reading, its orientation and the hand's weight)."""
+        limit, weight, force = self.spec.grasp.max_load, self.weight, reading.wrist_force
+        if limit is None or weight is None or force is None or wrist is None:
             return False
-        fx, fy, fz = world_force.tolist()
+        fx, fy, fz = wrist(name).dot(force).tolist()
         return math.sqrt(fx * fx + fy * fy + (fz - weight) ** 2) > limit
 
     def debounce(self, t: float, raw: bool, closing: bool) -> bool:
@@ -126,9 +114,10 @@ class GraspDetector:
     ) -> None:
         """``hand_weights``: gripper -> the weight (N) its wrist force sensor carries when the
         hand holds nothing (the links below the sensor, by the robot model)."""
-        self._grippers = {name: _Gripper(spec) for name, spec in grippers.items()}
-        for name, weight in (hand_weights or {}).items():
-            self._grippers[name].weight = weight
+        weights = hand_weights or {}
+        self._grippers = {
+            name: _Gripper(spec, weights.get(name)) for name, spec in grippers.items()
+        }
         self.objects = tuple(objects)
         # (gripper, object) -> holding now, every pair (read by the rules through the engine)
         self.held: dict[tuple[str, str], bool] = {
@@ -165,9 +154,8 @@ class GraspDetector:
             stalled = gripper.debounce(reading.t, raw, closing)
             if not stalled:
                 gripper.gripping, gripper.holds = False, None
-            elif not gripper.gripping and not gripper.pushing(
-                gripper.world_force(name, reading, wrist)
-            ):  # the rising edge (with a wrist: once the hand carries the object alone)
+            elif not gripper.gripping and not gripper.pushing(name, reading, wrist):
+                # the rising edge (with a wrist: once the hand carries the object alone)
                 gripper.gripping = True
                 gripper.holds = self._nearest(grip(name), objects(), gripper.spec.grasp.reach)
             for o in self.objects:

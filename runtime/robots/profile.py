@@ -98,8 +98,8 @@ class GraspSpec:
     effort: float = 0.5
     settle: float = 0.05
     reach: float = 0.08
-    # N: with a wrist force/torque sensor, the most the force it reads may have changed since
-    # the close command (the hand carrying the object, not pushing on what still holds it)
+    # N: with a wrist force sensor, the most its force (in the world's axes) may differ from the
+    # hand's own weight (the hand carrying the object, not pushing on what still holds it)
     max_load: float | None = None
 
 

@@ -92,9 +92,9 @@ cameras:                               # optical frames: Z forward, X right, Y d
 # the object whose estimate is nearest the grip frame, within reach (m). settle is the time a grip
 # takes to be established (0.1 s: the contact truth's firm grip in recorded runs), not the time
 # to see a stall (0.05 s said holding while the ball was still in the person's hand). max_load
-# (N): the grip is established only once the wrist's force is within it of its value at the close
-# command (fingers that pin the ball to the palm while the person still holds it stall too, but
-# the arm then pushes 13-140 N on the person's hold; the ball weighs 1 N).
+# (N): the grip is established only once the wrist's force, in the world's axes, is within it of
+# the hand's own weight (fingers that pin the ball to the palm while the person still holds it
+# stall too, but the arm then pushes 13-140 N on the person's hold; the ball weighs 1 N).
 grasp_detection: &grasp
   stall_speed: 0.05
   closed_margin: 0.05
