@@ -9,9 +9,9 @@ are its sensors' frames (``sensor:imu``, ``sensor:<side>_force``).
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import cached_property
-from xml.etree import ElementTree
 
 import numpy as np
 import pinocchio as pin
@@ -19,7 +19,7 @@ import pinocchio as pin
 from runtime.errors import ProfileError
 from runtime.robots.profile import FrameSpec, RobotProfile, load_profile
 
-__all__ = ["JointSlot", "RobotModel", "build_robot", "load_robot"]
+__all__ = ["JointSlot", "RobotModel", "build_robot", "load_robot", "read_urdf"]
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,7 @@ class RobotModel:
         """The mass (kg) of URDF link ``link`` and of every link below it, from the URDF's
         inertials (Pinocchio merges fixed links into their joint's body, so a link's own mass
         is no longer apart there): what a force sensor on that link carries, a hand's."""
-        root = ElementTree.fromstring(self.profile.model.urdf_text())
+        root = read_urdf(self.profile)
         masses = {
             e.get("name"): float(m.get("value", 0.0))
             if (m := e.find("inertial/mass")) is not None
@@ -126,6 +126,11 @@ class RobotModel:
         v = self.model.velocityLimit.copy()
         v[:6] = np.inf
         return v
+
+
+def read_urdf(profile: RobotProfile) -> ET.Element:
+    """The parsed URDF of the profile's robot."""
+    return ET.parse(profile.model.urdf_path()).getroot()
 
 
 def load_robot(name: str = "talos") -> RobotModel:

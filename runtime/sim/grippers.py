@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import mujoco
 
+from runtime.robots.model import read_urdf
 from runtime.robots.profile import RobotProfile
 
 __all__ = ["MimicJoint", "add_finger_joints", "mimic_joints", "read_urdf"]
@@ -35,11 +36,6 @@ class MimicJoint:
     leader: str
     multiplier: float
     offset: float
-
-
-def read_urdf(profile: RobotProfile) -> ET.Element:
-    """The parsed URDF of the profile's robot."""
-    return ET.parse(profile.model.urdf_path()).getroot()
 
 
 def mimic_joints(urdf: ET.Element, leader: str) -> list[MimicJoint]:
