@@ -233,11 +233,19 @@ class RunResult:
 
 
 def _options(out: str, label: str, args: argparse.Namespace) -> RunOptions:
-    """The run options of a ``mode/perception[/video]`` label."""
+    """The run options of a ``mode/perception[/video][/record]`` label (``record``: the
+    sensor stream recorded, as ``sotlang run`` does by default)."""
     mode, perception, *rest = label.split("/")
-    video = rest == ["video"]
+    unknown = set(rest) - {"video", "record"}
+    if unknown:
+        raise SystemExit(f"bench_engine: {label}: unknown {', '.join(sorted(unknown))}")
     return RunOptions(
-        out=Path(out), mode=mode, perception=perception, video=video, max_time=args.max_time
+        out=Path(out),
+        mode=mode,
+        perception=perception,
+        video="video" in rest,
+        record="record" in rest,
+        max_time=args.max_time,
     )
 
 
@@ -377,7 +385,7 @@ def main() -> None:
         "--runs",
         nargs="+",
         default=["kinematic/oracle", "dynamic/camera"],
-        metavar="MODE/PERCEPTION[/video]",
+        metavar="MODE/PERCEPTION[/video][/record]",
     )
     parser.add_argument("--max-time", type=float, default=120.0, help="end the mission here (s)")
     parser.add_argument("--rounds", type=int, default=30, help="rounds of each baseline")

@@ -19,6 +19,7 @@ from sotlang.api import (
     load,
     loads,
     parse_text,
+    replay,
     run,
 )
 from sotlang.checked import CheckedMission
@@ -39,5 +40,6 @@ __all__ = [
     "load",
     "loads",
     "parse_text",
+    "replay",
     "run",
 ]

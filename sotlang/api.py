@@ -37,6 +37,7 @@ __all__ = [
     "load",
     "loads",
     "parse_text",
+    "replay",
     "run",
 ]
 
@@ -188,6 +189,7 @@ def run(
     progress: bool | None = None,
     faults: Mapping[str, str] | None = None,
     report: bool = True,
+    record: bool = True,
 ) -> Mapping[str, object]:
     """Run a mission (checked, or a path to load) and return its summary (DESIGN.md §5.3).
 
@@ -197,7 +199,9 @@ def run(
     ``progress`` shows a live line on stderr (default: when stderr is a terminal); ``faults``
     are ``--fault NAME=VALUE`` pairs (:mod:`sotlang.faults`; a bad one raises
     :class:`sotlang.faults.FaultError`); ``report`` writes ``report.html``, the run's page,
-    last (a failure of it is noted in the summary's ``report_skipped``). The summary's
+    last (a failure of it is noted in the summary's ``report_skipped``); ``record`` keeps the
+    sensor stream in ``recording/``, which :func:`replay` runs the controller on again
+    (``overrides`` are recorded as the ones a checked ``mission`` was loaded with). The summary's
     ``outcome`` is ``success``, ``failure``, ``error`` or ``interrupted`` (Ctrl-C or SIGTERM,
     ``signal`` naming it)."""
     from sotlang.execution import RunOptions, execute, import_mujoco
@@ -215,7 +219,32 @@ def run(
         progress,
         parse_faults(faults or {}, mode),
         report,
+        record,
+        dict(overrides or {}),
     )
     if not isinstance(mission, CheckedMission):
         mission = load(mission, overrides)
     return execute(mission, options)
+
+
+def replay(
+    run_dir: PathLike,
+    *,
+    mission: CheckedMission | PathLike | None = None,
+    out: PathLike | None = None,
+    solver: str | None = None,
+    progress: bool | None = None,
+    report: bool = True,
+) -> Mapping[str, object]:
+    """Run the controller on a recorded run's sensor stream (``sotlang replay``) and return the
+    replay's summary (a run directory like :func:`run`'s, with ``backend: "replay"`` and a
+    ``replay`` entry comparing its commands with the recorded ones).
+
+    ``mission`` is the run's own (recorded with it) unless given: another mission on the same
+    robot at the same control and camera rates shows what it would have commanded. ``solver``
+    replaces the recorded one. Raises :class:`runtime.engine.recording.RecordingError` for a
+    directory without a recording, :class:`MissionError` for a mission that is invalid or
+    cannot be replayed on this recording."""
+    from sotlang.replaying import replay_run
+
+    return replay_run(Path(run_dir), mission, out, solver, progress, report)

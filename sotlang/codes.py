@@ -543,3 +543,16 @@ STEREO_PAIR = define(
     at 30 Hz`). One camera cannot triangulate, and a camera named twice makes the two rays the
     same; the runtime stopped at the start of the run with either.""",
 )
+REPLAY_MISMATCH = define(
+    "E706",
+    "replay-mismatch",
+    "a mission the recorded run cannot be replayed with",
+    """
+    `sotlang replay RUN_DIR --mission FILE` runs another mission's controller on a recorded
+    run's sensor stream. The stream is one robot's, read at one control rate, with images taken
+    at one camera rate by some cameras, and holds the true positions of its own objects only: a
+    mission on another robot, at another control or camera rate, with a camera the run did not
+    render, or, with the oracle perception, an object the run did not have, would ask for
+    readings that were never made. Each is refused at its statement, with what the recording
+    has.""",
+)

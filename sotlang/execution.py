@@ -13,7 +13,7 @@ import os
 import sys
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -57,6 +57,8 @@ class RunOptions:
     progress: bool | None = None  # show progress; None: on a terminal
     faults: Any = None  # runtime.engine.faults.Faults (sotlang.faults.parse_faults); None: none
     report: bool = True  # write report.html, the run's page
+    record: bool = True  # record the sensor stream in recording/ (for sotlang replay)
+    overrides: Mapping[str, str] = field(default_factory=dict)  # the --set the mission had
 
     def __post_init__(self) -> None:
         for label, value, choices in (
@@ -118,8 +120,6 @@ def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object
 
 def _execute(mission: CheckedMission, options: RunOptions, out: Path) -> Mapping[str, object]:
     from runtime.engine import RunOptions as EngineOptions
-    from runtime.engine import run_mission
-    from runtime.kernels import on_compile
     from sotlang.compiler import compile_mission
 
     plan = compile_mission(mission)
@@ -132,13 +132,36 @@ def _execute(mission: CheckedMission, options: RunOptions, out: Path) -> Mapping
         video=options.video,
         view=options.view and _can_view(),
         report=options.report,
+        record=options.record,
+        mission_source=mission_source(mission, options.overrides),
         **({"faults": options.faults} if options.faults is not None else {}),
     )
-    show = sys.stderr.isatty() if options.progress is None else options.progress
+    return run_with_progress(plan, engine_options, options.progress, mission.name)
+
+
+def mission_source(mission: CheckedMission, overrides: Mapping[str, str]) -> dict[str, Any]:
+    """What a recording keeps of the mission, for ``sotlang replay`` to compile it again: its
+    name, path, text and ``--set`` overrides."""
+    return {
+        "name": mission.name,
+        "path": mission.path,
+        "text": mission.source,
+        "overrides": dict(overrides),
+    }
+
+
+def run_with_progress(
+    plan: Any, engine_options: Any, progress: bool | None, name: str
+) -> Mapping[str, object]:
+    """:func:`runtime.engine.run_mission`, with the live progress line on a terminal."""
+    from runtime.engine import run_mission
+    from runtime.kernels import on_compile
+
+    show = sys.stderr.isatty() if progress is None else progress
     with on_compile(_compiling_notice):
         if not show:
             return run_mission(plan, engine_options)
-        with _ProgressDisplay(mission.name, engine_options.mode, engine_options.perception) as bar:
+        with _ProgressDisplay(name, engine_options.mode, engine_options.perception) as bar:
             return run_mission(plan, engine_options, bar.update)
 
 

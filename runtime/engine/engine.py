@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -47,6 +48,7 @@ from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState, group_columns
 from runtime.rules.actions import PopBestOf
 from runtime.sim.camera_worker import CameraWorker
+from runtime.sim.simulation import Simulation
 from runtime.stack.best_of import BestOf, pop_best_of
 from runtime.stack.controller import TickResult
 from runtime.stack.stack import Stack
@@ -61,12 +63,15 @@ class EngineFault(RuntimeFault):
 class Engine:
     """A mission being run. Build it, then call :meth:`tick` until :attr:`outcome` is set."""
 
-    def __init__(self, plan: MissionPlan, options: RunOptions) -> None:
+    def __init__(
+        self, plan: MissionPlan, options: RunOptions, record_dir: Path | None = None
+    ) -> None:
         self.plan = plan
         self.options = options
-        self.c: Components = build_components(plan, options)
+        self.c: Components = build_components(plan, options, record_dir)
         self.robot = self.c.robot
-        self.sim = self.c.sim
+        self.sim = self.c.sim  # renders the video and key frames, takes the pushes (a replay: None)
+        self.backend = self.c.backend  # the world's truth for the oracle, occlusions, the judge
         self.dt = plan.control_dt
         self.k = 0
         self.stack = self.c.stack
@@ -95,11 +100,12 @@ class Engine:
         if first is not None:
             self.world.timers.enter(first.name, 0.0)
         self._data = self.robot.create_data()
-        self.viewer = LiveViewer(self.sim) if options.view else None
+        self.viewer = LiveViewer(self.sim) if options.view and self.sim is not None else None
         seed = plan.seed if options.seed is None else options.seed
         self._rng = np.random.default_rng([seed, 0xAC7])  # torque noise, apart from the rest
         f = options.faults
-        self._disturbed = bool(f.pushes or f.actuator_noise > 0.0)  # _disturb has work to do
+        # _disturb has work to do (a replay's stream has the disturbances' effects already)
+        self._disturbed = bool(f.pushes or f.actuator_noise > 0.0) and self.sim is not None
         self.max_time, self.time_limit_source = time_limit(plan.time_limit, options)  # s
         self._end_time = self.max_time - 1e-9  # _judge's time limit (s)
         if (f.pushes or f.actuator_noise) and options.mode != "dynamic":
@@ -115,19 +121,18 @@ class Engine:
         self._inset_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
         self._delivered = -np.inf  # capture time of the last frame delivered
         self.pixels: dict[str, np.ndarray] = {}  # channel -> image point, of frames delivered now
-        threads = options.vision_thread
-        self._cameras = (
-            CameraWorker(self.sim) if threads and self.c.perception.needs_images else None
-        )
+        # the stereo frames: rendered and processed in the backend's camera worker if it has one
+        self._cameras = self.c.cameras
         # the video's frames and the key frames: rendered from snapshots, written, in order
-        reports = options.video or options.frames
-        self._reports = CameraWorker(self.sim, "reports") if threads and reports else None
-        self.port.cameras = self._cameras  # the port's images, rendered in the worker
+        reports = options.vision_thread and (options.video or options.frames)
+        self._reports = (
+            CameraWorker(self.sim, "reports") if reports and self.sim is not None else None
+        )
         if self._cameras is not None:
             self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
         if self._reports is not None:
             self._reports.start(self._key_views)
-        self._log_row = LogRow(self)  # the log's channels, named once
+        self._log_row = LogRow(self, self.c.truth)  # the log's channels, named once
         # (gripper, its frame, object, key of grippers_held): _observe_grasps's loop, made once
         self._grasp_pairs = tuple(
             (g, spec.frame, o.name, (g, o.name))
@@ -243,7 +248,7 @@ class Engine:
         true positions as the cameras see them (:meth:`_apparent`)."""
         perception = self.c.perception
         poses = {cam: self.estimator.frame_pose(f) for cam, f in self._camera_frames.items()}
-        truth = {o.name: self.sim.object_position(o.name) for o in self.plan.objects}
+        truth = {o.name: self.backend.object_position(o.name) for o in self.plan.objects}
         hidden = tuple(truth) if self.options.faults.occluded(t) else ()
         specs = self.robot.profile.cameras
         if not perception.needs_images:
@@ -274,23 +279,23 @@ class Engine:
         (the first camera's: the stereo pair rides on one link, so the estimate's error is one
         rigid motion for both)."""
         cam = self.plan.cameras[0]
-        R, c = self.sim.camera_frame(cam)
+        R, c = self.backend.camera_frame(cam)
         R_est, c_est = poses[cam]
         A = R_est.dot(R.T)
         return {name: A.dot(p - c) + c_est for name, p in truth.items()}
 
     def _disturb(self, t: float) -> None:
         """Apply this tick's physical faults: pushes on the base, torque noise on the joints."""
-        faults = self.options.faults
+        faults, sim = self.options.faults, self._simulation()
         if faults.pushes:
             force = np.zeros(3)
             for push in faults.pushes:
                 if push.t - 1e-9 <= t < push.t + push.duration - 1e-9:
-                    force += self.sim.total_mass * np.asarray(push.velocity) / push.duration
-            self.sim.set_base_force(force)
+                    force += sim.total_mass * np.asarray(push.velocity) / push.duration
+            sim.set_base_force(force)
         if faults.actuator_noise > 0.0:
             sigma = faults.actuator_noise * self.c.effort_limits
-            self.sim.set_joint_torques(self._rng.normal(0.0, 1.0, sigma.size) * sigma)
+            sim.set_joint_torques(self._rng.normal(0.0, 1.0, sigma.size) * sigma)
 
     def _rule_context(self, t: float) -> RuleContext:
         """What this tick's rule actions may read and change (:class:`RuleContext`)."""
@@ -459,8 +464,9 @@ class Engine:
         self._next_video += 1.0 / self.options.video_fps
         inset = self._last_inset
         if self._reports is None:
-            image = inset if inset is not None else self.sim.render(self._inset)
-            self.on_video(self.sim.render_external(), image)
+            sim = self._simulation()
+            image = inset if inset is not None else sim.render(self._inset)
+            self.on_video(sim.render_external(), image)
             return
         self._reports.throttle(REPORTS_BACKLOG)
         images = self._reports.grab(("external",) if inset is not None else self._key_views)
@@ -493,14 +499,24 @@ class Engine:
 
     def key_images(self) -> dict[str, np.ndarray]:
         """The external view and the inset camera's image now (paper Figs. 6–7)."""
-        return {"external": self.sim.render_external(), self._inset: self.sim.render(self._inset)}
+        sim = self._simulation()
+        return {"external": sim.render_external(), self._inset: sim.render(self._inset)}
+
+    def _simulation(self) -> Simulation:
+        """The run's simulation, for what only it can do (render, push); a replay has none
+        (its options ask for neither: :class:`RunOptions`)."""
+        if self.sim is None:
+            raise EngineFault("a replay has no simulation to render or push")
+        return self.sim
 
     def _judge(self, effects: RuleEffects) -> None:
         if effects.outcome is not None:
             self.outcome = effects.outcome
-        elif self.sim.fell():
+        elif self.backend.fell():
             self.outcome = Outcome("failure", f"the robot fell at t = {self.t:.2f} s")
         elif self.k * self.dt >= self._end_time:  # self.t
             self.outcome = Outcome(
-                "failure", f"no rule ended the mission within {self.max_time:g} s"
+                "failure",
+                f"no rule ended the mission within {self.max_time:g} s"
+                + (", the recording's length" if self.time_limit_source == "recording" else ""),
             )

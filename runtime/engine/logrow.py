@@ -28,10 +28,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from runtime.engine import derived
+from runtime.engine.truth import Truth
 from runtime.io.ticklog import TickLog
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState
-from runtime.sim.kinematic import KinematicMode
 from runtime.stack.controller import TickResult
 from runtime.walking.reference import LegReference
 
@@ -126,8 +126,9 @@ class LogRow:
     """Gathers the row of each tick from an :class:`~runtime.engine.engine.Engine`'s state and
     hands it to the engine's listener."""
 
-    def __init__(self, engine: Engine) -> None:
+    def __init__(self, engine: Engine, truth: Truth) -> None:
         self.engine = engine
+        self.truth = truth
         profile = engine.robot.profile
         # NaN fillers are shared and read-only: the log copies every value
         self.error_channels = [
@@ -140,21 +141,14 @@ class LogRow:
         grippers = [g for g, _ in self.grip_frames]
         cameras = engine.plan.cameras
         objects = [obj.name for obj in engine.plan.objects]
+        if list(truth.objects) != objects:
+            raise ValueError(f"the truth holds objects {truth.objects}, the plan {objects}")
         self.object_channels = [_ObjectChannels.of(name, grippers, cameras) for name in objects]
-        for cam in cameras:
-            engine.sim.camera_frame(cam)  # raises on a camera the robot does not have
-        camera_ids = [engine.sim.world.cameras[cam] for cam in cameras]  # MuJoCo camera ids
-        world = engine.sim.world
-        data = world.data
-        self._cameras = (data.cam_xmat, data.cam_xpos)  # (n_cam, 9), (n_cam, 3): live views
-        # each object's true position (3,) m: a live view of its qpos (what object_position copies)
-        positions = [world.qpos[a : a + 3] for a in (world.slots(o).qpos for o in objects)]
-        # per object: its true position (3,) m, a live view of its qpos (what object_position
-        # copies), its name and its pixel channels, with the row's NaNs for a tick without a
-        # frame delivered (most ticks: the pixels are written at the tick a frame arrives)
+        camera_ids = [truth.camera_index[cam] for cam in cameras]  # rows of the truth's frames
+        # per object: its name and its pixel channels, with the row's NaNs for a tick without
+        # a frame delivered (most ticks: the pixels are written at the tick a frame arrives)
         self._object_reads = tuple(
-            (position, o.object, o.pixels, (NAN2,) * len(o.pixels))
-            for position, o in zip(positions, self.object_channels, strict=True)
+            (o.object, o.pixels, (NAN2,) * len(o.pixels)) for o in self.object_channels
         )
         pinholes = {
             cam: derived.Pinhole(
@@ -171,16 +165,15 @@ class LogRow:
         )
         self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
-        mode = engine.sim.mode
-        self._kinematic = mode if isinstance(mode, KinematicMode) else None
+        self._kinematic = truth.kinematic
         self.private = (CAMERA_XMATS, CAMERA_POSITIONS, *(gripper_channel(g) for g in grippers))
-        if self._kinematic is not None:
+        if self._kinematic:
             self.private += (KINEMATIC_V, KINEMATIC_A)
         self.names = self._raw_names()  # the order of values()
         # derived channel -> (its inputs, the function of their rows)
         self.derived: dict[str, Derivation] = {}
         self.derived["base"] = (("q",), derived.base_from_q)
-        if self._kinematic is not None:
+        if self._kinematic:
             model = engine.robot.model
             zmp = partial(derived.kinematic_zmp, model, model.createData())
             self.derived["zmp"] = (("q", KINEMATIC_V, KINEMATIC_A), zmp)
@@ -195,7 +188,7 @@ class LogRow:
 
     def _raw_names(self) -> tuple[str, ...]:
         names = ["t", "q", "q_ref", "qdot", "com", "zmp", "zmp_ref", "support", "active"]
-        if self._kinematic is not None:
+        if self._kinematic:
             names.remove("zmp")  # derived
         names += ["clamped", "solve_ms", "tick_ms", BASE_ESTIMATE, COM_ESTIMATE, ZMP_ESTIMATE]
         names += self.grasp_channels
@@ -251,11 +244,10 @@ class LogRow:
         """The raw values of the tick at ``t`` (s), in the order of :attr:`names` (the objects'
         positions and the cameras' frames as live views of MuJoCo's data: copy to keep)."""
         engine = self.engine
-        sim = engine.sim
-        values = [t, sim.q, engine.q_ref, result.qdot, sim.com()]
-        kinematic = self._kinematic
-        if kinematic is None:
-            values.append(sim.zmp())
+        truth = self.truth.sample(engine.k)
+        values = [t, truth.q, engine.q_ref, result.qdot, truth.com]
+        if truth.zmp is not None:
+            values.append(truth.zmp)
         values += [
             engine.c.zmp_reference(t),
             SUPPORT_CODES[gait.support],
@@ -266,21 +258,23 @@ class LogRow:
         ]
         estimate = engine.estimate
         values += (estimate.q[:7], estimate.com, estimate.zmp)  # copied by the log
-        held, truth = engine.grippers_held, sim.mode.holding
+        held, holding = engine.grippers_held, truth.holding
         for key, g, o in self._grasp_pairs:
-            values += (held[key], truth(g, o))
+            values += (held[key], holding(g, o))
         # errors.get(name, NaNs) of each declared task, called by map: no Python loop
         values += map(result.errors.get, self._error_names, self._no_errors)
         pixels = engine.pixels
         estimates = engine.world.estimates
-        for position, name, channels, no_pixels in self._object_reads:
+        for position, (name, channels, no_pixels) in zip(
+            truth.objects, self._object_reads, strict=True
+        ):
             values += (position, estimates[name].position)  # a live view (copied), (3,) m
             values += [pixels.get(c, NAN2) for c in channels] if pixels else no_pixels
-        values += self._cameras  # copied by the log (values are not kept)
+        values += truth.cameras  # copied by the log (values are not kept)
         for _, frame in self.grip_frames:
             values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
-        if kinematic is not None:
-            values += (kinematic.v, kinematic.a)  # new arrays each step, copied by the log
+        if truth.motion is not None:
+            values += truth.motion  # new arrays each step, copied by the log
         return values
 
     def row(self, values: list[Any]) -> dict[str, Any]:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from runtime.choices import MODES, PERCEPTIONS, SOLVERS
 from runtime.engine.faults import Faults
@@ -53,6 +55,11 @@ class RunOptions:
     vision_latency: float = 0.03  # s, capture to filter: the vision loop's own delay
     vision_thread: bool = True  # cameras and video rendered beside the control loop
     faults: Faults = field(default_factory=Faults)  # what goes wrong (runtime.engine.faults)
+    record: bool = False  # record the sensor stream in recording/ (runtime.engine.recording)
+    # the mission as a replay compiles it again: its name, path, text and --set overrides
+    mission_source: Mapping[str, Any] | None = None
+    # replay this recorded run (runtime.engine.recording.Recording) instead of simulating
+    replay: Any = None
 
     def __post_init__(self) -> None:
         for label, value, choices in (
@@ -68,11 +75,28 @@ class RunOptions:
             raise RuntimeFault(f"seed must be a whole number in [0, 2**63), got {self.seed!r}")
         if self.max_time is not None and not self.max_time > 0.0:
             raise RuntimeFault(f"max_time must be > 0 s, got {self.max_time!r}")
+        if self.replay is not None:
+            renders = [n for n in ("video", "frames", "view") if getattr(self, n)]
+            if renders or self.record:
+                raise RuntimeFault(
+                    "a replay has no simulation: it renders no "
+                    f"{', '.join(renders) or 'recording'} and records nothing"
+                )
 
 
 def time_limit(mission_limit: float | None, options: RunOptions) -> tuple[float, str]:
     """The run's time limit (s) and where it comes from: ``"run"`` (``options.max_time``),
-    ``"mission"`` (its ``limit`` statement) or ``"default"`` (:data:`DEFAULT_MAX_TIME`)."""
+    ``"mission"`` (its ``limit`` statement) or ``"default"`` (:data:`DEFAULT_MAX_TIME`); a
+    replay's is at most the recording's length (``"recording"``: its stream ends there)."""
+    limit, source = _limit(mission_limit, options)
+    if options.replay is not None:
+        recorded = options.replay.duration
+        if recorded < limit - 1e-9:
+            return recorded, "recording"
+    return limit, source
+
+
+def _limit(mission_limit: float | None, options: RunOptions) -> tuple[float, str]:
     if options.max_time is not None:
         return options.max_time, "run"
     if mission_limit is not None:

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from runtime.engine.recording import RECORDING_DIR, RECORDING_FILES
 from runtime.io.events import EventLog
 from runtime.io.rundir import RunDirectory
 from runtime.io.summary import write_json_atomic
@@ -40,6 +41,7 @@ RUN_FILES = (
     "video.mp4",
     *PLOT_FILES,
     *REPORT_FILES,
+    *RECORDING_FILES,
 )
 """The files of fixed name a run may write (frames/ and log.parts/ hold more)."""
 
@@ -117,6 +119,12 @@ class Recorder:
         """The run directory, ``report.html`` owned by this run before it is written."""
         self.directory.own(*REPORT_FILES)
         return self.out
+
+    def recording_dir(self) -> Path:
+        """``recording/``, the run's sensor stream (:mod:`runtime.engine.recording`), its
+        files owned by this run before they are written."""
+        self.directory.own(*RECORDING_FILES)
+        return self.out / RECORDING_DIR
 
     def save_log(self) -> None:
         """Merge the log into ``log.npz`` (its chunks so far stay readable if this is cut)."""

@@ -39,10 +39,13 @@ from runtime.analysis.run_warnings import run_warnings
 from runtime.choices import LABELS
 from runtime.engine.engine import Engine
 from runtime.engine.estimation_errors import estimation_errors
+from runtime.engine.logrow import CAMERA_POSITIONS, CAMERA_XMATS
 from runtime.engine.metrics import mission_metrics, timing_stats
 from runtime.engine.options import RunOptions, time_limit
 from runtime.engine.plan import MissionPlan
 from runtime.engine.recorder import Recorder
+from runtime.engine.recording import RecordingWriter, faults_to_json
+from runtime.engine.replay import replay_summary
 from runtime.engine.rules_apply import Outcome
 from runtime.errors import RuntimeFault
 
@@ -106,7 +109,7 @@ def _run(
 
     try:
         try:
-            engine = Engine(plan, options)
+            engine = Engine(plan, options, recorder.recording_dir() if options.record else None)
             engine.on_event = on_event
             engine.log = recorder.log
             engine.on_frames = recorder.key_frames
@@ -144,6 +147,9 @@ def _run(
     recorder.summary(summary)
     try:
         recorder.save_log()
+        if engine is not None and engine.c.recording is not None:
+            _save_recording(engine, plan, options, recorder)
+            summary["recording"] = _recording_summary(engine.c.recording)
     finally:
         with contextlib.suppress(Exception):
             recorder.close_video()
@@ -156,6 +162,46 @@ def _run(
     _set_wall_time(summary, timing, wall0)
     recorder.summary(summary)
     return summary
+
+
+def _save_recording(
+    engine: Engine, plan: MissionPlan, options: RunOptions, recorder: Recorder
+) -> None:
+    """``recording/``: the stream the controller received and sent, what a replay needs to
+    run it again (:mod:`runtime.engine.recording`)."""
+    writer = engine.c.recording
+    assert writer is not None
+    index = engine.c.truth.camera_index
+    private = recorder.log.private_arrays()
+    meta = {
+        "mission": dict(options.mission_source or {"name": plan.name, "path": plan.source_path}),
+        "robot": plan.robot,
+        "mode": options.mode,
+        "perception": options.perception,
+        "solver": options.solver,
+        "qp_solver": options.qp_solver,
+        "seed": plan.seed if options.seed is None else options.seed,
+        "control_hz": plan.control_hz,
+        "control_dt": plan.control_dt,
+        "camera_hz": plan.camera_hz,
+        "cameras": list(plan.cameras),
+        "objects": [o.name for o in plan.objects],
+        "physics_dt": options.physics_dt,
+        "vision_latency": options.vision_latency,
+        "faults": faults_to_json(options.faults),
+        "camera_ids": sorted(index, key=index.__getitem__),  # the truth's camera rows
+    }
+    truth = {"xmat": private[CAMERA_XMATS], "position": private[CAMERA_POSITIONS]}
+    writer.save(meta, truth)
+
+
+def _recording_summary(writer: RecordingWriter) -> dict[str, Any]:
+    return {
+        "dir": str(writer.folder),
+        "reads": len(writer.reads),
+        "commands": len(writer.commands),
+        "images": writer.images_written,
+    }
 
 
 def _set_wall_time(summary: dict[str, Any], timing: dict[str, float], wall0: float) -> None:
@@ -221,7 +267,7 @@ def _summary(
 ) -> dict[str, Any]:
     log = recorder.log.arrays()
     sim_time = engine.t if engine is not None else 0.0
-    fell = bool(engine is not None and engine.sim.fell())
+    fell = bool(engine is not None and engine.backend.fell())
     holders = sorted(
         (obj, gripper)
         for (gripper, obj), now in (engine.grippers_held.items() if engine else [])
@@ -236,7 +282,9 @@ def _summary(
         "outcome": outcome.status,
         "reason": outcome.reason,
         "mode": options.mode,
-        "mode_label": LABELS[options.mode],
+        "mode_label": LABELS[options.mode]
+        if options.replay is None
+        else f"replay of a recorded run ({LABELS[options.mode]})",
         "perception": options.perception,
         "perception_label": LABELS.get(options.perception, options.perception),
         "solver": options.solver,
@@ -262,7 +310,11 @@ def _summary(
         "source": plan.source_path,
         "out": str(options.out),
         "faults": options.faults.describe() if options.faults.any else None,
+        # what the controller drove: the simulation, or a recorded run's stream (a replay)
+        "backend": "replay" if options.replay is not None else "simulation",
     }
+    if options.replay is not None and engine is not None:
+        summary["replay"] = replay_summary(options.replay, engine.c.port)
     if engine is not None:
         summary.update(mission_metrics(plan, engine.robot.profile, log, events))
         summary["perception_stats"] = engine.c.perception.summary()

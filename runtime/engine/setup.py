@@ -14,23 +14,31 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from runtime.balance import DEFAULT_STABILIZER, Stabilizer
+from runtime.engine.backend import Backend
 from runtime.engine.gait import AtPush, Gait
 from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
+from runtime.engine.recording import RecordingBackend, RecordingPort, RecordingWriter
+from runtime.engine.replay import RecordedTruth, ReplayBackend, ReplayPort
+from runtime.engine.truth import SimTruth, Truth
 from runtime.engine.view import external_view
 from runtime.errors import RuntimeFault
 from runtime.estimation import BaseEstimator, GraspDetector
 from runtime.estimation.base import GRAVITY
 from runtime.perception import ObjectSpec as PerceivedObject
 from runtime.perception import Perception, PerceptionNoise, make_perception
+from runtime.port.protocol import RobotPort
 from runtime.robots.model import RobotModel, load_robot
 from runtime.rules.engine import RuleEngine
 from runtime.sim import DriftSpec, SceneConfig, Simulation, StillSpec, sphere
+from runtime.sim.camera_worker import CameraWorker
 from runtime.sim.gl import prefetch_backend
 from runtime.sim.port import SimulationPort
 from runtime.sim.sensor_noise import SensorNoise
@@ -169,12 +177,20 @@ _MOTIONS: dict[str, Callable[[MotionPlan], DriftSpec | StillSpec]] = {
 @dataclass
 class Components:
     """What the engine ticks; built once per run. The controller's side reaches the robot only
-    through ``port`` (its sensors and commands); ``sim`` is the backend behind it, which the
-    engine reads for the log's ground truth and the judge (a fall), never for control."""
+    through ``port`` (its sensors and commands). ``backend`` is the world behind it, which the
+    oracle, the occlusion fault and the judge (a fall) read (:mod:`runtime.engine.backend`),
+    ``truth`` what the log keeps beside the estimates (:mod:`runtime.engine.truth`), both
+    never read for control. ``sim`` is the simulation when the run has one (it renders the
+    video and the key frames and takes the pushes); a replay has none. ``recording`` collects
+    the run's stream when it is recorded (:mod:`runtime.engine.recording`)."""
 
     robot: RobotModel
-    sim: Simulation
-    port: SimulationPort
+    sim: Simulation | None
+    port: RobotPort
+    backend: Backend
+    truth: Truth
+    recording: RecordingWriter | None
+    cameras: CameraWorker | None  # renders the port's images and runs the vision beside the loop
     estimator: BaseEstimator
     grasps: GraspDetector
     stabilizer: Stabilizer | None  # balance on the estimate (dynamic mode: physics to balance)
@@ -197,14 +213,17 @@ class Components:
         return self.gait.zmp_reference(t)
 
 
-def build_components(plan: MissionPlan, options: RunOptions) -> Components:
+def build_components(
+    plan: MissionPlan, options: RunOptions, record_dir: Path | None = None
+) -> Components:
+    """The run's parts; ``record_dir``: the folder to record its stream in (``recording/``,
+    with ``options.record``)."""
     if options.frames or options.video or options.perception == "camera":
         prefetch_backend()  # the GL probe runs while the scene and the walking pattern are built
     physics_steps(plan.control_hz, options.physics_dt)
     robot = load_robot(plan.robot)
     seed = plan.seed if options.seed is None else options.seed
     q0 = initial_posture(robot)  # where the run starts: the world frame (sim.reset's pose)
-    sim = _simulation(robot, plan, options, seed, q0)
     providers: dict[str, LegReferenceProvider] = {
         name: AtPush(name)
         if name in deferred_plans(plan)
@@ -243,10 +262,16 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
     if options.mode == "dynamic":  # a kinematic world balances by construction
         stabilizer = Stabilizer(robot, DEFAULT_STABILIZER, plan.control_dt)
         stabilizer.reset(q0)
+    perception = _perception(plan, options, seed)
+    parts = _backend(robot, plan, options, seed, q0, record_dir, perception.needs_images)
     return Components(
         robot=robot,
-        sim=sim,
-        port=SimulationPort(sim, _sensor_noise(robot, options, plan, seed)),
+        sim=parts.sim,
+        port=parts.port,
+        backend=parts.backend,
+        truth=parts.truth,
+        recording=parts.recording,
+        cameras=parts.cameras,
         estimator=BaseEstimator(robot, q0),
         grasps=GraspDetector(
             robot.profile.grippers, [o.name for o in plan.objects], _hand_weights(robot)
@@ -258,7 +283,7 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
         tasks=tasks,
         controller=controller,
         stack=Stack.of(plan.initial_stack),
-        perception=_perception(plan, options, seed),
+        perception=perception,
         rules=RuleEngine(plan.rules),
         controlled=controlled,
         controlled_q=controlled_q,
@@ -266,6 +291,46 @@ def build_components(plan: MissionPlan, options: RunOptions) -> Components:
         effort_limits=np.asarray(robot.model.effortLimit)[robot.group_v("controlled")],
         logged_grippers=_grippers_of(plan, robot),
     )
+
+
+class _Backend(NamedTuple):
+    sim: Simulation | None
+    port: RobotPort
+    backend: Backend
+    truth: Truth
+    recording: RecordingWriter | None
+    cameras: CameraWorker | None
+
+
+def _backend(
+    robot: RobotModel,
+    plan: MissionPlan,
+    options: RunOptions,
+    seed: int,
+    q0: np.ndarray,
+    record_dir: Path | None,
+    images: bool,
+) -> _Backend:
+    """The simulation (None for a replay), the robot port, the backend behind it, the log's
+    truth, the writer of the run's stream if it is recorded, and the worker that renders the
+    cameras' ``images`` if they are needed (with ``options.vision_thread``)."""
+    objects = [o.name for o in plan.objects]
+    if options.replay is not None:
+        replay = ReplayPort(options.replay)
+        backend = ReplayBackend(options.replay, replay)
+        return _Backend(None, replay, backend, RecordedTruth(options.replay, objects), None, None)
+    sim = _simulation(robot, plan, options, seed, q0)
+    cameras = CameraWorker(sim) if options.vision_thread and images else None
+    port: RobotPort = SimulationPort(sim, _sensor_noise(robot, options, plan, seed), cameras)
+    truth = SimTruth(sim, objects, plan.cameras)
+    if not options.record:
+        return _Backend(sim, port, sim, truth, None, cameras)
+    if record_dir is None:
+        raise RuntimeFault("a recorded run needs the folder to record in")
+    feet, grippers = tuple(robot.profile.feet), tuple(robot.profile.grippers)
+    writer = RecordingWriter(record_dir, feet, grippers)
+    recording = RecordingPort(port, writer)
+    return _Backend(sim, recording, RecordingBackend(sim, writer), truth, writer, cameras)
 
 
 def _simulation(

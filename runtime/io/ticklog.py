@@ -164,6 +164,11 @@ class TickLog:
         out.update(self._static)
         return out
 
+    def private_arrays(self) -> dict[str, np.ndarray]:
+        """The private channels trimmed to the rows written (what :meth:`arrays` leaves out;
+        a recording keeps some of them)."""
+        return {n: self._buffers[n][: self._rows] for n in self._private}
+
     def save(self) -> None:
         """Write ``log.npz`` atomically (compressed, fsynced), then remove the chunks."""
         tmp = self.path.with_name(self.path.name + ".tmp")

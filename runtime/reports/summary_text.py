@@ -36,6 +36,9 @@ def describe(s: Mapping[str, Any]) -> str:
                 f"{task}: the object stayed {_f(c['median'])} px (median; p95 {_f(c['p95'])} px) "
                 "from the image centre."
             )
+    replay = s.get("replay")
+    if replay:
+        parts.append(_replay(replay))
     ticks = s.get("tick_ms") or {}
     parts.append(
         f"{s.get('ticks')} ticks, {_f(ticks.get('median'))} ms median per tick; "
@@ -66,7 +69,36 @@ def _reason(s: Mapping[str, Any]) -> str:
         )
     if source == "mission":
         return f"no rule ended the mission within {limit} (the mission's 'limit')"
+    if source == "recording":
+        return (
+            f"no rule ended the mission within the {_f(s.get('time_limit_s'))} s of the "
+            "recording it replays"
+        )
     return f"no rule ended the mission within {limit} (set for this run)"
+
+
+def _replay(r: Mapping[str, Any]) -> str:
+    """A replay's sentence: the run replayed, and how its commands compare with the run's."""
+    head = f"Replay of {printable(str(r.get('of')))}:"
+    diff = r.get("first_difference")
+    compared = r.get("commands_compared")
+    if diff is None:
+        return (
+            f"{head} the commands are the recorded run's to the bit at every one of the "
+            f"{compared} ticks compared."
+        )
+    where = f"at tick {diff.get('tick')} (t = {_f(diff.get('t'))} s)"
+    field = diff.get("field")
+    if "index" in diff:
+        return (
+            f"{head} the commands first differ from the recorded run's {where}: "
+            f"{field}[{diff['index']}] {diff.get('replayed')!r} against "
+            f"{diff.get('recorded')!r} recorded."
+        )
+    return (
+        f"{head} the commands first differ from the recorded run's {where}: {field} "
+        f"{diff.get('replayed')!r} against {diff.get('recorded')!r} recorded."
+    )
 
 
 def _times(s: Mapping[str, Any]) -> str:

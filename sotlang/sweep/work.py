@@ -124,6 +124,9 @@ def _run(item: WorkItem) -> Mapping[str, Any]:
         video=item.video,
         solver=item.solver,
         progress=False,
+        # not recorded: a sweep's hundred streams would fill the disk, and its missions are
+        # the file with drawn positions, which a recording's text does not hold
+        record=False,
         **extra,
     )
 
