@@ -11,7 +11,7 @@ these tuples by tests/runtime/test_choices.py.
 
 from __future__ import annotations
 
-__all__ = ["LABELS", "MODES", "PERCEPTIONS", "SOLVERS"]
+__all__ = ["DEFAULT_QP_SOLVER", "LABELS", "MODES", "PERCEPTIONS", "SOLVERS"]
 
 #: Simulation modes, the default first: full physics, or a kinematic world for speed.
 MODES = ("dynamic", "kinematic")
@@ -19,6 +19,8 @@ MODES = ("dynamic", "kinematic")
 PERCEPTIONS = ("camera", "oracle")
 #: Solvers of the stack, the default first: eq. (1) of the paper, or a hierarchy of QPs.
 SOLVERS = ("nullspace", "hqp")
+#: The hierarchy of QPs' backend unless a run names another (benchmarks/bench_solvers.py).
+DEFAULT_QP_SOLVER = "daqp"
 
 #: How summaries label each mode and perception: a fast run is never taken for the real one.
 LABELS = {

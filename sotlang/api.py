@@ -11,6 +11,7 @@ has errors; warnings do not stop it.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -204,27 +205,25 @@ def run(
     (``overrides`` are recorded as the ones a checked ``mission`` was loaded with). The summary's
     ``outcome`` is ``success``, ``failure``, ``error`` or ``interrupted`` (Ctrl-C or SIGTERM,
     ``signal`` naming it)."""
-    from sotlang.execution import RunOptions, execute, import_mujoco
+    from runtime.run_options import RunOptions
+    from sotlang.execution import execute
     from sotlang.faults import parse_faults
 
-    import_mujoco()  # first: the faults' types come from the runtime, which needs MuJoCo
-    options = RunOptions(
-        Path(out) if out is not None else None,
-        mode,
-        perception,
-        seed,
-        video,
-        view,
-        solver,
-        progress,
-        parse_faults(faults or {}, mode),
-        report,
-        record,
-        dict(overrides or {}),
+    options = RunOptions(  # refuses a bad mode, perception, solver or seed (a ValueError)
+        out=Path(out) if out is not None else None,
+        mode=mode,
+        perception=perception,
+        seed=seed,
+        video=video,
+        view=view,
+        solver=solver,
+        report=report,
+        record=record,
     )
+    options = dataclasses.replace(options, faults=parse_faults(faults or {}, mode))
     if not isinstance(mission, CheckedMission):
         mission = load(mission, overrides)
-    return execute(mission, options)
+    return execute(mission, options, progress=progress, overrides=overrides)
 
 
 def replay(

@@ -242,7 +242,6 @@ def _validate(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]
     task built on the robot model, every walking plan built into its pattern (the leg IK over
     the whole plan, at the control rate, from the posture the run starts in) — which the run
     then reuses."""
-    from runtime.engine.options import RunOptions
     from runtime.engine.setup import (
         chain_posture,
         chained_plans,
@@ -252,6 +251,7 @@ def _validate(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]
         walking_provider,
     )
     from runtime.robots.model import load_robot
+    from runtime.run_options import RunOptions
     from runtime.tasks.base import make_task
 
     problems: list[Diagnostic] = _cameras(mission, plan)

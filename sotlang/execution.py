@@ -9,15 +9,16 @@ fast.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import sys
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from runtime.choices import MODES, PERCEPTIONS, SOLVERS
+from runtime.run_options import RunOptions
 from sotlang.checked import CheckedMission
 from sotlang.printable import printable
 from sotlang.seed import MAX_SEED, parse_seed
@@ -43,33 +44,6 @@ def seed_argument(text: str) -> int:
         return parse_seed(text)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
-
-
-@dataclass(frozen=True)
-class RunOptions:
-    out: Path | None = None  # the run directory; None: a new one under runs/
-    mode: str = "dynamic"  # one of MODES
-    perception: str = "camera"  # one of PERCEPTIONS
-    seed: int | None = None  # overrides the mission's seed
-    video: bool = True  # write video.mp4
-    view: bool = False  # open MuJoCo's passive viewer
-    solver: str = "nullspace"  # one of SOLVERS
-    progress: bool | None = None  # show progress; None: on a terminal
-    faults: Any = None  # runtime.engine.faults.Faults (sotlang.faults.parse_faults); None: none
-    report: bool = True  # write report.html, the run's page
-    record: bool = True  # record the sensor stream in recording/ (for sotlang replay)
-    overrides: Mapping[str, str] = field(default_factory=dict)  # the --set the mission had
-
-    def __post_init__(self) -> None:
-        for label, value, choices in (
-            ("mode", self.mode, MODES),
-            ("perception", self.perception, PERCEPTIONS),
-            ("solver", self.solver, SOLVERS),
-        ):
-            if value not in choices:
-                raise ValueError(f"{label} must be one of {', '.join(choices)}, not {value!r}")
-        if self.seed is not None and not 0 <= self.seed < MAX_SEED:
-            raise ValueError(f"seed must be a whole number in [0, 2**63), got {self.seed!r}")
 
 
 def default_run_dir(mission: str, root: Path = Path("runs")) -> Path:
@@ -103,40 +77,46 @@ def import_mujoco() -> None:
         ) from exc
 
 
-def execute(mission: CheckedMission, options: RunOptions) -> Mapping[str, object]:
+def execute(
+    mission: CheckedMission,
+    options: RunOptions,
+    *,
+    progress: bool | None = None,
+    overrides: Mapping[str, str] | None = None,
+) -> Mapping[str, object]:
     """Run ``mission`` and return its summary (``summary.json``'s content).
 
-    The run directory is claimed first (:func:`runtime.engine.recorder.claim_run_directory`),
-    so that a bad ``--out`` (a file, a folder that cannot be written, one another run is
-    writing, or one with files no run wrote) raises :class:`runtime.io.RunDirectoryError`
-    before anything is compiled or run."""
+    ``options.out`` None: a new directory under ``runs/``. The run directory is claimed first
+    (:func:`runtime.engine.recorder.claim_run_directory`), so that a bad ``--out`` (a file, a
+    folder that cannot be written, one another run is writing, or one with files no run wrote)
+    raises :class:`runtime.io.RunDirectoryError` before anything is compiled or run.
+    ``progress`` shows the live line (None: on a terminal); ``overrides`` are the ``--set`` the
+    mission was loaded with (a recording keeps them for ``sotlang replay``)."""
     import_mujoco()
     from runtime.engine.recorder import claim_run_directory
 
     out = options.out or default_run_dir(mission.name)
     with claim_run_directory(out):
-        return _execute(mission, options, out)
+        return _execute(mission, options, out, progress, overrides or {})
 
 
-def _execute(mission: CheckedMission, options: RunOptions, out: Path) -> Mapping[str, object]:
-    from runtime.engine import RunOptions as EngineOptions
+def _execute(
+    mission: CheckedMission,
+    options: RunOptions,
+    out: Path,
+    progress: bool | None,
+    overrides: Mapping[str, str],
+) -> Mapping[str, object]:
     from sotlang.compiler import compile_mission
 
     plan = compile_mission(mission)
-    engine_options = EngineOptions(
+    run_options = dataclasses.replace(
+        options,
         out=out,
-        mode=options.mode,
-        perception=options.perception,
-        solver=options.solver,
-        seed=options.seed,
-        video=options.video,
         view=options.view and _can_view(),
-        report=options.report,
-        record=options.record,
-        mission_source=mission_source(mission, options.overrides),
-        **({"faults": options.faults} if options.faults is not None else {}),
+        mission_source=mission_source(mission, overrides),
     )
-    return run_with_progress(plan, engine_options, options.progress, mission.name)
+    return run_with_progress(plan, run_options, progress, mission.name)
 
 
 def mission_source(mission: CheckedMission, overrides: Mapping[str, str]) -> dict[str, Any]:

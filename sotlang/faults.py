@@ -17,9 +17,9 @@ Each fault has a name and a value in the language's notation, checked for its di
     push=(0, 0.3, 0) m/s @ 6 s       the base's velocity changed by that much at that time
                                      (a 0.1 s force; "@ 6 s for 200 ms" to set its length)
 
-:func:`parse_faults` turns the strings into :class:`runtime.engine.faults.Faults`; a wrong name,
+:func:`parse_faults` turns the strings into :class:`runtime.faults.Faults`; a wrong name,
 unit or range raises :class:`FaultError` with the valid choices. What each fault does is
-documented in :mod:`runtime.engine.faults`. Importing this module loads no heavy dependency.
+documented in :mod:`runtime.faults`. Importing this module loads no heavy dependency.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ from sotlang.parser import parse
 from sotlang.units import ANGLE, NUMBER, SPEED, TIME, Dimension, UnitError, parse_unit
 
 if TYPE_CHECKING:
-    from runtime.engine.faults import Faults
+    from runtime.faults import Faults
 
 __all__ = ["FAULT_NAMES", "FaultError", "parse_faults"]
 
@@ -158,7 +158,7 @@ _PHYSICAL = ("push", "actuator_noise")  # forces: only the dynamic mode has them
 def parse_faults(faults: Mapping[str, str], mode: str = "dynamic") -> Faults:
     """The runtime's :class:`Faults` from ``{name: value}`` strings (``--fault name=value``),
     for a run in ``mode``."""
-    from runtime.engine.faults import Faults, PushFault
+    from runtime.faults import Faults, PushFault
 
     physical = [name for name in _PHYSICAL if name in faults]
     if physical and mode != "dynamic":

@@ -123,9 +123,9 @@ def replay_run(
     report: bool,
 ) -> Mapping[str, object]:
     """:func:`sotlang.api.replay`'s work (see there)."""
-    from runtime.engine import RunOptions as EngineOptions
     from runtime.engine.recorder import claim_run_directory
     from runtime.engine.recording import Recording, faults_from_json
+    from runtime.run_options import RunOptions
     from sotlang.api import load
     from sotlang.compiler import compile_mission
     from sotlang.execution import mission_source, run_with_progress
@@ -144,7 +144,7 @@ def replay_run(
         raise MissionError(checked.path, attach_source(problems, checked.source, checked.path))
     where = Path(out) if out is not None else default_replay_dir(checked.name)
     with claim_run_directory(where):
-        options = EngineOptions(
+        options = RunOptions(
             out=where,
             mode=meta["mode"],
             perception=meta["perception"],

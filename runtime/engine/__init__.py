@@ -1,7 +1,6 @@
 """The engine: runs a mission plan tick by tick and writes its run directory."""
 
 from runtime.engine.engine import Engine, EngineFault
-from runtime.engine.options import MODES, SOLVERS, RunOptions
 from runtime.engine.plan import (
     JointLimitPlan,
     MissionPlan,
@@ -12,6 +11,7 @@ from runtime.engine.plan import (
 )
 from runtime.engine.rules_apply import Outcome
 from runtime.engine.run import LABELS, Progress, run_mission
+from runtime.run_options import MODES, SOLVERS, RunOptions
 
 __all__ = [
     "LABELS",

@@ -33,10 +33,10 @@ from runtime.engine.frames import (
     write_video_frame,
 )
 from runtime.engine.logrow import NAN2, LogRow
-from runtime.engine.options import RunOptions, time_limit
 from runtime.engine.plan import MissionPlan
 from runtime.engine.rules_apply import Outcome, RuleContext, RuleEffects, apply_firings
 from runtime.engine.setup import Components, build_components
+from runtime.engine.tick import TickRecord
 from runtime.engine.viewer import LiveViewer
 from runtime.engine.world import EngineWorld
 from runtime.errors import RuntimeFault
@@ -47,6 +47,7 @@ from runtime.port.records import GripperCommand, RobotCommand, SensorReadings
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState, group_columns
 from runtime.rules.actions import PopBestOf
+from runtime.run_options import RunOptions, time_limit
 from runtime.sim.camera_worker import CameraWorker
 from runtime.sim.simulation import Simulation
 from runtime.stack.best_of import BestOf, pop_best_of
@@ -132,7 +133,15 @@ class Engine:
             self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
         if self._reports is not None:
             self._reports.start(self._key_views)
-        self._log_row = LogRow(self, self.c.truth)  # the log's channels, named once
+        self._log_row = LogRow(  # the log's channels, named once
+            self.robot,
+            {name: task.dim for name, task in self.c.tasks.items()},
+            plan.cameras,
+            [o.name for o in plan.objects],
+            self.c.logged_grippers,
+            self.c.truth,
+        )
+        self.last_tick: TickRecord | None = None  # what the last tick did
         # (gripper, its frame, object, key of grippers_held): _observe_grasps's loop, made once
         self._grasp_pairs = tuple(
             (g, spec.frame, o.name, (g, o.name))
@@ -215,7 +224,23 @@ class Engine:
         if self.viewer is not None:
             self.viewer.update(self.t + self.dt)
         tick_ms = 1e3 * (time.perf_counter() - start)
-        self._log_row.build(t, state, result, gait, solve_ms, tick_ms)
+        self.last_tick = record = TickRecord(
+            t,
+            self.k,
+            state,
+            self.q_ref,
+            result,
+            gait,
+            self.c.zmp_reference(t),
+            self.stack.tasks,
+            estimate,
+            self.grippers_held,
+            self.world.estimates,
+            self.pixels,
+            solve_ms,
+            tick_ms,
+        )
+        self._log_row.build(record, self.log, self.on_tick)
         self.k += 1
         self._judge(effects)
 

@@ -20,23 +20,19 @@ recorder's: no dict); a listener (``on_tick``) gets the row as a dict.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import partial
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from runtime.engine import derived
+from runtime.engine.tick import TickRecord
 from runtime.engine.truth import Truth
 from runtime.io.ticklog import TickLog
 from runtime.reports import channels as ch
-from runtime.robots.state import KinematicState
-from runtime.stack.controller import TickResult
-from runtime.walking.reference import LegReference
-
-if TYPE_CHECKING:
-    from runtime.engine.engine import Engine
+from runtime.robots.model import RobotModel
 
 __all__ = [
     "BASE_ESTIMATE",
@@ -123,24 +119,32 @@ class _ObjectChannels:
 
 
 class LogRow:
-    """Gathers the row of each tick from an :class:`~runtime.engine.engine.Engine`'s state and
-    hands it to the engine's listener."""
+    """Gathers the row of each tick from its :class:`~runtime.engine.tick.TickRecord` and the
+    run's :class:`~runtime.engine.truth.Truth`, for the run's log and a listener."""
 
-    def __init__(self, engine: Engine, truth: Truth) -> None:
-        self.engine = engine
+    def __init__(
+        self,
+        robot: RobotModel,
+        task_dims: Mapping[str, int],
+        cameras: Sequence[str],
+        objects: Sequence[str],
+        logged_grippers: Sequence[str],
+        truth: Truth,
+    ) -> None:
+        """The channels of a run of ``robot`` with tasks of these dimensions (name -> dim, in
+        declaration order), ``cameras``, ``objects``; each object is also logged in the frame
+        of each of ``logged_grippers``."""
         self.truth = truth
-        profile = engine.robot.profile
+        profile = robot.profile
         # NaN fillers are shared and read-only: the log copies every value
-        self.error_channels = [
-            (name, ch.error(name), _nan(task.dim)) for name, task in engine.c.tasks.items()
-        ]
+        self.error_channels = [(name, ch.error(name), _nan(dim)) for name, dim in task_dims.items()]
         # the same, as the two argument sequences of errors.get (the tick's error or the NaNs)
         self._error_names = tuple(name for name, _, _ in self.error_channels)
         self._no_errors = tuple(no_error for _, _, no_error in self.error_channels)
-        self.grip_frames = [(g, profile.grippers[g].frame) for g in engine.c.logged_grippers]
+        self.grip_frames = [(g, profile.grippers[g].frame) for g in logged_grippers]
         grippers = [g for g, _ in self.grip_frames]
-        cameras = engine.plan.cameras
-        objects = [obj.name for obj in engine.plan.objects]
+        cameras = tuple(cameras)
+        objects = list(objects)
         if list(truth.objects) != objects:
             raise ValueError(f"the truth holds objects {truth.objects}, the plan {objects}")
         self.object_channels = [_ObjectChannels.of(name, grippers, cameras) for name in objects]
@@ -163,7 +167,7 @@ class LogRow:
             for _, g, o in self._grasp_pairs
             for name in (grasp_channel(g, o), grasp_truth_channel(g, o))
         )
-        self.task_names = tuple(engine.c.tasks)  # the "active" channel's order
+        self.task_names = tuple(task_dims)  # the "active" channel's order
         self._active_of: dict[tuple[str, ...], np.ndarray] = {}  # stack -> "active" (read-only)
         self._kinematic = truth.kinematic
         self.private = (CAMERA_XMATS, CAMERA_POSITIONS, *(gripper_channel(g) for g in grippers))
@@ -174,7 +178,7 @@ class LogRow:
         self.derived: dict[str, Derivation] = {}
         self.derived["base"] = (("q",), derived.base_from_q)
         if self._kinematic:
-            model = engine.robot.model
+            model = robot.model
             zmp = partial(derived.kinematic_zmp, model, model.createData())
             self.derived["zmp"] = (("q", KINEMATIC_V, KINEMATIC_A), zmp)
         for names in self.object_channels:
@@ -210,67 +214,56 @@ class LogRow:
 
     def build(
         self,
-        t: float,
-        state: KinematicState,
-        result: TickResult,
-        gait: LegReference,
-        solve_ms: float,
-        tick_ms: float,
+        record: TickRecord,
+        log: TickLog | None,
+        listener: Callable[[dict], None] | None = None,
     ) -> None:
-        """The row of the tick at ``t`` (s): written in place into the engine's ``log`` if it
-        has one (then checkpointed), and handed as a dict (channel name -> value, :meth:`row`)
-        to its ``on_tick`` if it has one."""
-        values = self.values(t, state, result, gait, solve_ms, tick_ms)
-        log = self.engine.log
+        """The row of the tick ``record``: written in place into ``log`` if there is one
+        (then checkpointed), and handed as a dict (channel name -> value, :meth:`row`) to
+        ``listener`` if there is one."""
+        values = self.values(record)
         if log is not None:
             if log is not self._log:
                 self._declare(log, values)
                 self._log = log
             log.append_values(values)
             log.checkpoint()
-        listener = self.engine.on_tick
         if listener is not None:
             listener(self.row(values))
 
-    def values(
-        self,
-        t: float,
-        state: KinematicState,
-        result: TickResult,
-        gait: LegReference,
-        solve_ms: float,
-        tick_ms: float,
-    ) -> list[Any]:
-        """The raw values of the tick at ``t`` (s), in the order of :attr:`names` (the objects'
-        positions and the cameras' frames as live views of MuJoCo's data: copy to keep)."""
-        engine = self.engine
-        truth = self.truth.sample(engine.k)
-        values = [t, truth.q, engine.q_ref, result.qdot, truth.com]
+    def values(self, record: TickRecord) -> list[Any]:
+        """The raw values of the tick ``record``, in the order of :attr:`names` (the objects'
+        positions and the cameras' frames may be live views of the backend's data: copy to
+        keep)."""
+        truth = self.truth.sample(record.tick)
+        result = record.result
+        values = [record.t, truth.q, record.q_ref, result.qdot, truth.com]
         if truth.zmp is not None:
             values.append(truth.zmp)
         values += [
-            engine.c.zmp_reference(t),
-            SUPPORT_CODES[gait.support],
-            self._active(engine.stack.tasks),
+            record.zmp_reference,
+            SUPPORT_CODES[record.gait.support],
+            self._active(record.stack),
             len(result.clamped),
-            solve_ms,
-            tick_ms,
+            record.solve_ms,
+            record.tick_ms,
         ]
-        estimate = engine.estimate
+        estimate = record.estimate
         values += (estimate.q[:7], estimate.com, estimate.zmp)  # copied by the log
-        held, holding = engine.grippers_held, truth.holding
+        held, holding = record.held, truth.holding
         for key, g, o in self._grasp_pairs:
             values += (held[key], holding(g, o))
         # errors.get(name, NaNs) of each declared task, called by map: no Python loop
         values += map(result.errors.get, self._error_names, self._no_errors)
-        pixels = engine.pixels
-        estimates = engine.world.estimates
+        pixels = record.pixels
+        estimates = record.objects
         for position, (name, channels, no_pixels) in zip(
             truth.objects, self._object_reads, strict=True
         ):
             values += (position, estimates[name].position)  # a live view (copied), (3,) m
             values += [pixels.get(c, NAN2) for c in channels] if pixels else no_pixels
         values += truth.cameras  # copied by the log (values are not kept)
+        state = record.state
         for _, frame in self.grip_frames:
             values.append(state.placement(frame).homogeneous)  # (4, 4), a new array
         if truth.motion is not None:

@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from runtime.engine.faults import Faults, PushFault
 from runtime.errors import RuntimeFault
+from runtime.faults import Faults, PushFault
 from runtime.port.protocol import ImageCapture
 from runtime.port.records import RobotCommand, SensorReadings
 

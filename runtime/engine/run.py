@@ -41,13 +41,13 @@ from runtime.engine.engine import Engine
 from runtime.engine.estimation_errors import estimation_errors
 from runtime.engine.logrow import CAMERA_POSITIONS, CAMERA_XMATS
 from runtime.engine.metrics import mission_metrics, timing_stats
-from runtime.engine.options import RunOptions, time_limit
 from runtime.engine.plan import MissionPlan
 from runtime.engine.recorder import Recorder
 from runtime.engine.recording import RecordingWriter, faults_to_json
 from runtime.engine.replay import replay_summary
 from runtime.engine.rules_apply import Outcome
 from runtime.errors import RuntimeFault
+from runtime.run_options import OptionError, RunOptions, time_limit
 
 __all__ = ["LABELS", "Progress", "run_mission"]
 
@@ -81,6 +81,8 @@ def run_mission(
     runs) when ``options.out`` cannot be this run's directory.
     """
     wall0 = time.perf_counter()
+    if options.out is None:
+        raise OptionError("run_mission needs the run directory: RunOptions(out=...)")
     recorder = Recorder(options.out, options.video_fps if options.video else None, options.frames)
     stop = _Stop()
     try:

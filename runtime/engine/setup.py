@@ -23,7 +23,6 @@ import pinocchio as pin
 from runtime.balance import DEFAULT_STABILIZER, Stabilizer
 from runtime.engine.backend import Backend
 from runtime.engine.gait import AtPush, Gait
-from runtime.engine.options import RunOptions
 from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
 from runtime.engine.recording import RecordingBackend, RecordingPort, RecordingWriter
 from runtime.engine.replay import RecordedTruth, ReplayBackend, ReplayPort
@@ -37,6 +36,7 @@ from runtime.perception import Perception, PerceptionNoise, make_perception
 from runtime.port.protocol import RobotPort
 from runtime.robots.model import RobotModel, load_robot
 from runtime.rules.engine import RuleEngine
+from runtime.run_options import RunOptions
 from runtime.sim import DriftSpec, SceneConfig, Simulation, StillSpec, sphere
 from runtime.sim.camera_worker import CameraWorker
 from runtime.sim.gl import prefetch_backend

@@ -32,11 +32,11 @@ import numpy as np
 import qpsolvers
 import scipy.sparse as sp
 
+from runtime.choices import DEFAULT_QP_SOLVER
 from runtime.solvers.levels import SolverError
 
 __all__ = ["DEFAULT_QP_SOLVER", "available_qp_solvers", "solve_level"]
 
-DEFAULT_QP_SOLVER = "daqp"
 # DAQP's feasibility tolerance (default 1e-6): a bound may be exceeded by this much, and the
 # levels below start from there; tight, so that the next levels' steps see the bound as held.
 # A level's Hessian is singular (the directions its objective does not use weigh nothing):

@@ -62,7 +62,7 @@ class SweepOptions:
 
 
 def _validate(o: SweepOptions) -> None:
-    from sotlang.execution import RunOptions
+    from runtime.run_options import RunOptions
 
     if o.runs < 1:
         raise SweepUsageError(f"--runs must be at least 1, got {o.runs}")

@@ -27,8 +27,21 @@ def test_each_name_is_implemented_and_labelled():
 
 def test_the_engines_options_refuse_a_name_with_the_choices(tmp_path):
     for field, value in (("mode", "physical"), ("perception", "lidar"), ("solver", "qp")):
-        with pytest.raises(RuntimeFault, match=f"unknown {field} '{value}'; choices: "):
+        with pytest.raises(RuntimeFault, match=f"{field} must be one of .*, not '{value}'"):
             RunOptions(out=tmp_path, **{field: value})
+        with pytest.raises(ValueError):  # a caller's mistake, as the language package's API says
+            RunOptions(**{field: value})
+
+
+def test_the_run_options_load_nothing_heavy():
+    """One definition of a run's options, for the command line and the engine: importing it
+    loads neither MuJoCo, Pinocchio, numba nor numpy."""
+    code = (
+        "import sys, runtime.run_options; "
+        "print(sorted(m for m in ('mujoco', 'pinocchio', 'numba', 'numpy') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
 
 
 def test_the_names_load_nothing_heavy():

@@ -10,8 +10,8 @@ import pytest
 from engine_plans import look_plan
 
 from runtime.engine import RunOptions, run_mission
-from runtime.engine.faults import Faults, PushFault
 from runtime.errors import RuntimeFault
+from runtime.faults import Faults, PushFault
 from runtime.rules import Call, Compare, Const, Rule, Succeed
 
 

@@ -8,7 +8,6 @@ import json
 import numpy as np
 import pytest
 
-from runtime.engine.faults import Faults, PushFault
 from runtime.engine.recording import (
     Recording,
     RecordingError,
@@ -19,6 +18,7 @@ from runtime.engine.recording import (
     faults_to_json,
 )
 from runtime.engine.replay import RecordedTruth, ReplayBackend, ReplayError, ReplayPort
+from runtime.faults import Faults, PushFault
 from runtime.port.records import (
     GripperReading,
     ImuReading,

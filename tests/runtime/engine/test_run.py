@@ -179,7 +179,7 @@ def test_max_time_ends_a_mission_without_an_ending(tmp_path):
 def test_the_time_limit_ends_a_run_and_the_summary_says_so(tmp_path):
     """No rule ended it by max_time: a failure, marked as the time limit's (not a rule's), with
     the limit and whether it is the default (the final paragraph names it)."""
-    from runtime.engine.options import DEFAULT_MAX_TIME, time_limit
+    from runtime.run_options import DEFAULT_MAX_TIME, time_limit
 
     options = RunOptions(
         out=tmp_path, mode="kinematic", perception="oracle", video=False, frames=False,

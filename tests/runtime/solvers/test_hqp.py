@@ -6,7 +6,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import lsq_linear
 
-from runtime.engine.options import RunOptions
+from runtime.run_options import RunOptions
 from runtime.solvers import (
     DEFAULT_QP_SOLVER,
     SolverError,
