@@ -20,11 +20,11 @@ import math
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
+from runtime.engine.events import Event
 from runtime.engine.frames import (
     REPORTS_BACKLOG,
     key_views,
@@ -32,6 +32,7 @@ from runtime.engine.frames import (
     write_key_frames,
     write_video_frame,
 )
+from runtime.engine.grasps import GraspBook
 from runtime.engine.logrow import NAN2, LogRow
 from runtime.engine.plan import MissionPlan
 from runtime.engine.rules_apply import Outcome, RuleContext, RuleEffects, apply_firings
@@ -43,7 +44,7 @@ from runtime.errors import RuntimeFault
 from runtime.estimation import RobotEstimate
 from runtime.io.ticklog import TickLog
 from runtime.perception.pinhole import CameraView
-from runtime.port.records import GripperCommand, RobotCommand, SensorReadings
+from runtime.port.records import GripperCommand, RobotCommand
 from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState, group_columns
 from runtime.rules.actions import PopBestOf
@@ -62,14 +63,23 @@ class EngineFault(RuntimeFault):
 
 
 class Engine:
-    """A mission being run. Build it, then call :meth:`tick` until :attr:`outcome` is set."""
+    """A mission being run. Build it (:meth:`build`, or from parts made by hand), then call
+    :meth:`tick` until :attr:`outcome` is set."""
 
-    def __init__(
-        self, plan: MissionPlan, options: RunOptions, record_dir: Path | None = None
-    ) -> None:
+    @classmethod
+    def build(
+        cls, plan: MissionPlan, options: RunOptions, record_dir: Path | None = None
+    ) -> Engine:
+        """The engine of ``plan`` with the parts :func:`build_components` makes for it
+        (``record_dir``: where the run's stream is recorded, with ``options.record``)."""
+        return cls(plan, build_components(plan, options, record_dir), options)
+
+    def __init__(self, plan: MissionPlan, components: Components, options: RunOptions) -> None:
+        """The engine of ``plan`` on ``components`` (the robot, its port and backend, the
+        stack's controller, the perception...: :class:`Components`), run with ``options``."""
         self.plan = plan
         self.options = options
-        self.c: Components = build_components(plan, options, record_dir)
+        self.c: Components = components
         self.robot = self.c.robot
         self.sim = self.c.sim  # renders the video and key frames, takes the pushes (a replay: None)
         self.backend = self.c.backend  # the world's truth for the oracle, occlusions, the judge
@@ -84,10 +94,12 @@ class Engine:
         self.qdot = np.zeros_like(self.q_ref)  # (nc,) last joint velocity sent, rad/s
         self.last_result: TickResult | None = None
         self.outcome: Outcome | None = None
+        objects = [o.name for o in plan.objects]
+        self._grasps = GraspBook(self.c.grasps, self.robot.profile, objects, self.c.perception)
         # (gripper, object) -> whether the gripper holds it now by its own sensors, every pair
-        # of the profile's grippers and the plan's objects (refreshed by _observe_grasps, read
-        # by the rules): the grasp detector's, updated in place
-        self.grippers_held: dict[tuple[str, str], bool] = self.c.grasps.held
+        # of the profile's grippers and the plan's objects (refreshed by the grasp book each
+        # tick, read by the rules)
+        self.grippers_held = self._grasps.held
         self.gait = self.c.gait
         self.world = EngineWorld(
             self.robot,
@@ -142,19 +154,8 @@ class Engine:
             self.c.truth,
         )
         self.last_tick: TickRecord | None = None  # what the last tick did
-        # (gripper, its frame, object, key of grippers_held): _observe_grasps's loop, made once
-        self._grasp_pairs = tuple(
-            (g, spec.frame, o.name, (g, o.name))
-            for g, spec in self.robot.profile.grippers.items()
-            for o in plan.objects
-        )
-        self._grip_frames = {g: spec.frame for g, spec in self.robot.profile.grippers.items()}
-        sensors = self.robot.profile.sensors
-        # gripper -> its wrist force sensor's frame (the grasp detector's world axes)
-        self._wrist_frames = {g: f.name for g, f in sensors.wrists.items()} if sensors else {}
         self._camera_frames = {cam: self.robot.frame_id(cam) for cam in plan.cameras}
         self._soles = {side: foot.frame for side, foot in self.robot.profile.feet.items()}
-        self._held_before = dict(self.grippers_held)  # the pairs held at the last tick
         initial = self.estimator.estimate
         assert initial is not None  # the update that gave q_ref
         self.estimate: RobotEstimate = initial  # this tick's
@@ -162,7 +163,7 @@ class Engine:
         self.gripper_commands: dict[str, GripperCommand] = dict.fromkeys(
             self.robot.profile.grippers, "open"
         )
-        self.on_event: Callable[[dict], None] = lambda record: None
+        self.on_event: Callable[[Event], None] = lambda event: None  # each, as it happens
         self.log: TickLog | None = None  # where each tick's row is written, in place
         self.on_tick: Callable[[dict], None] | None = None  # a listener of each row, as a dict
         self.on_frames: Callable[[str, dict[str, np.ndarray]], None] = lambda label, imgs: None
@@ -185,7 +186,11 @@ class Engine:
         state = KinematicState(self.robot, q_kin, gait.support_foot, self._data, copy=False)
 
         self._sense(t, state)
-        self._observe_grasps(t, state, readings)
+        events = self._grasps.observe(
+            t, self.k, state, readings.grippers, self.gripper_commands, self.stack.tasks
+        )
+        for event in events:
+            self.on_event(event)
         self.world.refresh(
             t, state, self.c.perception.estimates(), self.stack.tasks, self.q_ref, self.qdot
         )
@@ -378,27 +383,27 @@ class Engine:
             return
         effects.stack = stack
         for refusal in refusals:
-            push: dict[str, Any] = next(
+            push = next(
                 (
                     e
                     for e in reversed(effects.events)
-                    if e["action"] == "push" and e["task"] == refusal.task
+                    if e.action == "push" and e.task == refusal.task
                 ),
-                {},
+                None,
             )
             effects.events.append(
-                {
-                    "t": self.t,
-                    "tick": self.k,
-                    "rule": push.get("rule"),
-                    "rule_text": push.get("rule_text"),
-                    "action": "refuse",
-                    "task": refusal.task,
-                    "changed": True,
-                    "message": refusal.message,
-                    "stack": list(stack),
-                    "why": [f"{refusal.walking} is a walk task in the stack"],
-                }
+                Event(
+                    self.t,
+                    self.k,
+                    "refuse",
+                    stack.tasks,
+                    (f"{refusal.walking} is a walk task in the stack",),
+                    rule=push.rule if push is not None else None,
+                    rule_text=push.rule_text if push is not None else None,
+                    task=refusal.task,
+                    changed=True,
+                    message=refusal.message,
+                )
             )
 
     def _follow(self, t: float, state: KinematicState) -> bool:
@@ -406,18 +411,16 @@ class Engine:
         changes = self.gait.follow(t, self.stack, state)
         for change in changes:
             self.on_event(
-                {
-                    "t": t,
-                    "tick": self.k,
-                    "rule": None,
-                    "action": "walk" if change.action == "start" else "stand",
-                    "task": change.task,
-                    "plan": change.plan,
-                    "changed": True,
-                    "message": change.message,
-                    "stack": list(self.stack),
-                    "why": [],
-                }
+                Event(
+                    t,
+                    self.k,
+                    "walk" if change.action == "start" else "stand",
+                    self.stack.tasks,
+                    task=change.task,
+                    changed=True,
+                    message=change.message,
+                    details={"plan": change.plan},
+                )
             )
         return bool(changes)
 
@@ -434,51 +437,6 @@ class Engine:
                 f"{', '.join(bad)} (stack: {' > '.join(self.stack)})"
             )
         return result
-
-    def _observe_grasps(self, t: float, state: KinematicState, readings: SensorReadings) -> None:
-        """Grasps begun and ended by the grippers' own sensors (the grasp detector; events),
-        and what the perception must carry with a hand: a held object's estimate follows the
-        gripper's pose from the robot's own kinematics. :attr:`grippers_held` then holds every
-        pair's grasp of this tick (the rules read it)."""
-        perception = self.c.perception
-        frames = self._grip_frames
-
-        def objects() -> dict[str, np.ndarray]:
-            return {n: e.position for n, e in perception.estimates().items()}
-
-        def grip(gripper: str) -> np.ndarray:
-            return state.pose(frames[gripper])[1]
-
-        wrists = self._wrist_frames
-
-        def wrist(gripper: str) -> np.ndarray:
-            return state.pose(wrists[gripper])[0]
-
-        held = self.c.grasps.update(
-            readings.grippers, self.gripper_commands, objects, grip, wrist if wrists else None
-        )
-        before = self._held_before
-        for gripper, frame, name, key in self._grasp_pairs:
-            now = held[key]
-            if now:  # the tick's read-only pose arrays (kept by the held object as they are)
-                perception.hold(name, gripper, t, state.pose(frame))
-            if now != before[key]:
-                before[key] = now
-                if not now:
-                    perception.release(name, t)
-                self.on_event(
-                    {
-                        "t": t,
-                        "tick": self.k,
-                        "rule": None,
-                        "action": "holding" if now else "released",
-                        "task": None,
-                        "gripper": gripper,
-                        "object": name,
-                        "stack": list(self.stack),
-                        "why": [f"holding({gripper}, {name}) is {str(now).lower()}"],
-                    }
-                )
 
     def _video(self, t: float) -> None:
         """A video frame, due at ``video_fps``: the external view with the inset camera's image

@@ -20,6 +20,7 @@ from collections.abc import Callable, Mapping, MutableMapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Literal
 
+from runtime.engine.events import Event
 from runtime.port.records import GripperCommand
 from runtime.rules.actions import (
     Action,
@@ -60,7 +61,7 @@ class RuleEffects:
     stack: Stack
     grippers: dict[str, GripperCommand] = field(default_factory=dict)
     outcome: Outcome | None = None
-    events: list[dict[str, Any]] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
     key_frame: bool = False  # a stack or gripper change worth a key image
     go_to: tuple[str, Firing] | None = None  # the tick's first `go to` and its rule
     phase: str | None = None  # the phase entered on this tick, if one was
@@ -97,18 +98,18 @@ class _Context:
     def record(self, action: str, task: str | None, changed: bool, message: str = "") -> None:
         r = self.rules
         self.effects.events.append(
-            {
-                "t": r.t,
-                "tick": r.tick,
-                "rule": self.firing.rule.line,
-                "rule_text": self.firing.rule.text,
-                "action": action,
-                "task": task,
-                "changed": changed,
-                "message": message,
-                "stack": list(self.effects.stack),
-                "why": list(self.firing.why),
-            }
+            Event(
+                r.t,
+                r.tick,
+                action,
+                self.effects.stack.tasks,
+                tuple(self.firing.why),
+                rule=self.firing.rule.line,
+                rule_text=self.firing.rule.text,
+                task=task,
+                changed=changed,
+                message=message,
+            )
         )
         if changed and action in _KEY_ACTIONS:
             self.effects.key_frame = True
@@ -248,22 +249,20 @@ def _enter(phase: PhasePlan, left: str | None, c: _Context, first: bool = False)
         c.effects.stack = Stack.of(phase.stack)
     r = c.rules
     c.effects.events.append(
-        {
-            "t": r.t,
-            "tick": r.tick,
-            "rule": c.firing.rule.line,
-            "rule_text": c.firing.rule.text,
-            "action": "phase",
-            "phase": phase.name,
-            "from": left,
-            "task": None,
-            "changed": True,
-            "message": f"enter phase {phase.name}"
+        Event(
+            r.t,
+            r.tick,
+            "phase",
+            c.effects.stack.tasks,
+            tuple(c.firing.why),
+            rule=c.firing.rule.line,
+            rule_text=c.firing.rule.text,
+            changed=True,
+            message=f"enter phase {phase.name}"
             + (f" from {left}" if left is not None else "")
             + (f": stack {c.effects.stack}" if phase.stack is not None else ""),
-            "stack": list(c.effects.stack),
-            "why": list(c.firing.why),
-        }
+            details={"phase": phase.name, "from": left},
+        )
     )
     c.effects.key_frame = True
     c.effects.phase = phase.name

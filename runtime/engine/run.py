@@ -39,6 +39,7 @@ from runtime.analysis.run_warnings import run_warnings
 from runtime.choices import LABELS
 from runtime.engine.engine import Engine
 from runtime.engine.estimation_errors import estimation_errors
+from runtime.engine.events import Event
 from runtime.engine.logrow import CAMERA_POSITIONS, CAMERA_XMATS
 from runtime.engine.metrics import mission_metrics, timing_stats
 from runtime.engine.plan import MissionPlan
@@ -105,13 +106,15 @@ def _run(
     outcome: Outcome
     timing = {"setup_s": 0.0, "loop_s": 0.0, "record_s": 0.0}
 
-    def on_event(record: dict[str, Any]) -> None:
+    def on_event(event: Event) -> None:
+        record = event.as_json()  # the line of events.jsonl, which the metrics read
         recorder.event(record)
         events.append(record)
 
     try:
         try:
-            engine = Engine(plan, options, recorder.recording_dir() if options.record else None)
+            record_dir = recorder.recording_dir() if options.record else None
+            engine = Engine.build(plan, options, record_dir)
             engine.on_event = on_event
             engine.log = recorder.log
             engine.on_frames = recorder.key_frames
@@ -234,17 +237,9 @@ def _loop(
         timing["loop_s"] = time.perf_counter() - loop0
 
 
-def _record(engine: Engine, action: str, why: list[str]) -> dict[str, Any]:
+def _record(engine: Engine, action: str, why: list[str]) -> Event:
     """An event that no rule made: the start and the outcome."""
-    return {
-        "t": engine.t,
-        "tick": engine.k,
-        "rule": None,
-        "action": action,
-        "task": None,
-        "stack": list(engine.stack),
-        "why": why,
-    }
+    return Event(engine.t, engine.k, action, engine.stack.tasks, tuple(why))
 
 
 def _static_channels(recorder: Recorder, engine: Engine) -> None:

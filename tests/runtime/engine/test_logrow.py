@@ -33,7 +33,7 @@ def _engine(out):
     options = RunOptions(
         out=out, mode="kinematic", perception="oracle", video=False, frames=False, plots=False
     )
-    return Engine(_plan(), options)
+    return Engine.build(_plan(), options)
 
 
 @pytest.fixture(scope="module")

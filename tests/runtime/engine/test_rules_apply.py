@@ -48,9 +48,9 @@ def _one_tick(tmp_path, plan) -> tuple[list[dict], Engine]:
     options = RunOptions(
         out=tmp_path, mode="kinematic", perception="oracle", video=False, frames=False
     )
-    engine = Engine(dataclasses.replace(plan), options)
+    engine = Engine.build(dataclasses.replace(plan), options)
     events: list[dict] = []
-    engine.on_event = events.append
+    engine.on_event = lambda event: events.append(event.as_json())  # as events.jsonl has it
     try:
         engine.tick()
     finally:
@@ -136,7 +136,7 @@ def test_a_tick_s_actions_in_order_with_their_records():
     # the second close repeats the first: no change, no second command time
     assert calls == [("commanded", "hand", "close", 2.5), ("gain", "reach", 3.0)]
     assert effects.outcome is not None and effects.outcome.status == "success"
-    assert [(e["action"], e["changed"], e["rule"]) for e in effects.events] == [
+    assert [(e.action, e.changed, e.rule) for e in effects.events] == [
         ("push", True, 7),
         ("close", True, 7),
         ("set gain", True, 7),
@@ -144,7 +144,7 @@ def test_a_tick_s_actions_in_order_with_their_records():
         ("log", False, 9),
         ("succeed", True, 9),
     ]
-    assert all(e["t"] == 2.5 and e["tick"] == 500 for e in effects.events)
+    assert all(e.t == 2.5 and e.tick == 500 for e in effects.events)
     assert effects.key_frame
 
 
@@ -155,9 +155,7 @@ def test_pop_best_of_asks_on_the_stack_the_tick_s_edits_left():
     )
     assert calls == [("best of", ("gaze", "walk"), ("walk", "gaze", "reach"))]
     assert effects.stack.tasks == ("walk", "reach")
-    assert (
-        effects.events[-1]["message"] == "scores toward the limit: gaze +0.4 rad/s, walk +0.1 rad/s"
-    )
+    assert effects.events[-1].message == "scores toward the limit: gaze +0.4 rad/s, walk +0.1 rad/s"
 
 
 def test_go_to_enters_the_phase_last_with_its_stack_and_its_rules_reset():
@@ -169,5 +167,9 @@ def test_go_to_enters_the_phase_last_with_its_stack_and_its_rules_reset():
     assert effects.phase == "carry" and effects.stack.tasks == ("walk", "hold")
     assert calls == [("enter", "carry")]
     phase, log = effects.events[-2:]
-    assert (phase["action"], phase["phase"], phase["from"]) == ("phase", "carry", "grasp")
-    assert (log["action"], log["message"], log["rule"]) == ("log", "carrying", 12)
+    assert (phase.action, phase.details["phase"], phase.details["from"]) == (
+        "phase",
+        "carry",
+        "grasp",
+    )
+    assert (log.action, log.message, log.rule) == ("log", "carrying", 12)
