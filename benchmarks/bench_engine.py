@@ -152,8 +152,11 @@ def _targets() -> list[tuple[Any, str, str]]:
     import runtime.engine.engine as eng
     import runtime.stack.controller as ctl
     from runtime.balance.stabilizer import Stabilizer
+    from runtime.engine.camera_ticks import CameraTicks
+    from runtime.engine.grasps import GraspBook
     from runtime.engine.logrow import LogRow
     from runtime.engine.recorder import Recorder
+    from runtime.engine.report_frames import ReportFrames
     from runtime.engine.world import EngineWorld
     from runtime.estimation.base import BaseEstimator
     from runtime.estimation.grasp import GraspDetector
@@ -172,18 +175,18 @@ def _targets() -> list[tuple[Any, str, str]]:
         (eng, "KinematicState", "kinematic state (Pinocchio)"),
         (SimulationPort, "read", "sense: port read (sensors)"),
         (BaseEstimator, "update", ESTIMATOR_STAGE),
-        (eng.Engine, "_sense", "sense: other"),
+        (CameraTicks, "sense", "sense: other"),
         (Simulation, "render", "sense: render cameras"),
         (Perception, "observe", "sense: perception observe (30 Hz)"),
         (Perception, "predict", "sense: perception predict"),
         (Perception, "estimates", "perception estimates"),
-        (eng.Engine, "_observe_grasps", "grasp events"),
+        (GraspBook, "observe", "grasp events"),
         (GraspDetector, "update", "grasp detection (gripper sensors)"),
         (Stabilizer, "correct", "balance stabiliser (on the estimate)"),
         (EngineWorld, "refresh", "rule world refresh"),
         (RuleEngine, "step", "rules: evaluation"),
         (eng, "apply_firings", "rules: actions"),
-        (eng.Engine, "key_images", "key frames (render)"),
+        (ReportFrames, "key_images", "key frames (render)"),
         (eng.Engine, "save_key_frames", "key frames (grab)"),
         (OffscreenRenderer, "render", "render an image"),
         (Perception, "_process", "perception: frame to stereo points"),
@@ -191,7 +194,7 @@ def _targets() -> list[tuple[Any, str, str]]:
         (ctl.StackController, "step", "solve: controller other"),
         (ctl, "nullspace_decompose", "solve: eq. (1) solver"),
         (ctl, "hqp_solve", "solve: HQP solver"),
-        (eng.Engine, "_video", "video: render"),
+        (ReportFrames, "video", "video: render"),
         (Recorder, "video_frame", "video: compose and encode"),
         (Simulation, "step", "simulation step"),
         (LogRow, "build", "log row"),

@@ -24,17 +24,13 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from runtime.engine.camera_ticks import CameraTicks
+from runtime.engine.disturbances import Disturbances
 from runtime.engine.events import Event
-from runtime.engine.frames import (
-    REPORTS_BACKLOG,
-    key_views,
-    occlude,
-    write_key_frames,
-    write_video_frame,
-)
 from runtime.engine.grasps import GraspBook
-from runtime.engine.logrow import NAN2, LogRow
+from runtime.engine.logrow import LogRow
 from runtime.engine.plan import MissionPlan
+from runtime.engine.report_frames import ReportFrames
 from runtime.engine.rules_apply import Outcome, RuleContext, RuleEffects, apply_firings
 from runtime.engine.setup import Components, build_components
 from runtime.engine.tick import TickRecord
@@ -43,13 +39,10 @@ from runtime.engine.world import EngineWorld
 from runtime.errors import RuntimeFault
 from runtime.estimation import RobotEstimate
 from runtime.io.ticklog import TickLog
-from runtime.perception.pinhole import CameraView
 from runtime.port.records import GripperCommand, RobotCommand
-from runtime.reports import channels as ch
 from runtime.robots.state import KinematicState, group_columns
 from runtime.rules.actions import PopBestOf
 from runtime.run_options import RunOptions, time_limit
-from runtime.sim.camera_worker import CameraWorker
 from runtime.sim.simulation import Simulation
 from runtime.stack.best_of import BestOf, pop_best_of
 from runtime.stack.controller import TickResult
@@ -114,37 +107,55 @@ class Engine:
             self.world.timers.enter(first.name, 0.0)
         self._data = self.robot.create_data()
         self.viewer = LiveViewer(self.sim) if options.view and self.sim is not None else None
-        seed = plan.seed if options.seed is None else options.seed
-        self._rng = np.random.default_rng([seed, 0xAC7])  # torque noise, apart from the rest
         f = options.faults
-        # _disturb has work to do (a replay's stream has the disturbances' effects already)
-        self._disturbed = bool(f.pushes or f.actuator_noise > 0.0) and self.sim is not None
-        self.max_time, self.time_limit_source = time_limit(plan.time_limit, options)  # s
-        self._end_time = self.max_time - 1e-9  # _judge's time limit (s)
-        if (f.pushes or f.actuator_noise) and options.mode != "dynamic":
+        if Disturbances.of(f) and options.mode != "dynamic":
             raise EngineFault(
                 "push and actuator_noise faults need the dynamic mode: "
                 "a kinematic world has no forces"
             )
-        self._next_camera = 0.0
-        self._next_video = 0.0
-        self._inset = plan.cameras[0]  # the video's inset and the key frames' robot camera
-        self._key_views = key_views(self._inset)
-        self._last_inset: np.ndarray | None = None  # its image of the last frame delivered
-        self._inset_images: dict[float, np.ndarray] = {}  # capture time -> image, until delivered
-        self._delivered = -np.inf  # capture time of the last frame delivered
-        self.pixels: dict[str, np.ndarray] = {}  # channel -> image point, of frames delivered now
+        seed = plan.seed if options.seed is None else options.seed
+        # the pushes and the torque noise on the world (a replay's stream has their effects)
+        self._disturbances = (
+            Disturbances(self.sim, f, self.c.effort_limits, seed)
+            if Disturbances.of(f) and self.sim is not None
+            else None
+        )
+        self.max_time, self.time_limit_source = time_limit(plan.time_limit, options)  # s
+        self._end_time = self.max_time - 1e-9  # _judge's time limit (s)
         # the stereo frames: rendered and processed in the backend's camera worker if it has one
         self._cameras = self.c.cameras
-        # the video's frames and the key frames: rendered from snapshots, written, in order
-        reports = options.vision_thread and (options.video or options.frames)
-        self._reports = (
-            CameraWorker(self.sim, "reports") if reports and self.sim is not None else None
+        # the video's frames and the key frames: rendered from snapshots, written, in order (a
+        # replay has no scene to render: its options ask for neither)
+        self.reports = (
+            ReportFrames(
+                self.sim,
+                plan.cameras[0],  # the video's inset and the key frames' robot camera
+                options.video_fps if options.video else None,
+                options.frames,
+                options.vision_thread and (options.video or options.frames),
+            )
+            if self.sim is not None
+            else None
         )
         if self._cameras is not None:
             self._cameras.start(plan.cameras)  # their OpenGL contexts now, not in the loop
-        if self._reports is not None:
-            self._reports.start(self._key_views)
+        camera_frames = {cam: self.robot.frame_id(cam) for cam in plan.cameras}
+        estimator = self.estimator
+        self._camera_ticks = CameraTicks(
+            plan.cameras,
+            plan.camera_hz,
+            self.robot.profile.cameras,
+            plan.objects,
+            self.c.perception,
+            self.port,
+            self.backend,
+            lambda camera: estimator.frame_pose(camera_frames[camera]),
+            options.faults,
+            self._cameras,
+        )
+        self.pixels = self._camera_ticks.pixels  # channel -> image point, frames delivered now
+        if self.reports is not None:
+            self.reports.start()
         self._log_row = LogRow(  # the log's channels, named once
             self.robot,
             {name: task.dim for name, task in self.c.tasks.items()},
@@ -154,7 +165,6 @@ class Engine:
             self.c.truth,
         )
         self.last_tick: TickRecord | None = None  # what the last tick did
-        self._camera_frames = {cam: self.robot.frame_id(cam) for cam in plan.cameras}
         self._soles = {side: foot.frame for side, foot in self.robot.profile.feet.items()}
         initial = self.estimator.estimate
         assert initial is not None  # the update that gave q_ref
@@ -166,8 +176,6 @@ class Engine:
         self.on_event: Callable[[Event], None] = lambda event: None  # each, as it happens
         self.log: TickLog | None = None  # where each tick's row is written, in place
         self.on_tick: Callable[[dict], None] | None = None  # a listener of each row, as a dict
-        self.on_frames: Callable[[str, dict[str, np.ndarray]], None] = lambda label, imgs: None
-        self.on_video: Callable[[np.ndarray, np.ndarray | None], None] = lambda ext, inset: None
 
     @property
     def t(self) -> float:
@@ -185,7 +193,8 @@ class Engine:
         q_kin[self.c.controlled_q] = self.q_ref
         state = KinematicState(self.robot, q_kin, gait.support_foot, self._data, copy=False)
 
-        self._sense(t, state)
+        self._camera_ticks.sense(t)
+        self.pixels = self._camera_ticks.pixels
         events = self._grasps.observe(
             t, self.k, state, readings.grippers, self.gripper_commands, self.stack.tasks
         )
@@ -213,10 +222,10 @@ class Engine:
         self.q_ref = np.minimum(np.maximum(q_ref, lo, out=q_ref), hi, out=q_ref)
         self.qdot = result.qdot
         self.last_result = result
-        if self.options.video:
-            self._video(t)
-        if self._disturbed:
-            self._disturb(t)
+        if self.reports is not None:
+            self.reports.video(t, self._camera_ticks.inset_image)
+        if self._disturbances is not None:
+            self._disturbances.apply(t)
         joints = self.q_ref
         stabilizer = self.c.stabilizer
         if stabilizer is not None:  # on the estimated CoM and support sole
@@ -250,83 +259,6 @@ class Engine:
         self._judge(effects)
 
     # -- stages --------------------------------------------------------------------------------
-    def _sense(self, t: float, state: KinematicState) -> None:
-        """Capture a stereo frame on a camera tick (rendered and processed in the camera
-        worker when there is one), then let the perception deliver what is due and predict."""
-        perception = self.c.perception
-        if t + 1e-9 >= self._next_camera:
-            self._next_camera += 1.0 / self.plan.camera_hz
-            self._capture(t)
-        perception.predict(t)
-        self.pixels = {}
-        delivered = perception.last_delivered()
-        if delivered is not None and delivered > self._delivered:
-            self._delivered = delivered
-            self._last_inset = self._inset_images.pop(delivered, self._last_inset)
-            for old in [k for k in list(self._inset_images) if k < delivered]:
-                del self._inset_images[old]
-            self.pixels = {
-                ch.pixel(cam, name): pixels.get(cam, NAN2)
-                for name, pixels in perception.pixels().items()
-                for cam in self.plan.cameras
-            }
-
-    def _capture(self, t: float) -> None:
-        """The camera tick at ``t``: the cameras' poses now as the estimate has them (the
-        estimated base and the encoders through the robot model), the images from a snapshot
-        of now (rendered later, in the worker, if there is one); for the oracle, the objects'
-        true positions as the cameras see them (:meth:`_apparent`)."""
-        perception = self.c.perception
-        poses = {cam: self.estimator.frame_pose(f) for cam, f in self._camera_frames.items()}
-        truth = {o.name: self.backend.object_position(o.name) for o in self.plan.objects}
-        hidden = tuple(truth) if self.options.faults.occluded(t) else ()
-        specs = self.robot.profile.cameras
-        if not perception.needs_images:
-            views = [CameraView(c, specs[c], *poses[c], None) for c in self.plan.cameras]
-            perception.observe(t, views, self._apparent(truth, poses), hidden)
-            return
-        images = self.port.capture(self.plan.cameras).images
-
-        def make_views() -> list[CameraView]:
-            rendered = images()
-            views = [CameraView(c, specs[c], *poses[c], rendered[c]) for c in self.plan.cameras]
-            if hidden:
-                views = [occlude(view, self.plan.objects, truth) for view in views]
-            for view in views:
-                if view.name == self._inset and view.image is not None:
-                    self._inset_images[t] = view.image  # the video's inset, once delivered
-            return views
-
-        perception.observe(t, make_views, truth, hidden, executor=self._cameras)
-
-    def _apparent(
-        self,
-        truth: dict[str, np.ndarray],
-        poses: dict[str, tuple[np.ndarray, np.ndarray]],
-    ) -> dict[str, np.ndarray]:
-        """Where the oracle must put each object for its projection through the estimated
-        camera pose (R̂, ĉ) to land where the real camera (R, c) sees it: p' = R̂·Rᵀ(p − c) + ĉ
-        (the first camera's: the stereo pair rides on one link, so the estimate's error is one
-        rigid motion for both)."""
-        cam = self.plan.cameras[0]
-        R, c = self.backend.camera_frame(cam)
-        R_est, c_est = poses[cam]
-        A = R_est.dot(R.T)
-        return {name: A.dot(p - c) + c_est for name, p in truth.items()}
-
-    def _disturb(self, t: float) -> None:
-        """Apply this tick's physical faults: pushes on the base, torque noise on the joints."""
-        faults, sim = self.options.faults, self._simulation()
-        if faults.pushes:
-            force = np.zeros(3)
-            for push in faults.pushes:
-                if push.t - 1e-9 <= t < push.t + push.duration - 1e-9:
-                    force += sim.total_mass * np.asarray(push.velocity) / push.duration
-            sim.set_base_force(force)
-        if faults.actuator_noise > 0.0:
-            sigma = faults.actuator_noise * self.c.effort_limits
-            sim.set_joint_torques(self._rng.normal(0.0, 1.0, sigma.size) * sigma)
-
     def _rule_context(self, t: float) -> RuleContext:
         """What this tick's rule actions may read and change (:class:`RuleContext`)."""
         controller, rules, timers = self.c.controller, self.c.rules, self.world.timers
@@ -438,23 +370,6 @@ class Engine:
             )
         return result
 
-    def _video(self, t: float) -> None:
-        """A video frame, due at ``video_fps``: the external view with the inset camera's image
-        the filter last received as the inset (rendered now when perception renders none).
-        With a video worker, both are rendered from a snapshot and written there, in order."""
-        if not self.options.video or t + 1e-9 < self._next_video:
-            return
-        self._next_video += 1.0 / self.options.video_fps
-        inset = self._last_inset
-        if self._reports is None:
-            sim = self._simulation()
-            image = inset if inset is not None else sim.render(self._inset)
-            self.on_video(sim.render_external(), image)
-            return
-        self._reports.throttle(REPORTS_BACKLOG)
-        images = self._reports.grab(("external",) if inset is not None else self._key_views)
-        self._reports.submit(write_video_frame, self.on_video, images, inset, self._inset)
-
     def close(self) -> None:
         """Close the viewer window and the camera worker, if any (the run directory is the
         recorder's)."""
@@ -464,26 +379,13 @@ class Engine:
         if self._cameras is not None:
             self._cameras.shutdown(cancel_futures=True)
             self._cameras = None
-        if self._reports is not None:
-            self._reports.shutdown()  # the frames it holds are written first
-            self._reports = None
+        if self.reports is not None:
+            self.reports.close()  # the frames it holds are written first
 
     def save_key_frames(self, label: str) -> None:
-        """The key frames of now (paper Figs. 6–7) to ``on_frames`` under ``label``: rendered
-        from a snapshot and written by the reports worker when there is one, else at once."""
-        if not self.options.frames:
-            return
-        if self._reports is None:
-            self.on_frames(label, self.key_images())
-            return
-        self._reports.throttle(REPORTS_BACKLOG)
-        grabbed = self._reports.grab(self._key_views)
-        self._reports.submit(write_key_frames, self.on_frames, label, grabbed)
-
-    def key_images(self) -> dict[str, np.ndarray]:
-        """The external view and the inset camera's image now (paper Figs. 6–7)."""
-        sim = self._simulation()
-        return {"external": sim.render_external(), self._inset: sim.render(self._inset)}
+        """The key frames of now (paper Figs. 6–7) under ``label`` (:class:`ReportFrames`)."""
+        if self.reports is not None:
+            self.reports.key_frames(label)
 
     def _simulation(self) -> Simulation:
         """The run's simulation, for what only it can do (render, push); a replay has none

@@ -76,13 +76,15 @@ class ReplayPort:
         if i >= self.recorded_reads:
             raise ReplayError(
                 f"the recording has {self.recorded_reads} sensor reads; the replay asked "
-                f"for read {i + 1} (t = {i * self._dt():.3f} s)"
+                f"for read {i + 1} (the tick at t = {self.tick_time(i):.3f} s)"
             )
         self.reads += 1
         return self._readings(i)
 
-    def _dt(self) -> float:
-        return float(self.recording.meta["control_dt"])
+    def tick_time(self, read: int) -> float:
+        """s: the time of the tick that made read number ``read`` (read 0 comes before the
+        first tick, read k + 1 is tick k's)."""
+        return max(read - 1, 0) * float(self.recording.meta["control_dt"])
 
     def _readings(self, i: int) -> SensorReadings:
         s = self._s
@@ -131,7 +133,7 @@ class ReplayPort:
                 if image is None:
                     raise ReplayError(
                         f"the recording has no image of camera {camera!r} at "
-                        f"t = {read * self._dt():.3f} s (the run did not render that frame: "
+                        f"t = {self.tick_time(read):.3f} s (the run did not render that frame: "
                         "another camera, camera rate or frame drop)"
                     )
                 out[camera] = image
@@ -237,7 +239,6 @@ class ReplayBackend:
         summary = recording.summary
         self._fell = bool(summary.get("fell"))
         self._commands = port.recorded_commands
-        self._dt = float(recording.meta["control_dt"])
 
     def object_position(self, name: str) -> np.ndarray:
         """The object's recorded position at this read; NaN for an object the recorded world
@@ -252,8 +253,8 @@ class ReplayBackend:
             known = ", ".join(self._objects) or "none"
             raise ReplayError(
                 f"the recording has no true position of object {name!r} at "
-                f"t = {read * self._dt:.3f} s (recorded objects: {known}; they are recorded at "
-                "the run's camera ticks)"
+                f"t = {self._port.tick_time(read):.3f} s (recorded objects: {known}; they are "
+                "recorded at the run's camera ticks)"
             )
         return position
 
@@ -263,8 +264,8 @@ class ReplayBackend:
         if frame is None:
             raise ReplayError(
                 f"the recording has no true frame of camera {camera!r} at "
-                f"t = {read * self._dt:.3f} s (it is recorded at the run's camera ticks, for "
-                "the oracle)"
+                f"t = {self._port.tick_time(read):.3f} s (it is recorded at the run's camera "
+                "ticks, for the oracle)"
             )
         return frame
 

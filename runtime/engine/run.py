@@ -117,8 +117,9 @@ def _run(
             engine = Engine.build(plan, options, record_dir)
             engine.on_event = on_event
             engine.log = recorder.log
-            engine.on_frames = recorder.key_frames
-            engine.on_video = recorder.video_frame
+            if engine.reports is not None:
+                engine.reports.on_frames = recorder.key_frames
+                engine.reports.on_video = recorder.video_frame
             _static_channels(recorder, engine)
             on_event(_record(engine, "start", []))
             if options.frames:

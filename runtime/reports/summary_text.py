@@ -82,6 +82,8 @@ def _replay(r: Mapping[str, Any]) -> str:
     head = f"Replay of {printable(str(r.get('of')))}:"
     diff = r.get("first_difference")
     compared = r.get("commands_compared")
+    if not compared:
+        return f"{head} no command to compare: the replay ended before its first tick's."
     if diff is None:
         return (
             f"{head} the commands are the recorded run's to the bit at every one of the "
