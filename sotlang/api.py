@@ -234,6 +234,7 @@ def replay(
     solver: str | None = None,
     progress: bool | None = None,
     report: bool = True,
+    overrides: Overrides = None,
 ) -> Mapping[str, object]:
     """Run the controller on a recorded run's sensor stream (``sotlang replay``) and return the
     replay's summary (a run directory like :func:`run`'s, with ``backend: "replay"`` and a
@@ -241,9 +242,11 @@ def replay(
 
     ``mission`` is the run's own (recorded with it) unless given: another mission on the same
     robot at the same control and camera rates shows what it would have commanded. ``solver``
-    replaces the recorded one. Raises :class:`runtime.engine.recording.RecordingError` for a
+    replaces the recorded one. ``overrides`` (``--set``) replace constants: of ``mission``
+    (a path loaded here, or a checked one loaded with them), or, without one, of the run's own
+    on top of those it was run with. Raises :class:`runtime.engine.recording.RecordingError` for a
     directory without a recording, :class:`MissionError` for a mission that is invalid or
     cannot be replayed on this recording."""
     from sotlang.replaying import replay_run
 
-    return replay_run(Path(run_dir), mission, out, solver, progress, report)
+    return replay_run(Path(run_dir), mission, out, solver, progress, report, dict(overrides or {}))

@@ -295,23 +295,25 @@ def _replay(args: argparse.Namespace) -> int:
     from sotlang.source import decode
 
     colour = _colour(args.color, sys.stderr)
+    overrides = _overrides(args.set)
     mission = None
     if args.mission is not None:
         data = _read(args.mission)
         if data is None:
             return 2
-        diags = lint_text(data, args.mission)
+        diags = lint_text(data, args.mission, overrides=overrides)
         if diags:
             print(render_text(diags, colour), file=sys.stderr)
         if has_errors(diags):
             print(f"error: {args.mission} is not a valid mission; nothing was run", file=sys.stderr)
             return 2
         text, _ = decode(data, args.mission)
-        mission = loads(text or "", args.mission)
+        mission = loads(text or "", args.mission, overrides)
     try:
         summary = replay(
             args.run_dir,
             mission=mission,
+            overrides=overrides,
             out=args.out,
             solver=args.solver,
             report=not args.no_report,
@@ -497,6 +499,7 @@ def _parser() -> argparse.ArgumentParser:
     replay.add_argument(
         "--no-report", action="store_true", help="do not write report.html, the run's page"
     )
+    sets(replay)
     common(replay)
     replay.set_defaults(handler=_replay)
 

@@ -34,8 +34,11 @@ def default_replay_dir(mission: str, root: Path = Path("runs")) -> Path:
     return default_run_dir(f"{mission}-replay", root)
 
 
-def recorded_mission(meta: Mapping[str, Any], run_dir: Path) -> CheckedMission:
-    """The run's own mission, compiled from the text its recording keeps (with its ``--set``)."""
+def recorded_mission(
+    meta: Mapping[str, Any], run_dir: Path, overrides: Mapping[str, str]
+) -> tuple[CheckedMission, dict[str, str]]:
+    """The run's own mission, checked from the text its recording keeps with its ``--set``
+    and ``overrides`` on top; and those overrides, merged."""
     from sotlang.api import loads
 
     source = meta.get("mission") or {}
@@ -47,7 +50,8 @@ def recorded_mission(meta: Mapping[str, Any], run_dir: Path) -> CheckedMission:
             f"{run_dir}: the recording does not hold its mission's text (a run started from "
             "Python with a mission plan); give the mission with --mission FILE"
         )
-    return loads(text, str(source.get("path", "<recorded>")), source.get("overrides") or None)
+    merged = {**(source.get("overrides") or {}), **overrides}
+    return loads(text, str(source.get("path", "<recorded>")), merged or None), merged
 
 
 def replay_problems(
@@ -121,10 +125,16 @@ def replay_run(
     solver: str | None,
     progress: bool | None,
     report: bool,
+    overrides: Mapping[str, str],
 ) -> Mapping[str, object]:
     """:func:`sotlang.api.replay`'s work (see there)."""
     from runtime.engine.recorder import claim_run_directory
-    from runtime.engine.recording import Recording, faults_from_json
+    from runtime.engine.recording import (
+        RECORDING_DIR,
+        Recording,
+        RecordingError,
+        faults_from_json,
+    )
     from runtime.run_options import RunOptions
     from sotlang.api import load
     from sotlang.compiler import compile_mission
@@ -133,16 +143,21 @@ def replay_run(
     recording = Recording.load(run_dir)
     meta = recording.meta
     if mission is None:
-        checked = recorded_mission(meta, run_dir)
-        overrides = (meta.get("mission") or {}).get("overrides") or {}
+        checked, overrides = recorded_mission(meta, run_dir, overrides)
     else:
-        checked = mission if isinstance(mission, CheckedMission) else load(mission)
-        overrides = {}
+        checked = mission if isinstance(mission, CheckedMission) else load(mission, overrides)
     plan = compile_mission(checked)
     problems = replay_problems(checked, plan, meta)
     if problems:
         raise MissionError(checked.path, attach_source(problems, checked.source, checked.path))
     where = Path(out) if out is not None else default_replay_dir(checked.name)
+    if (where / RECORDING_DIR / "recording.json").exists():
+        same = where.resolve() == run_dir.resolve()
+        raise RecordingError(
+            f"--out {where}: "
+            + ("the run being replayed" if same else "a recorded run's directory")
+            + "; a replay would replace its files and its recording: choose another --out"
+        )
     with claim_run_directory(where):
         options = RunOptions(
             out=where,

@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import threading
+import zipfile
 import zlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -302,12 +303,19 @@ class Recording:
             raise RecordingError(f"{run_dir}: not a directory (give a run's directory)")
         if not (run_dir / "summary.json").is_file():
             raise RecordingError(f"{run_dir}: not a run's directory (it has no summary.json)")
+        summary = _json(run_dir / "summary.json")
         if not (folder / "recording.json").is_file():
+            if summary.get("backend") == "replay":
+                of = (summary.get("replay") or {}).get("of")
+                raise RecordingError(
+                    f"{run_dir}: a replay's directory, and a replay records nothing; replay "
+                    f"the run it replayed{f' ({of})' if of else ''}"
+                )
             raise RecordingError(
                 f"{run_dir}: the run recorded no sensor stream (no {RECORDING_DIR}/"
                 "recording.json); run it again without --no-record to replay it"
             )
-        meta = json.loads((folder / "recording.json").read_text())
+        meta = _json(folder / "recording.json")
         if meta.get("format") != FORMAT:
             raise RecordingError(
                 f"{folder / 'recording.json'}: recording format {meta.get('format')!r}; this "
@@ -324,7 +332,7 @@ class Recording:
             _read_only(folder / "sensors.npz"),
             _read_only(folder / "truth.npz"),
             _read_only(run_dir / "log.npz"),
-            json.loads((run_dir / "summary.json").read_text()),
+            summary,
         )
 
     def image(self, read: int, camera: str) -> np.ndarray | None:
@@ -333,9 +341,27 @@ class Recording:
         return decode_image(path.read_bytes()) if path.is_file() else None
 
 
+def _json(path: Path) -> dict[str, Any]:
+    """A JSON object of a run directory, or :class:`RecordingError` naming the damage."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise RecordingError(f"{path}: unreadable ({exc}); the run directory is damaged") from None
+    if not isinstance(data, dict):
+        raise RecordingError(f"{path}: not a JSON object; the run directory is damaged")
+    return data
+
+
 def _read_only(path: Path) -> dict[str, np.ndarray]:
-    with np.load(path, allow_pickle=False) as data:
-        arrays = {name: data[name] for name in data.files}
+    """The arrays of an ``.npz`` file, read-only, or :class:`RecordingError` naming the
+    damage (a truncated or foreign file)."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {name: data[name] for name in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+        raise RecordingError(
+            f"{path}: unreadable ({type(exc).__name__}: {exc}); the recording is damaged"
+        ) from None
     for a in arrays.values():
         a.setflags(write=False)
     return arrays

@@ -63,8 +63,13 @@ class ReplayPort:
         self.sends = 0  # commands received so far
         self.recorded_reads = int(s["read/t"].shape[0])
         self.recorded_commands = int(s["command/t"].shape[0])
+        # the controlled joints, in the commands' order (what a difference names)
+        self.joints: tuple[str, ...] = tuple(recording.meta.get("controlled_joints", ()))
         # the first tick whose command differs from the recorded one, with what differs
         self.first_difference: dict[str, Any] | None = None
+        # the largest difference of a joint reference over the run (rad), where it was
+        self.largest_difference: dict[str, Any] | None = None
+        self.ticks_differing = 0  # ticks whose command differs from the recorded one
         self.compared = 0  # commands compared with a recorded one
 
     @property
@@ -159,19 +164,45 @@ class ReplayPort:
         )
 
     def send(self, command: RobotCommand) -> None:
-        """Compare ``command`` with the run's at this tick (the first difference is kept)."""
+        """Compare ``command`` with the run's at this tick: the first difference, the ticks
+        that differ and the largest difference of the joint references are kept."""
         k = self.sends
         self.sends += 1
-        if k >= self.recorded_commands or self.first_difference is not None:
+        if k >= self.recorded_commands:
             return
         self.compared += 1
-        difference = _difference(self.recorded_command(k), command)
-        if difference is not None:
+        recorded = self.recorded_command(k)
+        difference = _difference(recorded, command, self.joints)
+        if difference is None:
+            return
+        self.ticks_differing += 1
+        if self.first_difference is None:
             self.first_difference = {"tick": k, "t": command.t, **difference}
+        if recorded.joints.shape == command.joints.shape:
+            gap = np.abs(recorded.joints - command.joints)
+            j = int(np.argmax(gap))
+            largest = self.largest_difference
+            if gap[j] > 0.0 and (largest is None or gap[j] > largest["difference"]):
+                self.largest_difference = {
+                    "tick": k,
+                    "t": command.t,
+                    "joint": _joint_name(self.joints, j),
+                    "recorded": float(recorded.joints[j]),
+                    "replayed": float(command.joints[j]),
+                    "difference": float(gap[j]),
+                }
 
 
-def _difference(recorded: RobotCommand, replayed: RobotCommand) -> dict[str, Any] | None:
-    """What differs between two commands of one tick, bit for bit, or None."""
+def _joint_name(joints: Sequence[str], j: int) -> str:
+    return joints[j] if j < len(joints) else f"joint {j}"
+
+
+def _difference(
+    recorded: RobotCommand, replayed: RobotCommand, joints: Sequence[str]
+) -> dict[str, Any] | None:
+    """What differs first between two commands of one tick, bit for bit, or None: the joint
+    references, their rates (each named by its joint, ``joints``), the time, the support, the
+    grippers' commands."""
     for field in ("joints", "rates"):
         a, b = getattr(recorded, field), getattr(replayed, field)
         if a.shape != b.shape:
@@ -181,10 +212,9 @@ def _difference(recorded: RobotCommand, replayed: RobotCommand) -> dict[str, Any
             j = int(np.flatnonzero(~same)[0])
             return {
                 "field": field,
-                "index": j,
+                "joint": _joint_name(joints, j),
                 "recorded": float(a[j]),
                 "replayed": float(b[j]),
-                "max_abs_difference": float(np.nanmax(np.abs(a - b))),
             }
     for field in ("t", "support", "support_foot"):
         if getattr(recorded, field) != getattr(replayed, field):
@@ -207,13 +237,15 @@ def replay_summary(recording: Recording, port: Any) -> dict[str, Any]:
     (``identical``: every tick's command the same to the bit, over the ticks both have)."""
     assert isinstance(port, ReplayPort)
     return {
-        "of": str(recording.run_dir),
+        "of": str(recording.run_dir.resolve()),
         "recorded_mission": recording.meta.get("mission", {}).get("path"),
         "recorded_ticks": port.recorded_commands,
         "ticks": port.sends,
         "commands_compared": port.compared,
         "commands_identical": port.first_difference is None,
+        "ticks_differing": port.ticks_differing,
         "first_difference": port.first_difference,
+        "largest_difference": port.largest_difference,
     }
 
 

@@ -196,6 +196,7 @@ def _save_recording(
         "vision_latency": options.vision_latency,
         "faults": faults_to_json(options.faults),
         "camera_ids": sorted(index, key=index.__getitem__),  # the truth's camera rows
+        "controlled_joints": list(engine.c.controlled),  # the commands' joints, in order
     }
     truth = {"xmat": private[CAMERA_XMATS], "position": private[CAMERA_POSITIONS]}
     writer.save(meta, truth)

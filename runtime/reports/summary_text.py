@@ -90,16 +90,23 @@ def _replay(r: Mapping[str, Any]) -> str:
             f"{compared} ticks compared."
         )
     where = f"at tick {diff.get('tick')} (t = {_f(diff.get('t'))} s)"
-    field = diff.get("field")
-    if "index" in diff:
-        return (
-            f"{head} the commands first differ from the recorded run's {where}: "
-            f"{field}[{diff['index']}] {diff.get('replayed')!r} against "
-            f"{diff.get('recorded')!r} recorded."
+    what = str(diff.get("field"))
+    if "joint" in diff:
+        what = f"{'the reference' if what == 'joints' else 'the rate'} of {diff['joint']}"
+    text = (
+        f"{head} the commands first differ from the recorded run's {where}: {what} "
+        f"{diff.get('replayed')!r} against {diff.get('recorded')!r} recorded; "
+        f"{r.get('ticks_differing')} of the {compared} ticks compared differ"
+    )
+    largest = r.get("largest_difference")
+    if largest:
+        text += (
+            f", the joint references by up to {largest['difference']:.3g} rad "
+            f"({largest['joint']}, t = {_f(largest['t'])} s)"
         )
-    return (
-        f"{head} the commands first differ from the recorded run's {where}: {field} "
-        f"{diff.get('replayed')!r} against {diff.get('recorded')!r} recorded."
+    return text + (
+        ". The robot followed the recorded run's commands, not these: the outcome and the "
+        "metrics are the recorded robot's, judged by this mission's rules."
     )
 
 

@@ -17,6 +17,7 @@ from runtime.engine import RunOptions, run_mission
 from sotlang.cli import main
 from sotlang.compiler import compile_mission
 from sotlang.execution import mission_source
+from sotlang.summary_text import describe
 
 SHOWCASE = Path(__file__).resolve().parents[2] / "missions" / "grasp_while_walking.sot"
 TIMING = ("solve_ms", "tick_ms")
@@ -50,6 +51,10 @@ def kinematic_run(tmp_path_factory) -> Path:
 def replay(run_dir: Path, out: Path, **options: object) -> dict:
     summary = sotlang.replay(run_dir, out=out, report=False, progress=False, **options)
     return dict(summary)
+
+
+def summary_joints(run_dir: Path) -> list[str]:
+    return [str(j) for j in np.load(run_dir / "log.npz")["controlled_joints"]]
 
 
 def assert_same_log(a: Path, b: Path) -> None:
@@ -96,9 +101,15 @@ def test_another_mission_shows_what_it_would_have_commanded(kinematic_run, tmp_p
     assert text != SHOWCASE.read_text()
     other.write_text(text)
     summary = replay(kinematic_run, tmp_path / "replay", mission=other)
-    diff = summary["replay"]["first_difference"]
-    assert not summary["replay"]["commands_identical"] and diff["field"] == "joints"
+    r = summary["replay"]
+    diff, largest = r["first_difference"], r["largest_difference"]
+    assert not r["commands_identical"] and diff["field"] in ("joints", "rates")
     assert diff["tick"] < 10 and diff["replayed"] != diff["recorded"]
+    assert diff["joint"] in summary_joints(tmp_path / "replay")  # named by its joint
+    assert r["commands_compared"] == 520 and 0 < r["ticks_differing"] <= 520  # all compared
+    assert largest["difference"] > 1e-3 and largest["joint"].startswith(("head", "torso"))
+    text = describe(summary)
+    assert "first differ" in text and "followed the recorded run's commands" in text
     a, b = np.load(kinematic_run / "log.npz"), np.load(tmp_path / "replay" / "log.npz")
     assert np.array_equal(a["q"], b["q"]) and np.array_equal(
         a["object/ball/world"], b["object/ball/world"]
@@ -142,3 +153,26 @@ def test_the_command_line_replays_and_refuses(kinematic_run, tmp_path, capsys):
     assert main(["replay", str(tmp_path / "bare")]) == 2
     assert "without --no-record" in capsys.readouterr().err
     assert main(["replay", str(tmp_path / "none")]) == 2
+
+
+def test_a_replay_never_replaces_a_recording_and_says_what_is_wrong(
+    kinematic_run, tmp_path, capsys
+):
+    """--out on the run being replayed (or another recorded run) is refused, the recording
+    kept; a damaged recording and a replay's own directory are refused with what to do."""
+    before = sorted(p.name for p in (kinematic_run / "recording").iterdir())
+    assert main(["replay", str(kinematic_run), "--out", str(kinematic_run)]) == 2
+    assert "the run being replayed" in capsys.readouterr().err
+    assert sorted(p.name for p in (kinematic_run / "recording").iterdir()) == before
+    damaged = tmp_path / "damaged"
+    damaged.mkdir()
+    (damaged / "summary.json").write_text("{}")
+    (damaged / "recording").mkdir()
+    (damaged / "recording" / "recording.json").write_text("{not json")
+    assert main(["replay", str(damaged)]) == 2
+    assert "the run directory is damaged" in capsys.readouterr().err
+    assert main(["replay", str(kinematic_run), "--out", str(tmp_path / "r"), "--no-report"]) == 1
+    capsys.readouterr()
+    assert main(["replay", str(tmp_path / "r")]) == 2
+    assert "a replay's directory" in capsys.readouterr().err
+    assert main(["replay", str(kinematic_run), "--set", "nope=1 m"]) == 2  # an unknown const

@@ -137,8 +137,12 @@ def test_the_same_commands_compare_identical_and_another_is_found(recorded):
     port.send(commands[2]._replace(grippers={}))
     diff = port.first_difference
     assert diff is not None
-    assert (diff["tick"], diff["field"], diff["index"]) == (1, "joints", 2)
+    assert (diff["tick"], diff["field"], diff["joint"]) == (1, "joints", "joint 2")
     assert diff["replayed"] != diff["recorded"]
+    assert port.ticks_differing == 2  # every tick is compared, not only up to the first
+    largest = port.largest_difference
+    assert largest is not None and (largest["tick"], largest["joint"]) == (1, "joint 2")
+    assert largest["difference"] == abs(joints[2] - commands[1].joints[2])
 
 
 def test_a_gripper_command_that_differs_is_found(recorded):
