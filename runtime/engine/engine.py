@@ -12,6 +12,19 @@ references it sends, and the walk task must not see, and undo, that correction. 
 simulation's ground truth goes to the log (the measured configuration as ``q``, the commanded
 one as ``q_ref``, the estimate's base as ``base/estimate``) and to the judge (a fall), never
 to the controller.
+
+The engine is built from its parts (:class:`~runtime.engine.setup.Components`: the robot, its
+port and the backend behind it, the estimator, the stack's controller, the perception, the
+rules...), made by :meth:`Engine.build` or by hand, and the tick's work is its collaborators':
+:class:`~runtime.engine.camera_ticks.CameraTicks` (the cameras at their rate),
+:class:`~runtime.engine.grasps.GraspBook` (the grasps the grippers' sensors see),
+:func:`~runtime.engine.rules_apply.apply_firings` on a
+:class:`~runtime.engine.rules_apply.RuleContext` (the rules' actions),
+:class:`~runtime.engine.disturbances.Disturbances` (the physical faults),
+:class:`~runtime.engine.report_frames.ReportFrames` (the video and key frames) and
+:class:`~runtime.engine.logrow.LogRow`, which writes the log's row from the tick's
+:class:`~runtime.engine.tick.TickRecord`. Each happening is one
+:class:`~runtime.engine.events.Event`.
 """
 
 from __future__ import annotations
