@@ -218,7 +218,8 @@ def build_components(
 ) -> Components:
     """The run's parts; ``record_dir``: the folder to record its stream in (``recording/``,
     with ``options.record``)."""
-    if options.frames or options.video or options.perception == "camera":
+    renders = options.frames or options.video or options.perception == "camera"
+    if renders and options.replay is None:  # a replay renders nothing: its images are recorded
         prefetch_backend()  # the GL probe runs while the scene and the walking pattern are built
     physics_steps(plan.control_hz, options.physics_dt)
     robot = load_robot(plan.robot)
