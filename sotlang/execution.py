@@ -15,13 +15,16 @@ import sys
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from runtime.choices import MODES, PERCEPTIONS, SOLVERS
 from runtime.run_options import RunOptions
 from sotlang.checked import CheckedMission
 from sotlang.printable import printable
 from sotlang.seed import MAX_SEED, parse_seed
+
+if TYPE_CHECKING:
+    from runtime.engine.plan import MissionPlan
 
 __all__ = [
     "MAX_SEED",
@@ -131,7 +134,7 @@ def mission_source(mission: CheckedMission, overrides: Mapping[str, str]) -> dic
 
 
 def run_with_progress(
-    plan: Any, engine_options: Any, progress: bool | None, name: str
+    plan: MissionPlan, engine_options: RunOptions, progress: bool | None, name: str
 ) -> Mapping[str, object]:
     """:func:`runtime.engine.run_mission`, with the live progress line on a terminal."""
     from runtime.engine import run_mission

@@ -56,7 +56,6 @@ from runtime.port.records import GripperCommand, RobotCommand
 from runtime.robots.state import KinematicState, group_columns
 from runtime.rules.actions import PopBestOf
 from runtime.run_options import RunOptions, time_limit
-from runtime.sim.simulation import Simulation
 from runtime.stack.best_of import BestOf, pop_best_of
 from runtime.stack.controller import TickResult
 from runtime.stack.stack import Stack
@@ -399,13 +398,6 @@ class Engine:
         """The key frames of now (paper Figs. 6–7) under ``label`` (:class:`ReportFrames`)."""
         if self.reports is not None:
             self.reports.key_frames(label)
-
-    def _simulation(self) -> Simulation:
-        """The run's simulation, for what only it can do (render, push); a replay has none
-        (its options ask for neither: :class:`RunOptions`)."""
-        if self.sim is None:
-            raise EngineFault("a replay has no simulation to render or push")
-        return self.sim
 
     def _judge(self, effects: RuleEffects) -> None:
         if effects.outcome is not None:

@@ -35,10 +35,13 @@ from typing import Any
 
 import numpy as np
 
+from runtime.engine.backend import Backend
+from runtime.engine.plan import MissionPlan
 from runtime.errors import RuntimeFault
 from runtime.faults import Faults, PushFault
-from runtime.port.protocol import ImageCapture
+from runtime.port.protocol import ImageCapture, RobotPort
 from runtime.port.records import RobotCommand, SensorReadings
+from runtime.run_options import RunOptions
 
 __all__ = [
     "FORMAT",
@@ -54,6 +57,7 @@ __all__ = [
     "faults_from_json",
     "faults_to_json",
     "image_name",
+    "recording_meta",
 ]
 
 FORMAT = 1  # recording.json's "format": a reader refuses another
@@ -85,6 +89,36 @@ def faults_from_json(data: Mapping[str, Any]) -> Faults:
         PushFault(p["t"], tuple(p["velocity"]), p["duration"]) for p in fields.get("pushes", ())
     )
     return Faults(**fields)
+
+
+def recording_meta(
+    plan: MissionPlan,
+    options: RunOptions,
+    controlled: Sequence[str],
+    camera_index: Mapping[str, int],
+) -> dict[str, Any]:
+    """``recording.json``'s facts of a run of ``plan`` with ``options``: the mission (as a
+    replay compiles it again), the robot, the choices, the rates, the faults; the commands'
+    joints (``controlled``, in order) and the cameras in the order of the truth's rows."""
+    return {
+        "mission": dict(options.mission_source or {"name": plan.name, "path": plan.source_path}),
+        "robot": plan.robot,
+        "mode": options.mode,
+        "perception": options.perception,
+        "solver": options.solver,
+        "qp_solver": options.qp_solver,
+        "seed": plan.seed if options.seed is None else options.seed,
+        "control_hz": plan.control_hz,
+        "control_dt": plan.control_dt,
+        "camera_hz": plan.camera_hz,
+        "cameras": list(plan.cameras),
+        "objects": [o.name for o in plan.objects],
+        "physics_dt": options.physics_dt,
+        "vision_latency": options.vision_latency,
+        "faults": faults_to_json(options.faults),
+        "camera_ids": sorted(camera_index, key=camera_index.__getitem__),
+        "controlled_joints": list(controlled),
+    }
 
 
 def image_name(read: int, camera: str) -> str:
@@ -165,6 +199,15 @@ class RecordingWriter:
 
         return record
 
+    def summary(self) -> dict[str, Any]:
+        """``summary.json``'s ``recording``: the folder and what it holds."""
+        return {
+            "dir": str(self.folder),
+            "reads": len(self.reads),
+            "commands": len(self.commands),
+            "images": self.images_written,
+        }
+
     def save(self, meta: Mapping[str, Any], truth: Mapping[str, np.ndarray]) -> None:
         """Write ``sensors.npz``, ``truth.npz`` (the cameras' true frames per tick) and
         ``recording.json`` (``meta`` with the format and the counts)."""
@@ -234,7 +277,7 @@ class RecordingWriter:
 class RecordingPort:
     """A robot port that records what passes through it (:class:`RecordingWriter`)."""
 
-    def __init__(self, port: Any, writer: RecordingWriter) -> None:
+    def __init__(self, port: RobotPort, writer: RecordingWriter) -> None:
         self.port = port
         self.writer = writer
 
@@ -255,12 +298,12 @@ class RecordingPort:
 class RecordingBackend:
     """A backend (:class:`runtime.engine.backend.Backend`) that records the truth read of it."""
 
-    def __init__(self, backend: Any, writer: RecordingWriter) -> None:
+    def __init__(self, backend: Backend, writer: RecordingWriter) -> None:
         self.backend = backend
         self.writer = writer
 
     def object_position(self, name: str) -> np.ndarray:
-        position: np.ndarray = self.backend.object_position(name)
+        position = self.backend.object_position(name)
         self.writer.object_position(name, position)
         return position
 
@@ -270,7 +313,7 @@ class RecordingBackend:
         return R, c
 
     def fell(self) -> bool:
-        return bool(self.backend.fell())
+        return self.backend.fell()
 
 
 @dataclass(frozen=True)

@@ -44,7 +44,7 @@ from runtime.engine.logrow import CAMERA_POSITIONS, CAMERA_XMATS
 from runtime.engine.metrics import mission_metrics, timing_stats
 from runtime.engine.plan import MissionPlan
 from runtime.engine.recorder import Recorder
-from runtime.engine.recording import RecordingWriter, faults_to_json
+from runtime.engine.recording import recording_meta
 from runtime.engine.replay import replay_summary
 from runtime.engine.rules_apply import Outcome
 from runtime.errors import RuntimeFault
@@ -155,7 +155,7 @@ def _run(
         recorder.save_log()
         if engine is not None and engine.c.recording is not None:
             _save_recording(engine, plan, options, recorder)
-            summary["recording"] = _recording_summary(engine.c.recording)
+            summary["recording"] = engine.c.recording.summary()
     finally:
         with contextlib.suppress(Exception):
             recorder.close_video()
@@ -173,42 +173,13 @@ def _run(
 def _save_recording(
     engine: Engine, plan: MissionPlan, options: RunOptions, recorder: Recorder
 ) -> None:
-    """``recording/``: the stream the controller received and sent, what a replay needs to
-    run it again (:mod:`runtime.engine.recording`)."""
+    """``recording/``: the stream the controller received and sent, with what a replay needs
+    to run it again (:mod:`runtime.engine.recording`)."""
     writer = engine.c.recording
     assert writer is not None
-    index = engine.c.truth.camera_index
     private = recorder.log.private_arrays()
-    meta = {
-        "mission": dict(options.mission_source or {"name": plan.name, "path": plan.source_path}),
-        "robot": plan.robot,
-        "mode": options.mode,
-        "perception": options.perception,
-        "solver": options.solver,
-        "qp_solver": options.qp_solver,
-        "seed": plan.seed if options.seed is None else options.seed,
-        "control_hz": plan.control_hz,
-        "control_dt": plan.control_dt,
-        "camera_hz": plan.camera_hz,
-        "cameras": list(plan.cameras),
-        "objects": [o.name for o in plan.objects],
-        "physics_dt": options.physics_dt,
-        "vision_latency": options.vision_latency,
-        "faults": faults_to_json(options.faults),
-        "camera_ids": sorted(index, key=index.__getitem__),  # the truth's camera rows
-        "controlled_joints": list(engine.c.controlled),  # the commands' joints, in order
-    }
-    truth = {"xmat": private[CAMERA_XMATS], "position": private[CAMERA_POSITIONS]}
-    writer.save(meta, truth)
-
-
-def _recording_summary(writer: RecordingWriter) -> dict[str, Any]:
-    return {
-        "dir": str(writer.folder),
-        "reads": len(writer.reads),
-        "commands": len(writer.commands),
-        "images": writer.images_written,
-    }
+    meta = recording_meta(plan, options, engine.c.controlled, engine.c.truth.camera_index)
+    writer.save(meta, {"xmat": private[CAMERA_XMATS], "position": private[CAMERA_POSITIONS]})
 
 
 def _set_wall_time(summary: dict[str, Any], timing: dict[str, float], wall0: float) -> None:

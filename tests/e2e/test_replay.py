@@ -176,3 +176,22 @@ def test_a_replay_never_replaces_a_recording_and_says_what_is_wrong(
     assert main(["replay", str(tmp_path / "r")]) == 2
     assert "a replay's directory" in capsys.readouterr().err
     assert main(["replay", str(kinematic_run), "--set", "nope=1 m"]) == 2  # an unknown const
+
+
+def test_set_replaces_constants_on_top_of_those_the_run_had():
+    """The recorded mission is compiled again with the run's --set, and replay's on top."""
+    from sotlang.replaying import recorded_mission
+
+    meta = {
+        "mission": {
+            "path": str(SHOWCASE),
+            "text": SHOWCASE.read_text(),
+            "overrides": {"d_max": "0.7 m", "ready": "(0, -50, 30, -90, 0, 0, 0) deg"},
+        }
+    }
+    checked, merged = recorded_mission(meta, SHOWCASE.parent, {"d_max": "0.6 m"})
+    assert merged == {"d_max": "0.6 m", "ready": "(0, -50, 30, -90, 0, 0, 0) deg"}
+    assert (
+        checked.consts["d_max"].value == pytest.approx(0.6) and checked.consts["d_max"].overridden
+    )
+    assert checked.consts["ready"].overridden
