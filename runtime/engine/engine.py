@@ -305,6 +305,8 @@ class Engine:
         firings = self.c.rules.step(self.world, self.phase)
         starting = self.plan.first_phase if self.k == 0 else None
         before = self.stack.tasks
+        if not firings and starting is None:  # most ticks: nothing to apply, nothing changed
+            return RuleEffects(self.stack)
         effects = apply_firings(self._rule_context(t), firings, starting)
         self._admit_walks(effects)
         self.stack = effects.stack

@@ -68,6 +68,8 @@ class BaseEstimator:
         self.data = robot.create_data()
         self.floor = float(floor_height)
         self.sides = tuple(profile.feet)
+        if len(self.sides) != 2:  # the kernel's layouts are those of two feet
+            raise ValueError(f"robot {profile.name!r}: the base estimator needs two feet")
         self._soles = {side: robot.frame_id(f.frame) for side, f in profile.feet.items()}
         self._sensors = {
             side: robot.frame_id(f.name) for side, f in profile.sensors.force_torque.items()
@@ -108,59 +110,54 @@ class BaseEstimator:
         self._placements = np.empty((len(self.sides), 4, 4))
         self._wrench = np.empty((len(self.sides), 6))
         self._out = np.empty(base_kernel.OUT)
-        self.R = start.rotation.copy()  # ʷR_b of the last update (3, 3)
-        self.p = start.translation.copy()  # ʷp_b (3,)
+        # the last update's kernel output (ʷp_b its first 3, ʷR_b its last 9): the start's
+        self._base = np.zeros(base_kernel.OUT)
+        self._base[:3], self._base[16:25] = start.translation, start.rotation.ravel()
         self.estimate: RobotEstimate | None = None
         self.switches = 0  # anchor changes so far
         base_kernel.prepare_kernel()
 
     def update(self, readings: SensorReadings) -> RobotEstimate:
         """The estimate at the readings' time (module docstring; the arithmetic is
-        :func:`runtime.estimation.base_kernel.kinematic_inertial`'s)."""
+        :func:`runtime.estimation.base_kernel.kinematic_inertial`'s). Written flat, for the
+        kernel's two feet: it runs every control tick."""
         model, data = self.model, self.data
         q = self._q
-        q[7:] = readings.encoders.position
+        encoders = readings.encoders
+        q[7:] = encoders.position
         com_b = pin.centerOfMass(model, data, q, False)  # forward kinematics, base at the origin
-        soles, update = self._placements, pin.updateFramePlacement
-        for i, fid in enumerate(self._sole_ids):
-            soles[i] = update(model, data, fid).homogeneous
-        wrench, feet = self._wrench, readings.feet
-        for i, side in enumerate(self.sides):
-            reading = feet[side]
-            wrench[i, :3] = reading.force
-            wrench[i, 3:] = reading.torque
-        out, state = self._out, self._state
-        switched = base_kernel.kinematic_inertial(
-            soles,
-            self._offsets,
-            com_b,
-            readings.imu.orientation,
-            wrench,
-            state,
-            self._params,
-            readings.t,
-            out,
-        )
-        if switched:
+        soles, place = self._placements, pin.updateFramePlacement
+        first, second = self._sole_ids
+        soles[0] = place(model, data, first).homogeneous
+        soles[1] = place(model, data, second).homogeneous
+        feet, (a, b), wrench = readings.feet, self.sides, self._wrench
+        wrench[0, :3], wrench[0, 3:] = feet[a].force, feet[a].torque
+        wrench[1, :3], wrench[1, 3:] = feet[b].force, feet[b].torque
+        out, state, imu = self._out, self._state, readings.imu
+        if base_kernel.kinematic_inertial(
+            soles, self._offsets, com_b, imu.orientation, wrench, state, self._params,
+            readings.t, out,
+        ):  # fmt: skip
             self.switches += 1
-        self.anchor = self.sides[int(state[0])]
-        self.R, self.p = out[16:25].reshape(3, 3), out[:3]
-        q_est = q.copy()
-        q_est[:7] = out[:7]
-        v = np.empty(self._nv)
-        v[:3] = out[13:16]
-        v[3:6] = self._imu.dot(readings.imu.angular_velocity)
-        v[6:] = readings.encoders.velocity
-        self.estimate = RobotEstimate(readings.t, q_est, v, out[7:10], out[10:13], self.anchor)
+        self.anchor = anchor = self.sides[int(state[0])]
         self._out = np.empty(base_kernel.OUT)  # the estimate keeps its arrays (views of out)
+        self._base = out
+        q_est = np.concatenate((out[:7], encoders.position))
+        v = np.concatenate((out[13:16], self._imu.dot(imu.angular_velocity), encoders.velocity))
+        self.estimate = RobotEstimate(readings.t, q_est, v, out[7:10], out[10:13], anchor)
         return self.estimate
+
+    def base_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """The base's world pose (ʷR_b (3, 3), ʷp_b (3,) m) at the last update."""
+        return self._base[16:25].reshape(3, 3), self._base[:3]
 
     def frame_pose(self, frame: int | str) -> tuple[np.ndarray, np.ndarray]:
         """World pose (R (3, 3), p (3,) m) of a frame of the model at the last update: its
         placement in the base (the encoders' joints) moved by the estimated base."""
         fid = self.robot.frame_id(frame) if isinstance(frame, str) else frame
         M = pin.updateFramePlacement(self.model, self.data, fid)
-        return self.R.dot(M.rotation), self.p + self.R.dot(M.translation)
+        R, p = self.base_pose()
+        return R.dot(M.rotation), p + R.dot(M.translation)
 
     def frame_poses(self, frames: Mapping[str, int]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         return {name: self.frame_pose(fid) for name, fid in frames.items()}

@@ -41,6 +41,7 @@ from typing import Generic, TypeVar
 
 import numpy as np
 
+from runtime.limits import bounds_kernel
 from runtime.solvers.levels import Level
 
 __all__ = ["TOLERANCE", "Clamped", "clamp_to_bounds"]
@@ -110,8 +111,9 @@ def clamp_to_bounds(
 
 
 def _inside(qdot: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
-    """Every joint inside its bounds (a NaN is not: the caller names it)."""
-    return bool(np.all(qdot >= lower - TOLERANCE) and np.all(qdot <= upper + TOLERANCE))
+    """Every joint inside its bounds (a NaN is not: the caller names it); compiled, as it runs
+    every tick (:func:`runtime.limits.bounds_kernel.inside`)."""
+    return bool(bounds_kernel.inside(qdot, lower, upper, TOLERANCE))
 
 
 def _prefixes(parts: np.ndarray, starts: Sequence[int], qdot: np.ndarray) -> np.ndarray:

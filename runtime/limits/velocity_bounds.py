@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from runtime.limits import bounds_kernel
 from runtime.limits.joint_limits import JointLimitError, JointLimits
 
 __all__ = ["velocity_bounds"]
@@ -26,8 +27,9 @@ def velocity_bounds(
     q = np.asarray(q, dtype=float)
     if q.shape != limits.lower.shape:
         raise JointLimitError(f"q has shape {q.shape}, expected {limits.lower.shape}")
-    vmax = limits.velocity
-    lower = np.maximum(-vmax, (limits.lower + margin - q) / dt)
-    upper = np.minimum(vmax, (limits.upper - margin - q) / dt)
-    # beyond a limit by more than q̇ᵐᵃˣ·dt: both bounds at the maximal speed back inside
-    return np.minimum(lower, vmax), np.maximum(upper, -vmax)
+    # lower = max(−q̇ᵐᵃˣ, (qᵐⁱⁿ + margin − q)/dt), then min(lower, q̇ᵐᵃˣ): beyond a limit by more
+    # than q̇ᵐᵃˣ·dt, both bounds at the maximal speed back inside (upper likewise); compiled, as
+    # it runs every tick (the same floats as those numpy expressions: bounds_kernel's docstring)
+    return bounds_kernel.step_bounds(
+        q, limits.lower, limits.upper, limits.velocity, float(margin), float(dt)
+    )
