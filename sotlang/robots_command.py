@@ -192,7 +192,11 @@ def _names(profile: RobotProfile, urdf: dict[str, set[str]], report: _Report) ->
         wanted += [("joint", f"joint group {group}", j) for j in joints]
     wanted += [("link", f"frame {f.name}'s parent", f.parent) for f in profile.frames.values()]
     wanted += [("link", f"camera {c.name}'s parent", c.parent) for c in profile.cameras.values()]
-    wanted += [("joint", f"gripper {g.name}'s joint", g.joint) for g in profile.grippers.values()]
+    wanted += [
+        ("joint", f"gripper {g.name}'s joint", j)
+        for g in profile.grippers.values()
+        for j in g.joint_names
+    ]
     if not isinstance(profile.model.posture, str):
         wanted += [("joint", "model.posture", j) for j in profile.model.posture]
     places: dict[tuple[str, str], list[str]] = {}

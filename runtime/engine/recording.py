@@ -244,10 +244,11 @@ class RecordingWriter:
         nan3 = np.full(3, np.nan)
         for g in self.grippers:
             readings = [r.grippers[g] for r in reads]
-            for field in ("t", "position", "effort"):
+            out[f"read/grippers/{g}/t"] = np.array([x.t for x in readings], float)
+            for field in ("position", "effort"):  # (reads, the gripper's joints)
                 out[f"read/grippers/{g}/{field}"] = np.array(
                     [getattr(x, field) for x in readings], float
-                )
+                ).reshape(len(reads), -1)
             wrists = [x.wrist_force for x in readings]
             out[f"read/grippers/{g}/has_wrist"] = np.array([w is not None for w in wrists])
             out[f"read/grippers/{g}/wrist_force"] = np.array(

@@ -115,8 +115,9 @@ class ReplayPort:
         grippers = {
             g: GripperReading(
                 float(s[f"read/grippers/{g}/t"][i]),
-                float(s[f"read/grippers/{g}/position"][i]),
-                float(s[f"read/grippers/{g}/effort"][i]),
+                # (n,) each; a recording of one-joint grippers before hands: one number
+                np.atleast_1d(s[f"read/grippers/{g}/position"][i]),
+                np.atleast_1d(s[f"read/grippers/{g}/effort"][i]),
                 s[f"read/grippers/{g}/wrist_force"][i]
                 if s[f"read/grippers/{g}/has_wrist"][i]
                 else None,

@@ -2,13 +2,17 @@
 that the gripper is closed on the object").
 
 A gripper commanded closed whose fingers have stopped short of the closed position while its
-motor pushes them closed is closing on something. With q the gripper joint's position (rad),
-q̇ its change over the last reading period, e the motor's effort (N·m) and s = sign(q_closed −
-q_open) the closing direction, the grip is **stalled** when
+motor pushes them closed is closing on something. With qⱼ the position (rad) of each of the
+gripper's joints that a close command moves, q̇ⱼ its change over the last reading period, eⱼ its
+motor's effort (N·m) and sⱼ = sign(qⱼ,closed − qⱼ,open) its closing direction, the grip is
+**stalled** when
 
-    |q̇| ≤ stall_speed,   s·(q_closed − q) > closed_margin,   s·e ≥ effort
+    |q̇ⱼ| ≤ stall_speed for every j,   sⱼ·(qⱼ,closed − qⱼ) > closed_margin for some j,
+    maxⱼ sⱼ·eⱼ ≥ effort
 
-(the profile's :class:`~runtime.robots.profile.GraspSpec`). ``holding`` becomes true once the
+(the profile's :class:`~runtime.robots.profile.GraspSpec`): every finger has stopped, one at
+least short of closed, and a motor pushes. With one joint (a parallel gripper) it is the
+joint's own test. ``holding`` becomes true once the
 grip has been stalled for ``settle`` s and false once it has not been for ``settle`` s (the
 object slipped out: the fingers close on) or at once when the gripper is commanded open.
 ``settle`` is the time a grip takes to be *established*, which is longer than the time to see a
@@ -56,8 +60,16 @@ class _Gripper:
 
     def __init__(self, spec: GripperSpec, weight: float | None) -> None:
         self.spec = spec
-        self.direction = 1.0 if spec.closed > spec.open else -1.0  # s
-        self.previous: tuple[float, float] | None = None  # (t, q) of the last reading
+        moving = [i for i, j in enumerate(spec.joints) if j.moves]
+        # the joints a close command moves (all of them: a slice, no gather each tick)
+        self.moving: slice | np.ndarray = (
+            slice(None) if len(moving) == len(spec.joints) else np.array(moving, dtype=int)
+        )
+        closed = np.array([spec.joints[i].closed for i in moving])
+        opened = np.array([spec.joints[i].open for i in moving])
+        self.direction = np.where(closed > opened, 1.0, -1.0)  # sⱼ
+        self.closed = closed  # rad
+        self.previous: tuple[float, np.ndarray] | None = None  # (t, q) of the last reading
         self.stalled = False  # the debounced state
         self.since: float | None = None  # when the raw state last differed from it
         self.holds: str | None = None  # the object held
@@ -67,13 +79,14 @@ class _Gripper:
     def stall(self, reading: GripperReading, closing: bool) -> bool:
         """Whether ``reading`` shows a stalled grip (module docstring), the speed from the last."""
         g, s = self.spec.grasp, self.direction
-        t, q = reading.t, reading.position
+        t, q = reading.t, reading.position[self.moving]
         previous, self.previous = self.previous, (t, q)
         if not closing or previous is None or t <= previous[0]:
             return False
-        speed = abs(q - previous[1]) / (t - previous[0])
-        short = s * (self.spec.closed - q) > g.closed_margin
-        return speed <= g.stall_speed and short and s * reading.effort >= g.effort
+        speed = np.abs(q - previous[1]) / (t - previous[0])
+        short = s * (self.closed - q) > g.closed_margin
+        pushing = float(np.max(s * reading.effort[self.moving])) >= g.effort
+        return bool(np.all(speed <= g.stall_speed) and np.any(short) and pushing)
 
     def pushing(
         self, name: str, reading: GripperReading, wrist: Callable[[str], np.ndarray] | None
@@ -145,7 +158,7 @@ class GraspDetector:
             closing = commands.get(name) == "close"
             if not closing and not gripper.stalled:  # open and holding nothing: the usual tick
                 gripper.previous, gripper.since, gripper.holds = (
-                    (reading.t, reading.position),
+                    (reading.t, reading.position[gripper.moving]),
                     None,
                     None,
                 )

@@ -11,9 +11,10 @@ as they are (``sotlang replay``). Conventions:
   m/s², the specific force a − g (upward 9.81 at rest), both in the IMU's axes;
 - a foot's 6-axis force/torque sensor: the wrench the floor applies to the foot, ``force`` (3,)
   N and ``torque`` (3,) N·m about the sensor's origin, in the sensor's axes;
-- a gripper: its joint ``position`` (rad) and its motor's ``effort`` (N·m, signed as the joint),
-  and, with a wrist force sensor, the force (3,) N between the hand and the arm in the sensor's
-  axes (the hand's weight and inertia included: what changes is what the hand touches).
+- a gripper: its joints' ``position`` (n,) rad and their motors' ``effort`` (n,) N·m (signed as
+  the joints), in the profile's order of the gripper's joints, and, with a wrist force sensor,
+  the force (3,) N between the hand and the arm in the sensor's axes (the hand's weight and
+  inertia included: what changes is what the hand touches).
 
 The records are typed named tuples: immutable values like the frozen dataclasses elsewhere, but
 built in a fifth of the time (a frozen dataclass sets each field through ``object.__setattr__``),
@@ -70,12 +71,13 @@ class WrenchReading(NamedTuple):
 
 
 class GripperReading(NamedTuple):
-    """A gripper's joint position (rad) and its motor's effort (N·m) at ``t`` (s), and the force
-    (3,) N its wrist's force sensor reads, in the sensor's axes (None: the robot has none)."""
+    """A gripper's joint positions (n,) rad and its motors' efforts (n,) N·m at ``t`` (s), and
+    the force (3,) N its wrist's force sensor reads, in the sensor's axes (None: the robot has
+    none)."""
 
     t: float
-    position: float  # rad
-    effort: float  # N·m
+    position: np.ndarray  # (n,) rad, the gripper's joints in the profile's order
+    effort: np.ndarray  # (n,) N·m
     wrist_force: np.ndarray | None = None  # (3,) N
 
 

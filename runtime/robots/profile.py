@@ -31,6 +31,7 @@ __all__ = [
     "FootSpec",
     "FrameSpec",
     "GraspSpec",
+    "GripperJoint",
     "GripperSpec",
     "ImuNoiseSpec",
     "ModelSource",
@@ -104,15 +105,45 @@ class GraspSpec:
 
 
 @dataclass(frozen=True)
-class GripperSpec:
-    """A one-joint gripper: the joint, its open and closed positions (rad), its grip frame."""
+class GripperJoint:
+    """One joint of a gripper: its name and its open and closed positions (rad)."""
 
     name: str
-    joint: str
-    frame: str
     open: float
     closed: float
+
+    @property
+    def moves(self) -> bool:
+        """Whether a close command moves it (a joint whose open and closed positions are the
+        same is held where it is: a thumb's rotation that sets where the thumb closes)."""
+        return self.closed != self.open
+
+
+@dataclass(frozen=True)
+class GripperSpec:
+    """A gripper: its joints (a close command drives each from its open position to its closed
+    one, all together), its grip frame, when its sensors say it holds something, and how long
+    it takes to close (``closing_time`` s; None: each joint at its velocity limit). In the
+    simulation its joints get ``damping`` (N·m·s/rad) and ``friction`` (N·m of dry friction)
+    instead of the URDF's (None: the URDF's)."""
+
+    name: str
+    joints: tuple[GripperJoint, ...]
+    frame: str
     grasp: GraspSpec = GraspSpec()
+    closing_time: float | None = None
+    damping: float | None = None
+    friction: float | None = None
+
+    def __post_init__(self) -> None:
+        if not self.joints:
+            raise ValueError(f"gripper {self.name!r} has no joint")
+        if not any(j.moves for j in self.joints):
+            raise ValueError(f"gripper {self.name!r}: no joint moves between open and closed")
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(j.name for j in self.joints)
 
 
 @dataclass(frozen=True)
@@ -365,17 +396,7 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         )
         for n, c in raw["cameras"].items()
     }
-    grippers = {
-        n: GripperSpec(
-            n,
-            g["joint"],
-            g["frame"],
-            float(g["open"]),
-            float(g["closed"]),
-            GraspSpec(**{k: float(v) for k, v in g.get("grasp", {}).items()}),
-        )
-        for n, g in raw["grippers"].items()
-    }
+    grippers = {n: _gripper(n, g, path) for n, g in raw["grippers"].items()}
     feet = {
         s: FootSpec(s, f["frame"], (float(f["size"][0]), float(f["size"][1])))
         for s, f in raw["feet"].items()
@@ -408,6 +429,35 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         estimation,
         figure,
     )
+
+
+def _gripper(name: str, raw: Mapping[str, Any], path: Path) -> GripperSpec:
+    """A ``grippers:`` entry: ``joint``, ``open`` and ``closed`` for a one-joint gripper, or
+    ``joints`` (joint -> its ``open`` and ``closed``) for a hand of several."""
+    if "joints" in raw:
+        if "joint" in raw:
+            raise ProfileError(f"{path}: gripper {name!r} gives both joint and joints")
+        joints = tuple(
+            GripperJoint(j, float(v["open"]), float(v["closed"])) for j, v in raw["joints"].items()
+        )
+    else:
+        joints = (GripperJoint(raw["joint"], float(raw["open"]), float(raw["closed"])),)
+
+    def number(key: str) -> float | None:
+        return None if raw.get(key) is None else float(raw[key])
+
+    try:
+        return GripperSpec(
+            name,
+            joints,
+            raw["frame"],
+            GraspSpec(**{k: float(v) for k, v in raw.get("grasp", {}).items()}),
+            number("closing_time"),
+            number("damping"),
+            number("friction"),
+        )
+    except ValueError as exc:
+        raise ProfileError(f"{path}: {exc}") from None
 
 
 def _sensors(
@@ -460,7 +510,7 @@ def _servos(
             bool(s.get("gravity_compensation", False)),
         )
         out[name] = ServoSpec(name, joints, gains)
-    actuated = [*groups["controlled"], *(g.joint for g in grippers.values())]
+    actuated = [*groups["controlled"], *(j for g in grippers.values() for j in g.joint_names)]
     listed = [j for spec in out.values() for j in spec.joints]
     missing = [j for j in actuated if j not in listed]
     extra = sorted({j for j in listed if listed.count(j) > 1 or j not in actuated})

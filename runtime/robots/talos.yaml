@@ -103,18 +103,25 @@ grasp_detection: &grasp
   reach: 0.08
   max_load: 5.0
 
+# A gripper closes its joint at its velocity limit (1 rad/s) without a closing_time. In the
+# simulation the joint gets damping (N·m·s/rad) and dry friction (N·m) of its own: the URDF's
+# 1.0 of each would absorb the servo's whole 1 N·m at 1 rad/s, and equals its effort limit.
 grippers:
   right_gripper:
     joint: gripper_right_joint
     frame: right_gripper
     open: 0.0                          # rad
     closed: -1.0                       # rad, fully closed (the joint limit is -1.047)
+    damping: 0.05
+    friction: 0.02
     grasp: *grasp
   left_gripper:
     joint: gripper_left_joint
     frame: left_gripper
     open: 0.0
     closed: -1.0
+    damping: 0.05
+    friction: 0.02
     grasp: *grasp
 
 feet:                                  # sole frames and contact boxes (metres)

@@ -91,29 +91,32 @@ class GraspMonitor:
 
 
 class GripperDrive:
-    """The reference of one gripper joint, ramped towards the commanded position."""
+    """The references of a gripper's joints, each ramped towards its commanded position at its
+    own speed (rad/s, in the profile's joint order)."""
 
-    def __init__(self, spec: GripperSpec, speed: float) -> None:
+    def __init__(self, spec: GripperSpec, speeds: list[float]) -> None:
         self.spec = spec
-        self.speed = speed  # rad/s
+        self.speeds = speeds  # rad/s
         self.command: Command = "open"
-        self.goal = spec.open  # rad, where the command drives the joint
-        self.reference = spec.open  # rad
+        self.goals = [j.open for j in spec.joints]  # rad, where the command drives the joints
+        self.references = list(self.goals)  # rad
 
-    def set(self, command: Command, reference: float | None = None) -> None:
+    def set(self, command: Command, references: list[float] | None = None) -> None:
         self.command = command
-        self.goal = self.spec.closed if command == "close" else self.spec.open
-        if reference is not None:
-            self.reference = reference
+        closing = command == "close"
+        self.goals = [j.closed if closing else j.open for j in self.spec.joints]
+        if references is not None:
+            self.references = list(references)
 
-    def advance(self, duration: float) -> float:
-        """Move the reference towards the goal for ``duration`` s; returns it (rad). At the goal
-        it stays (the step would add 0.0): nothing computed."""
-        reference, goal = self.reference, self.goal
-        if reference != goal:
-            step = self.speed * duration
-            self.reference = reference = reference + _clamp(goal - reference, -step, step)
-        return reference
+    def advance(self, duration: float) -> list[float]:
+        """Move the references towards the goals for ``duration`` s; returns them (rad). One at
+        its goal stays (the step would add 0.0): nothing computed."""
+        references = self.references
+        for i, (reference, goal) in enumerate(zip(references, self.goals, strict=True)):
+            if reference != goal:
+                step = self.speeds[i] * duration
+                references[i] = reference + _clamp(goal - reference, -step, step)
+        return references
 
 
 def _clamp(x: float, lo: float, hi: float) -> float:

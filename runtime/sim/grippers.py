@@ -70,19 +70,21 @@ def add_finger_joints(
 ) -> dict[str, tuple[str, ...]]:
     """Free the mimic joints of every gripper; returns gripper -> bodies moved by its fingers.
 
-    The gripper joint's own child body comes first, then the mimic joints' child bodies.
+    Each gripper joint's own child body comes first, then its mimic joints' child bodies. The
+    gripper joints get the profile's damping and dry friction where it gives them (a URDF's
+    figures may be a real hand's, which a simulated servo of the same effort could not move).
     """
     moved: dict[str, tuple[str, ...]] = {}
     for gripper in profile.grippers.values():
-        leader = spec.joint(gripper.joint)
-        leader.damping = [
-            0.05,
-            0.0,
-            0.0,
-        ]  # N·m·s/rad; the URDF's 1.0 would absorb the whole 1 N·m at 1 rad/s
-        leader.frictionloss = 0.02  # N·m; the URDF's 1.0 equals the effort limit: it could not move
-        bodies = [_child_body_of(spec, gripper.joint)]
-        for mimic in mimic_joints(urdf, gripper.joint):
+        bodies = []
+        for name in gripper.joint_names:
+            joint = spec.joint(name)
+            if gripper.damping is not None:
+                joint.damping = [gripper.damping, 0.0, 0.0]
+            if gripper.friction is not None:
+                joint.frictionloss = gripper.friction
+            bodies.append(_child_body_of(spec, name))
+        for mimic in (m for name in gripper.joint_names for m in mimic_joints(urdf, name)):
             body = spec.body(mimic.child)
             hinge = body.add_joint()
             hinge.name = mimic.name

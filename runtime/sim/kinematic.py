@@ -60,15 +60,19 @@ class KinematicMode:
         # the profile's order: Simulation.step's two lists, written into q as they are
         actuated = list(world.scene.actuated)
         grippers = world.robot.profile.grippers
-        slots = [actuated.index(g.joint) for g in grippers.values()]
-        n = len(actuated) - len(grippers)
+        names = [j for g in grippers.values() for j in g.joint_names]
+        slots = [actuated.index(j) for j in names]
+        n = len(actuated) - len(names)
         assert slots == list(range(n, len(actuated))), "grippers after the controlled joints"
         self.controlled_q = actuated_q[:n]  # (30,) index in q of each controlled joint
-        self.gripper_q = {name: int(actuated_q[s]) for name, s in zip(grippers, slots, strict=True)}
+        self.gripper_q = {  # gripper -> the indices in q of its joints
+            name: actuated_q[[actuated.index(j) for j in g.joint_names]]
+            for name, g in grippers.items()
+        }
         self._grippers_q = actuated_q[n:]  # (n_g,) their indices in q, in that order
         self.closing: dict[str, bool] = {}
-        # gripper -> (object, its centre (3,) in the grip frame, the gripper's joint angle)
-        self.attached: dict[str, tuple[str, np.ndarray, float]] = {}
+        # gripper -> (object, its centre (3,) in the grip frame, the gripper's joint angles)
+        self.attached: dict[str, tuple[str, np.ndarray, np.ndarray]] = {}
         self.held_by_hand = dict.fromkeys(world.objects, True)
         self.resting: dict[str, np.ndarray] = {}  # object let go by hand and gripper -> position
         self.support_foot = "left"
@@ -209,7 +213,7 @@ class KinematicMode:
                 if touched == {1, -1}:
                     grip = self._frame(self.grip_frames[gripper])
                     offset = grip.actInv(w.object_position(obj))  # the centre in the grip frame
-                    q_stop = float(self.q[self.gripper_q[gripper]])
+                    q_stop = self.q[self.gripper_q[gripper]]  # a new array
                     self.attached[gripper] = (obj, offset, q_stop)
                     self.held_by_hand[obj] = False
                     withdraw(w.data, w.objects[obj].mocap)

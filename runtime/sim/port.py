@@ -105,14 +105,21 @@ class SimulationPort:
         )
         self._imu = np.r_[lay.gyro, lay.accelerometer]
         self._weight = sim.total_mass * GRAVITY  # N
-        self._gripper_q = {name: robot.joint(g.joint).idx_q for name, g in profile.grippers.items()}
-        self._gripper_joint = {name: i - 7 for name, i in self._gripper_q.items()}  # in q[7:]
+        # gripper -> the indices of its joints in q, and in the encoders (q[7:])
+        self._gripper_q = {
+            name: np.array([robot.joint(j).idx_q for j in g.joint_names], dtype=int)
+            for name, g in profile.grippers.items()
+        }
+        self._gripper_joint = {name: i - 7 for name, i in self._gripper_q.items()}
         gains = {j: spec.gains for spec in profile.servos.values() for j in spec.joints}
         efforts = robot.model.effortLimit
+        # gripper -> each joint's servo stiffness kp (N·m/rad) and effort limit (N·m), (n,)
         self._servo = {
             name: (
-                float(efforts[robot.joint(g.joint).idx_v]) / gains[g.joint].saturation,
-                float(efforts[robot.joint(g.joint).idx_v]),
+                np.array(
+                    [efforts[robot.joint(j).idx_v] / gains[j].saturation for j in g.joint_names]
+                ),
+                np.array([efforts[robot.joint(j).idx_v] for j in g.joint_names]),
             )
             for name, g in profile.grippers.items()
         }
@@ -139,7 +146,7 @@ class SimulationPort:
             for i, side in enumerate(self._sides)
         }
         imu = d[self._imu]  # (6,) gyro, accelerometer
-        efforts = {name: float(d[a]) for name, a in lay.efforts.items()}
+        efforts = {name: d[a] for name, a in lay.efforts.items()}  # (n,) new arrays, gathered
         wrists = {g: d[span].copy() for g, span in lay.wrists.items()}  # a slice is a view
         return self._readings(
             t, position, velocity, quaternion, imu[:3], imu[3:], feet, efforts, wrists
@@ -174,8 +181,8 @@ class SimulationPort:
         efforts = {}
         for name, drive in sim.grippers.items():
             kp, limit = self._servo[name]
-            e = kp * (drive.reference - q.item(self._gripper_q[name]))
-            efforts[name] = min(max(e, -limit), limit)
+            e = kp * (np.array(drive.references) - q[self._gripper_q[name]])
+            efforts[name] = np.minimum(np.maximum(e, -limit), limit)
         # no contact forces in a kinematic world: the wrists read nothing (None)
         return self._readings(t, q[7:], v[6:], quaternion, gyro, accel, feet, efforts, {})
 
@@ -188,7 +195,7 @@ class SimulationPort:
         gyro: np.ndarray,
         accel: np.ndarray,
         feet: Mapping[str, WrenchReading],
-        efforts: Mapping[str, float],
+        efforts: Mapping[str, np.ndarray],
         wrists: Mapping[str, np.ndarray],
     ) -> SensorReadings:
         """The records of one read (the arrays are new: the records' own)."""
@@ -197,7 +204,7 @@ class SimulationPort:
             position, velocity = noise.encoders(position, velocity)
             quaternion, gyro, accel = noise.imu_reading(quaternion, gyro, accel)
         grippers = {
-            name: GripperReading(t, position.item(i), efforts[name], wrists.get(name))
+            name: GripperReading(t, position[i], efforts[name], wrists.get(name))
             for name, i in self._gripper_joint.items()
         }
         return SensorReadings(

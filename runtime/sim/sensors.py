@@ -80,7 +80,8 @@ def add_sensors(spec: mujoco.MjSpec, profile: RobotProfile, joints: Sequence[str
     for joint in joints:
         _sensor(spec, f"encoder_rate:{joint}", S.mjSENS_JOINTVEL, Obj.mjOBJ_JOINT, joint)
     for name, gripper in profile.grippers.items():
-        _sensor(spec, f"effort:{name}", S.mjSENS_ACTUATORFRC, Obj.mjOBJ_ACTUATOR, gripper.joint)
+        for joint in gripper.joint_names:
+            _sensor(spec, f"effort:{name}:{joint}", S.mjSENS_ACTUATORFRC, Obj.mjOBJ_ACTUATOR, joint)
 
 
 def _span(model: mujoco.MjModel, name: str) -> slice:
@@ -99,7 +100,7 @@ class SensorLayout:
     feet: dict[str, tuple[slice, slice]]  # side -> force (3,), torque (3,)
     encoders: np.ndarray  # (nj,) addresses, model joint order
     rates: np.ndarray  # (nj,)
-    efforts: dict[str, int]  # gripper -> address
+    efforts: dict[str, np.ndarray]  # gripper -> the addresses (n,) of its joints' efforts
     wrists: dict[str, slice]  # gripper -> its wrist force (3,)
 
     @staticmethod
@@ -115,6 +116,11 @@ class SensorLayout:
             },
             np.array([_span(model, f"encoder:{j}").start for j in joints], dtype=int),
             np.array([_span(model, f"encoder_rate:{j}").start for j in joints], dtype=int),
-            {name: _span(model, f"effort:{name}").start for name in profile.grippers},
+            {
+                name: np.array(
+                    [_span(model, f"effort:{name}:{j}").start for j in g.joint_names], dtype=int
+                )
+                for name, g in profile.grippers.items()
+            },
             {g: _span(model, f"{g}:wrist_force") for g in profile.sensors.wrists},
         )

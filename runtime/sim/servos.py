@@ -64,7 +64,10 @@ def add_servos(
     the ``controlled`` joints, then the grippers'. ``gains`` default to the profile's."""
     gains = profile_gains(profile) if gains is None else gains
     group_of = {j: grp for grp, joints in servo_groups(profile).items() for j in joints}
-    order = (*profile.joint_groups["controlled"], *(g.joint for g in profile.grippers.values()))
+    order = (
+        *profile.joint_groups["controlled"],
+        *(j for g in profile.grippers.values() for j in g.joint_names),
+    )
     for name in order:
         g = gains[group_of[name]]
         joint = spec.joint(name)

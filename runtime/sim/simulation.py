@@ -30,6 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.robots.model import RobotModel, load_robot
+from runtime.robots.profile import GripperSpec
 from runtime.sim.dynamic import DynamicMode
 from runtime.sim.errors import SimulationError, unknown_name
 from runtime.sim.grasp import GraspCriteria, GripperDrive
@@ -135,9 +136,12 @@ class Simulation(CameraViews):
         self.controlled_q = np.array([self.robot.joint(j).idx_q for j in self.controlled])
         self.actuated_q = np.array([self.robot.joint(j).idx_q for j in self.scene.actuated])
         self.controlled_v = np.array([self.robot.joint(j).idx_v for j in self.controlled])
-        velocity_limits = self.robot.velocity_limits
         self.grippers = {
-            name: GripperDrive(g, float(velocity_limits[self.robot.joint(g.joint).idx_v]))
+            name: GripperDrive(g, self._closing_speeds(g)) for name, g in profile.grippers.items()
+        }
+        # the q index of each gripper's joints, in the profile's order
+        self._gripper_q = {
+            name: [self.robot.joint(j).idx_q for j in g.joint_names]
             for name, g in profile.grippers.items()
         }
         self.mode = MODES[mode](self)
@@ -165,7 +169,7 @@ class Simulation(CameraViews):
         )
         q0[2] -= lowest
         for name, drive in self.grippers.items():
-            drive.set("open", float(q0[self.robot.joint(drive.spec.joint).idx_q]))
+            drive.set("open", [float(q0[i]) for i in self._gripper_q[name]])
             self.mode.set_closing(name, False)
         self.t = 0.0
         self.support, self.support_foot = "double", "left"
@@ -206,8 +210,10 @@ class Simulation(CameraViews):
                 self.open(name) if command == "open" else self.close(name)
         if not self.mode.feeds_forward:  # the kinematic mode applies references, not rates
             rates = None
-        previous = None if rates is None else [d.reference for d in self.grippers.values()]
-        gripper_refs = [d.advance(duration) for d in self.grippers.values()]
+        previous = None
+        if rates is not None:
+            previous = [r for d in self.grippers.values() for r in d.references]
+        gripper_refs = [r for d in self.grippers.values() for r in d.advance(duration)]
         if support is None:
             support = self._measured_support()
         self.support = support
@@ -259,7 +265,7 @@ class Simulation(CameraViews):
             raise unknown_name("gripper", gripper, self.grippers) from None
 
     def close(self, gripper: str) -> None:
-        """Start closing ``gripper`` (it closes at its joint's velocity limit)."""
+        """Start closing ``gripper`` (at its joints' speeds: :meth:`_closing_speeds`)."""
         self._command(gripper, "close")
 
     def open(self, gripper: str) -> None:
@@ -271,10 +277,25 @@ class Simulation(CameraViews):
         against an object they were squeezing)."""
         drive = self._drive(gripper)
         if command != drive.command:
-            lo, hi = sorted((drive.spec.open, drive.spec.closed))
-            measured = float(self.q[self.robot.joint(drive.spec.joint).idx_q])
-            drive.set(command, min(max(measured, lo), hi))
+            q = self.q
+            references = []
+            for joint, i in zip(drive.spec.joints, self._gripper_q[gripper], strict=True):
+                lo, hi = sorted((joint.open, joint.closed))
+                references.append(min(max(float(q[i]), lo), hi))
+            drive.set(command, references)
         self.mode.set_closing(gripper, command == "close")
+
+    def _closing_speeds(self, gripper: GripperSpec) -> list[float]:
+        """Each joint's speed (rad/s): its velocity limit, or less with a ``closing_time``, so
+        that every joint goes from open to closed in that time."""
+        limits = self.robot.velocity_limits
+        speeds = []
+        for joint in gripper.joints:
+            speed = float(limits[self.robot.joint(joint.name).idx_v])
+            if gripper.closing_time is not None and joint.moves:
+                speed = min(speed, abs(joint.closed - joint.open) / gripper.closing_time)
+            speeds.append(speed)
+        return speeds
 
     def holding(self, gripper: str, obj: str) -> bool:
         """Whether ``gripper`` is closed on ``obj`` (see :mod:`runtime.sim.grasp`)."""

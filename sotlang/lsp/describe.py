@@ -129,9 +129,12 @@ def describe_robot_name(p: RobotProfile, name: str) -> str | None:
         )
     if name in p.grippers:
         g = p.grippers[name]
+        listed = ", ".join(
+            f"`{j.name}` (open {j.open:g} rad, closed {j.closed:g} rad)" for j in g.joints
+        )
         parts.append(
-            f"**gripper** `{name}` of {p.name}: joint `{g.joint}` (open {g.open:g} rad, closed "
-            f"{g.closed:g} rad), grip frame `{g.frame}`"
+            f"**gripper** `{name}` of {p.name}: joint{'s' if len(g.joints) > 1 else ''} "
+            f"{listed}, grip frame `{g.frame}`"
         )
     return "\n\n".join(parts) + "\n" if parts else None
 

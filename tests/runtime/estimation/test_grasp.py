@@ -5,10 +5,12 @@ import pytest
 
 from runtime.estimation.grasp import GraspDetector
 from runtime.port.records import GripperReading
-from runtime.robots.profile import GraspSpec, GripperSpec, load_profile
+from runtime.robots.profile import GraspSpec, GripperJoint, GripperSpec, load_profile
 from runtime.tasks.world import UnknownWorldName
 
-SPEC = GripperSpec("g", "j", "f", 0.0, -1.0, GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08))
+SPEC = GripperSpec(
+    "g", (GripperJoint("j", 0.0, -1.0),), "f", GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08)
+)
 DT = 0.005
 
 
@@ -21,7 +23,7 @@ def run(detector, trace, commands, objects, grip=(0.0, 0.0, 0.0), wrist=None, tu
         force = None if wrist is None else np.asarray(wrist(t), float)
         rotation = np.eye(3) if turn is None else turn(t)
         held = detector.update(
-            {"g": GripperReading(t, q, effort, force)},
+            {"g": GripperReading(t, np.atleast_1d(q), np.atleast_1d(effort), force)},
             commands,
             lambda: {k: np.asarray(v, float) for k, v in objects.items()},
             lambda g: np.asarray(grip, float),
@@ -147,7 +149,9 @@ def test_a_recorded_grip_is_holding_within_50_ms_of_the_contact_truth():
 
 
 HAND = np.array([0.0, 0.0, 12.6])  # N: a 1.28 kg hand held up, in the world's axes
-WRIST = GripperSpec("g", "j", "f", 0.0, -1.0, GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08, 5.0))
+WRIST = GripperSpec(
+    "g", (GripperJoint("j", 0.0, -1.0),), "f", GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08, 5.0)
+)
 
 
 def test_a_stall_while_the_arm_pushes_on_the_persons_hold_is_established_once_they_let_go():
@@ -240,3 +244,38 @@ def test_run_66s_jammed_fingers_are_not_holding_and_its_release_is():
     release, times = grip(RELEASE, 6.884)
     first = times[release.index(True)]
     assert first == pytest.approx(6.914)  # 19 ms after the contact truth's 6.895 s
+
+
+THREE_FINGERS = GripperSpec(
+    "g",
+    (
+        GripperJoint("thumb", 0.0, 0.0),
+        GripperJoint("index", 0.0, 1.5),
+        GripperJoint("mid", 0.0, -1.5),
+    ),
+    "f",
+    GraspSpec(0.05, 0.05, 0.5, 0.05, 0.08),
+)
+
+
+def test_a_hand_holds_once_every_finger_that_closes_has_stopped_on_the_object():
+    """Three joints: a thumb that does not move (open = closed, never tested), two fingers that
+    close in opposite directions. The index stops on the ball at once; while the middle finger
+    still closes the hand does not hold; once it stops too, short of closed and pushing, it
+    does (after settle), and the fingers' stop alone is not enough without effort."""
+    detector = GraspDetector({"g": THREE_FINGERS}, ["ball"])
+    out = []
+    for k in range(80):
+        t = k * DT
+        mid = -min(0.01 * k, 0.4)  # blocked at -0.4 after 40 ticks
+        q = np.array([0.7, 0.6, mid])  # the thumb wherever it is
+        effort = np.array([0.0, 1.0, -1.0 if k >= 40 else -0.2])  # the middle pushes once blocked
+        held = detector.update(
+            {"g": GripperReading(t, q, effort)},
+            {"g": "close"},
+            lambda: {"ball": np.zeros(3)},
+            lambda g: np.zeros(3),
+        )
+        out.append(held["g", "ball"])
+    first = out.index(True)
+    assert 40 < first <= 40 + round(0.05 / DT) + 2 and all(out[first:])

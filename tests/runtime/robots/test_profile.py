@@ -40,7 +40,10 @@ def test_grippers_name_profile_frames():
 def test_every_actuated_joint_has_one_servo_group():
     p = load_profile("talos")
     listed = [j for spec in p.servos.values() for j in spec.joints]
-    actuated = [*p.joint_groups["controlled"], *(g.joint for g in p.grippers.values())]
+    actuated = [
+        *p.joint_groups["controlled"],
+        *(j for g in p.grippers.values() for j in g.joint_names),
+    ]
     assert sorted(listed) == sorted(actuated)
     assert not p.servos["legs"].gains.gravity_compensation  # a stance leg carries the robot
     assert p.servos["arms"].gains.gravity_compensation

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from sim_helpers import grasp_point, half_sitting
 
-from runtime.robots.profile import GripperSpec
+from runtime.robots.profile import GripperJoint, GripperSpec
 from runtime.sim import GraspCriteria, Simulation, StillSpec, sphere
 from runtime.sim.grasp import GraspMonitor, GripperDrive, _clamp
 
@@ -158,16 +158,35 @@ def test_the_reference_clamp_follows_np_clip_to_the_sign_of_zero():
 def test_the_gripper_drive_ramps_to_its_goal_and_stays_as_np_clip_makes_it():
     """advance(): reference += clip(goal − reference, −v·T, v·T) (np.clip's numbers), the same
     bits when it skips the step at the goal; a new command ramps from where it is set."""
-    drive = GripperDrive(GripperSpec("g", "j", "f", 0.0, -1.0), 1.0)
+    drive = GripperDrive(GripperSpec("g", (GripperJoint("j", 0.0, -1.0),), "f"), [1.0])
     reference, goal = 0.0, 0.0
     for k, duration in enumerate([0.005] * 250 + [0.003] * 200):
         if k == 20:
             drive.set("close")
             goal = -1.0
         if k == 300:
-            drive.set("open", -0.4)
+            drive.set("open", [-0.4])
             reference, goal = -0.4, 0.0
         step = 1.0 * duration
         reference += float(np.clip(goal - reference, -step, step))
-        assert drive.advance(duration) == reference
-    assert drive.reference == 0.0 and drive.goal == 0.0  # reopened: back at its goal
+        assert drive.advance(duration) == [reference]
+    assert drive.references == [0.0] and drive.goals == [0.0]  # reopened: back at its goal
+
+
+def test_a_hand_drives_each_joint_at_its_speed_and_holds_one_that_does_not_move():
+    """Three joints: two at their own speeds (each stops at its goal), one held (open = closed)."""
+    spec = GripperSpec(
+        "hand",
+        (GripperJoint("a", 0.0, 1.0), GripperJoint("b", 0.0, -0.5), GripperJoint("c", 0.3, 0.3)),
+        "f",
+    )
+    drive = GripperDrive(spec, [2.0, 1.0, 5.0])
+    drive.set("close", [0.0, 0.0, 0.3])
+    for _ in range(100):
+        drive.advance(0.005)
+        a, b, c = drive.references
+        assert 0.0 <= a <= 1.0 and -0.5 <= b <= 0.0 and c == 0.3
+    assert drive.references == [1.0, -0.5, 0.3]  # 0.5 s: both at their closed positions
+    drive.set("open")
+    drive.advance(0.1)
+    assert drive.references == pytest.approx([0.8, -0.4, 0.3])

@@ -16,7 +16,8 @@ def scene(robot):
 def test_each_gripper_has_six_mimic_joints(robot):
     urdf = read_urdf(robot.profile)
     for gripper in robot.profile.grippers.values():
-        mimics = mimic_joints(urdf, gripper.joint)
+        (joint,) = gripper.joint_names
+        mimics = mimic_joints(urdf, joint)
         assert len(mimics) == 6
         assert sorted(m.multiplier for m in mimics) == [-1.0] * 5 + [1.0]
         assert all(m.axis == (1.0, 0.0, 0.0) for m in mimics)
@@ -52,4 +53,4 @@ def test_negative_gripper_angle_closes(scene, robot):
     gaps = [_jaw_gap(scene, robot, q) for q in (0.0, -0.3, -0.6)]
     assert gaps[0] > gaps[1] > gaps[2]
     for g in robot.profile.grippers.values():
-        assert g.closed < g.open <= 0.0
+        assert all(j.closed < j.open <= 0.0 for j in g.joints)
