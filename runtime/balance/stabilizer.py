@@ -37,8 +37,9 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.robots.model import RobotModel
+from runtime.robots.profile import RobotProfile
 
-__all__ = ["DEFAULT_STABILIZER", "Stabilizer", "StabilizerGains"]
+__all__ = ["DEFAULT_STABILIZER", "Stabilizer", "StabilizerGains", "stabilizer_gains"]
 
 GRAVITY = 9.81  # m/s²
 
@@ -55,6 +56,12 @@ class StabilizerGains:
 
 
 DEFAULT_STABILIZER = StabilizerGains()
+
+
+def stabilizer_gains(profile: RobotProfile) -> StabilizerGains:
+    """The gains of the robot's profile (its ``balance:`` section)."""
+    b = profile.balance
+    return StabilizerGains(b.com_p, b.com_i, b.max_shift, b.velocity_cutoff)
 
 
 class Stabilizer:

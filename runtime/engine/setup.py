@@ -20,7 +20,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from runtime.balance import DEFAULT_STABILIZER, Stabilizer
+from runtime.balance import Stabilizer, stabilizer_gains
 from runtime.engine.backend import Backend
 from runtime.engine.gait import AtPush, Gait
 from runtime.engine.plan import MissionPlan, MotionPlan, WalkPlanSpec
@@ -35,6 +35,7 @@ from runtime.perception import ObjectSpec as PerceivedObject
 from runtime.perception import Perception, PerceptionNoise, make_perception
 from runtime.port.protocol import RobotPort
 from runtime.robots.model import RobotModel, load_robot
+from runtime.robots.profile import load_profile
 from runtime.rules.engine import RuleEngine
 from runtime.run_options import RunOptions
 from runtime.sim import DriftSpec, SceneConfig, Simulation, StillSpec, sphere
@@ -136,7 +137,7 @@ def chained_plans(plan: MissionPlan) -> frozenset[str]:
     out = set()
     for name in plan.pushed_walks():
         spec = plan.plans[name]
-        walk = plan_from_args(spec.kind, dict(spec.args))
+        walk = plan_from_args(spec.kind, dict(spec.args), _step_width(plan))
         if not isinstance(walk, StandPlan) and not walk.anchored:
             out.add(name)
     return frozenset(out)
@@ -150,7 +151,7 @@ def deferred_plans(plan: MissionPlan) -> frozenset[str]:
     for name, spec in plan.plans.items():
         if name in plan.initial_walks():
             continue
-        walk = plan_from_args(spec.kind, dict(spec.args))
+        walk = plan_from_args(spec.kind, dict(spec.args), _step_width(plan))
         if not isinstance(walk, StandPlan) and walk.anchored:
             out.add(name)
     return frozenset(out)
@@ -164,8 +165,13 @@ def walking_provider(
     :func:`~runtime.walking.leg_reference_provider`'s cache for the run that follows a check,
     unless ``cache`` is false: a pattern built in a run, from where a push finds the robot).
     Raises the walking errors: a bad or too long plan, a step the legs cannot make."""
-    walk = plan_from_args(spec.kind, dict(spec.args))
+    walk = plan_from_args(spec.kind, dict(spec.args), robot.profile.walking.step_width)
     return leg_reference_provider(robot, walk, q0, cache=cache, dt=control_dt)
+
+
+def _step_width(plan: MissionPlan) -> float:
+    """The stance width (m) of the mission's robot (its profile's ``walking.step_width``)."""
+    return load_profile(plan.robot).walking.step_width
 
 
 _MOTIONS: dict[str, Callable[[MotionPlan], DriftSpec | StillSpec]] = {
@@ -261,7 +267,7 @@ def build_components(
     lo, hi = robot.position_limits
     stabilizer = None
     if options.mode == "dynamic":  # a kinematic world balances by construction
-        stabilizer = Stabilizer(robot, DEFAULT_STABILIZER, plan.control_dt)
+        stabilizer = Stabilizer(robot, stabilizer_gains(robot.profile), plan.control_dt)
         stabilizer.reset(q0)
     perception = _perception(plan, options, seed)
     parts = _backend(robot, plan, options, seed, q0, record_dir, perception.needs_images)

@@ -11,13 +11,14 @@ lives in :mod:`runtime.robots.model`.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 
@@ -26,6 +27,7 @@ from runtime.errors import ProfileError
 __all__ = [
     "PROFILE_DIR",
     "ROBOTS_ENV",
+    "BalanceSpec",
     "CameraSpec",
     "EstimationSpec",
     "FootSpec",
@@ -39,6 +41,7 @@ __all__ = [
     "SensorSpec",
     "ServoGains",
     "ServoSpec",
+    "WalkingSpec",
     "available_robots",
     "find_profile",
     "load_profile",
@@ -176,6 +179,9 @@ class ModelSource:
     posture: str | Mapping[str, float]
     base: str
     root: Path  # the folder of the profile file
+    # m: the robot's meshes drawn simplified to this size (runtime.sim.decimate), for a URDF
+    # whose meshes are too fine for the software renderer at speed (None: drawn as they are)
+    render_cell: float | None = None
 
     def _folder(self) -> Path:
         if self.package is None:
@@ -265,6 +271,33 @@ class EstimationSpec:
 
 
 @dataclass(frozen=True)
+class BalanceSpec:
+    """How the robot keeps its balance and when it has fallen (``balance:`` in the profile).
+
+    The stabiliser's gains (:class:`runtime.balance.StabilizerGains`): ``com_p`` (m of pelvis
+    shift per m of capture-point error), ``com_i`` (1/s), ``max_shift`` (m) and the cutoff (Hz)
+    of its low-pass on the CoM velocity. The robot has fallen when its base is lower than
+    ``fall_height`` (m) or tilted more than ``fall_tilt`` (rad) from upright."""
+
+    com_p: float = 0.5
+    com_i: float = 8.0
+    max_shift: float = 0.05
+    velocity_cutoff: float = 10.0
+    fall_height: float = 0.6
+    fall_tilt: float = math.radians(35.0)
+
+
+@dataclass(frozen=True)
+class WalkingSpec:
+    """The walking pattern's robot figures (``walking:`` in the profile): ``step_width`` (m),
+    the distance between the feet's centres that plans assume where the robot's stance does not
+    tell (a plan's curvature check, the end of a plan a next one chains from, the sideways
+    steps of a ``to``); the pattern itself measures the stance it starts from."""
+
+    step_width: float = 0.17
+
+
+@dataclass(frozen=True)
 class RobotProfile:
     """Everything a mission may name on a robot, and how to build its model."""
 
@@ -283,6 +316,8 @@ class RobotProfile:
     #: The joint groups the reports draw in the joint-velocity figure (the paper's Fig. 5:
     #: chest, head, right arm on Talos); default: every controlled joint.
     figure_groups: tuple[str, ...] = ("controlled",)
+    balance: BalanceSpec = BalanceSpec()
+    walking: WalkingSpec = WalkingSpec()
 
 
 _RELATIVE_FILENAME = re.compile(r'filename="(?![a-z]+://)(?!/)([^"]+)"')
@@ -378,6 +413,7 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         posture if isinstance(posture, Mapping) else str(posture),
         m["base"],
         path.parent,
+        None if m.get("render_cell") is None else float(m["render_cell"]),
     )
     groups = _expand_groups(raw["joint_groups"], path)
     frames = {
@@ -407,6 +443,13 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
     servos = _servos(raw["servos"], groups, grippers, path)
     sensors = _sensors(raw["sensors"], feet, grippers, path) if "sensors" in raw else None
     estimation = EstimationSpec(**{k: float(v) for k, v in raw.get("estimation", {}).items()})
+    balance_raw = {k: float(v) for k, v in raw.get("balance", {}).items()}
+    if "fall_tilt_deg" in balance_raw:
+        balance_raw["fall_tilt"] = math.radians(balance_raw.pop("fall_tilt_deg"))
+    balance = _section(BalanceSpec, balance_raw, "balance", path)
+    walking = _section(
+        WalkingSpec, {k: float(v) for k, v in raw.get("walking", {}).items()}, "walking", path
+    )
     figure = tuple(raw.get("figures", {}).get("joint_velocities", ("controlled",)))
     for g in figure:
         if g not in groups or not set(groups[g]) <= set(groups["controlled"]):
@@ -428,7 +471,23 @@ def _build(raw: dict[str, Any], path: Path) -> RobotProfile:
         sensors,
         estimation,
         figure,
+        balance,
+        walking,
     )
+
+
+_Section = TypeVar("_Section")
+
+
+def _section(cls: type[_Section], values: Mapping[str, float], key: str, path: Path) -> _Section:
+    """``cls(**values)``, an unknown key named with the known ones."""
+    known = {f.name for f in fields(cls)}  # type: ignore[arg-type]
+    unknown = sorted(set(values) - known)
+    if unknown:
+        raise ProfileError(
+            f"{path}: {key}: unknown {', '.join(unknown)}; known: {', '.join(sorted(known))}"
+        )
+    return cls(**values)
 
 
 def _gripper(name: str, raw: Mapping[str, Any], path: Path) -> GripperSpec:

@@ -171,6 +171,23 @@ estimation:
   anchor_share: 0.6
   velocity_cutoff: 10.0                # Hz
 
+# Balance (runtime/balance/stabilizer.py): the stabiliser shifts the pelvis against the
+# capture point's error, com_p (m per m) and com_i (1/s), at most max_shift (m), on the CoM
+# velocity low-passed at velocity_cutoff (Hz). The robot has fallen when its pelvis is lower
+# than fall_height (m; 1.02 m at half-sitting) or tilted more than fall_tilt_deg.
+balance:
+  com_p: 0.5
+  com_i: 8.0
+  max_shift: 0.05
+  velocity_cutoff: 10.0
+  fall_height: 0.6
+  fall_tilt_deg: 35.0
+
+# Walking: the distance (m) between the feet's centres at half-sitting, which plans assume
+# where the stance they start from is not known (the pattern measures the real one).
+walking:
+  step_width: 0.17
+
 # Joint position servos of the simulation (runtime/sim/servos.py): kp = τ_max/saturation from
 # the URDF effort limits, kv from the damping ratio, the rotors' reflected inertia (armature,
 # kg·m², which the URDF lacks), a clamped integral (ki/kp = integral_rate, at most

@@ -40,7 +40,7 @@ from runtime.sim.objects import Motion, ObjectSpec, StillSpec
 from runtime.sim.render import OffscreenRenderer
 from runtime.sim.scene import SceneConfig, build_scene
 from runtime.sim.servos import ServoBank
-from runtime.sim.stabilizer import DEFAULT_STABILIZER, Stabilizer, StabilizerGains
+from runtime.sim.stabilizer import Stabilizer, StabilizerGains, stabilizer_gains
 from runtime.sim.truth import FallLimits, FootContact, has_fallen, surely_standing
 from runtime.sim.views import CameraViews, Snapshot
 from runtime.sim.world import World
@@ -98,7 +98,7 @@ class Simulation(CameraViews):
         scene: SceneConfig | None = None,
         grasp: GraspCriteria | None = None,
         fall: FallLimits | None = None,
-        stabilizer: StabilizerGains | None = DEFAULT_STABILIZER,
+        stabilizer: StabilizerGains | Literal["profile"] | None = "profile",
     ) -> None:
         if mode not in MODES:
             raise unknown_name("simulation mode", mode, MODES)
@@ -122,7 +122,10 @@ class Simulation(CameraViews):
         self.seed = seed
         self.control_dt = control_dt
         self.grasp_criteria = grasp or GraspCriteria()
-        self.fall_limits = fall or FallLimits()
+        balance = profile.balance
+        self.fall_limits = fall or FallLimits(balance.fall_height, balance.fall_tilt)
+        if stabilizer == "profile":
+            stabilizer = stabilizer_gains(profile)
         self.hands = {
             o.name: hand_path(np.array(o.position), motions.get(o.name, StillSpec()), seed, o.name)
             for o in objects

@@ -53,7 +53,7 @@ __all__ = [
 ]
 
 START = Pose2D()  # the plan's own start frame
-DEFAULT_STEP_WIDTH = 0.17  # m, Talos's soles at half-sitting; the pattern measures the real one
+DEFAULT_STEP_WIDTH = 0.17  # m, a plan's nominal_width made without a robot (tests, tools)
 MAX_TURN_PER_STEP = 0.5  # rad between successive footprints
 # rad between successive footprints of a turn on the spot: the soles open by that much, and their
 # inner corners (heels or toes) come closer by about half a sole's length times it
@@ -107,6 +107,9 @@ class WalkPlan:
     hold: float = 1.6
     settle: float = 1.6
     first: Side | None = None
+    # m: the robot's stance where a plan's geometry needs one and the stance it starts from is
+    # not known (the profile's walking.step_width; the pattern measures the real one)
+    nominal_width: float = DEFAULT_STEP_WIDTH
 
     def __post_init__(self) -> None:
         _in_range("step", self.step, 0.0, 0.5, self.step_unit)
@@ -126,7 +129,7 @@ class WalkPlan:
                 raise
             moves = ()  # a goal in the world, here at the origin: its route is known at its push
         self._check_size(sum(m.n_steps for m in moves))
-        width = self.width or DEFAULT_STEP_WIDTH
+        width = self.width or self.nominal_width
         for move in moves:
             if isinstance(move, Along):
                 _check_along(self.kind, move, width)
@@ -177,7 +180,7 @@ class WalkPlan:
 
     @cached_property
     def _sides(self) -> tuple[Side, ...]:
-        return tuple(p.side for p in self._places(DEFAULT_STEP_WIDTH, START)[0])
+        return tuple(p.side for p in self._places(self.nominal_width, START)[0])
 
     @property
     def t_double(self) -> float:
@@ -203,7 +206,7 @@ class WalkPlan:
 
     def end_frame(self, start: Pose2D = START) -> Pose2D:
         """The feet's frame (midpoint, heading) at the end, when the plan starts at ``start``."""
-        return self._places(DEFAULT_STEP_WIDTH, start)[1]
+        return self._places(self.nominal_width, start)[1]
 
     def _places(self, width: float, start: Pose2D) -> tuple[list[Any], Pose2D]:
         out: list[Any] = []
@@ -215,7 +218,7 @@ class WalkPlan:
 
     def footsteps(self, width: float | None = None, start: Pose2D = START) -> tuple[Footstep, ...]:
         """The steps, in time order, in the frame where the plan starts at ``start``."""
-        w = width if width is not None else (self.width or DEFAULT_STEP_WIDTH)
+        w = width if width is not None else (self.width or self.nominal_width)
         steps = []
         for i, p in enumerate(self._places(w, start)[0]):
             t0 = self.hold + i * self.period
@@ -234,7 +237,7 @@ class WalkPlan:
         return tuple(steps)
 
     def initial_feet(self, width: float | None = None, start: Pose2D = START) -> dict[Side, Pose2D]:
-        w = width if width is not None else (self.width or DEFAULT_STEP_WIDTH)
+        w = width if width is not None else (self.width or self.nominal_width)
         return {"left": start.offset(w / 2.0), "right": start.offset(-w / 2.0)}
 
     def support(self, t: float) -> Support:
@@ -388,7 +391,7 @@ class GoalPlan(WalkPlan):
         if distance < GOAL_EPS:
             return [self._turns(heading)] if abs(heading) >= GOAL_EPS else []
         towards = math.atan2(y, x)
-        width = self.width or DEFAULT_STEP_WIDTH
+        width = self.width or self.nominal_width
         forward = (Along(dubins_path(Pose2D(x, y, heading), self.turn_radius), self.step),)
         spin = (
             *self._turns(towards),

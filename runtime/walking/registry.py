@@ -68,12 +68,18 @@ LANGUAGE_NAMES: Mapping[str, str] = {"height": "step_height", "goal": "goal_xy"}
 LANGUAGE_DEFAULTS: Mapping[str, Mapping[str, Any]] = {"to": {"frame": "world"}}
 
 
-def plan_from_args(kind: str, args: Mapping[str, Any]) -> WalkPlan | StandPlan:
-    """The plan ``kind`` built from keyword ``args`` in SI units, named as in the language."""
+def plan_from_args(
+    kind: str, args: Mapping[str, Any], nominal_width: float | None = None
+) -> WalkPlan | StandPlan:
+    """The plan ``kind`` built from keyword ``args`` in SI units, named as in the language, for
+    a robot whose stance is ``nominal_width`` (m) wide (its profile's ``walking.step_width``;
+    None: :data:`~runtime.walking.plans.DEFAULT_STEP_WIDTH`)."""
     if kind not in PLANS:
         raise PlanError(f"unknown plan {kind!r}; plans: {', '.join(sorted(PLANS))}")
     named = dict(LANGUAGE_DEFAULTS.get(kind, {}))
     named.update({LANGUAGE_NAMES.get(k, k): v for k, v in args.items() if v is not None})
+    if nominal_width is not None and kind != "stand":
+        named["nominal_width"] = nominal_width
     try:
         return PLANS[kind](**named)
     except TypeError as exc:

@@ -70,3 +70,62 @@ def test_a_wrist_sensor_of_no_gripper_names_the_grippers(tmp_path, monkeypatch):
     talos = load_profile("talos")
     assert talos.sensors.wrists["right_gripper"].name == "sensor:right_gripper_wrist"
     assert talos.grippers["right_gripper"].grasp.max_load == 5.0
+
+
+def test_g1_is_a_second_robot_with_hands_of_seven_joints_and_its_own_balance():
+    p = load_profile("g1")
+    assert "g1" in available_robots()
+    assert len(p.joint_groups["controlled"]) == 29 and "neck" not in p.joint_groups
+    hand = p.grippers["right_hand"]
+    assert len(hand.joints) == 7 and hand.closing_time == pytest.approx(0.35)
+    assert [j.moves for j in hand.joints].count(False) == 1  # the thumb's rotation is held
+    assert p.walking.step_width == pytest.approx(0.237)
+    assert p.balance.fall_height == pytest.approx(0.45)
+    assert p.balance.com_i != load_profile("talos").balance.com_i
+    assert p.model.render_cell == pytest.approx(0.006) and p.model.srdf is None
+
+
+def test_talos_states_the_defaults_it_was_tuned_with():
+    p = load_profile("talos")
+    assert (p.walking.step_width, p.balance.fall_height) == (0.17, 0.6)
+    assert p.grippers["right_gripper"].joint_names == ("gripper_right_joint",)
+    assert (p.grippers["right_gripper"].damping, p.grippers["right_gripper"].friction) == (
+        0.05,
+        0.02,
+    )
+
+
+def _variant(tmp_path, monkeypatch, edit):
+    raw = yaml.safe_load(profile.find_profile("talos").read_text(encoding="utf-8"))
+    raw["name"] = "variant"
+    raw["model"]["package"] = "example-robot-data"
+    edit(raw)
+    (tmp_path / "variant.yaml").write_text(yaml.safe_dump(raw), encoding="utf-8")
+    monkeypatch.setenv(profile.ROBOTS_ENV, str(tmp_path))
+    profile.load_profile_file.cache_clear()
+    return lambda: load_profile("variant")
+
+
+def test_an_unknown_balance_key_names_the_known_ones(tmp_path, monkeypatch):
+    load = _variant(tmp_path, monkeypatch, lambda r: r.setdefault("balance", {}).update(kp=1))
+    with pytest.raises(ProfileError, match=r"balance: unknown kp; known: com_i, com_p"):
+        load()
+
+
+def test_a_gripper_gives_one_joint_or_several_not_both(tmp_path, monkeypatch):
+    def both(raw):
+        raw["grippers"]["right_gripper"]["joints"] = {
+            "gripper_right_joint": {"open": 0, "closed": -1}
+        }
+
+    with pytest.raises(ProfileError, match="both joint and joints"):
+        _variant(tmp_path, monkeypatch, both)()
+
+
+def test_a_gripper_whose_joints_never_move_is_refused(tmp_path, monkeypatch):
+    def still(raw):
+        g = raw["grippers"]["right_gripper"]
+        g["closed"] = g["open"]
+
+    with pytest.raises(ProfileError, match="no joint moves between open and closed"):
+        _variant(tmp_path, monkeypatch, still)()
