@@ -32,7 +32,8 @@ from runtime.robots.mujoco_model import load_mujoco_spec
 from runtime.robots.profile import RobotProfile
 from runtime.sim.cameras import ExternalView, add_external_camera, add_robot_camera
 from runtime.sim.contact import DEFAULT_GRIP_CONTACT, GripContact
-from runtime.sim.convex import mesh_pieces
+from runtime.sim.convex import mesh_pieces, read_stl
+from runtime.sim.decimate import cluster_vertices
 from runtime.sim.errors import SimulationError
 from runtime.sim.grippers import add_finger_joints, read_urdf
 from runtime.sim.objects import ObjectSpec
@@ -104,7 +105,9 @@ def build_scene(
     _add_environment(spec, config)
     _add_soles(spec, profile, config)
     fingers = add_finger_joints(spec, profile, read_urdf(profile))
-    _enable_grip_contacts(spec, profile, fingers, config.grip)
+    _enable_grip_contacts(spec, profile, fingers, config.grip)  # reads the meshes' files
+    if profile.model.render_cell is not None:
+        _coarsen_meshes(spec, profile.model.render_cell)
     actuated = add_servos(spec, profile, config.gains)
     _add_frame_sites(spec, profile)
     if profile.sensors is not None:
@@ -126,6 +129,21 @@ def build_scene(
     spec.visual.global_.offheight = max(heights)
     model = spec.compile()
     return Scene(model, profile, config, actuated, tuple(objects), fingers)
+
+
+def _coarsen_meshes(spec: mujoco.MjSpec, cell: float) -> None:
+    """The robot's STL meshes replaced by copies simplified to ``cell`` (m), for drawing
+    (:mod:`runtime.sim.decimate`; their scale kept, so the grid is ``cell`` in the scaled mesh)."""
+    for mesh in spec.meshes:
+        if not str(mesh.file).lower().endswith(".stl"):
+            continue
+        scale = float(np.max(np.abs(mesh.scale))) or 1.0
+        vertices, faces = cluster_vertices(read_stl(mesh.file), cell / scale)
+        if not len(faces):  # smaller than a cell: kept as it is
+            continue
+        mesh.file = ""
+        mesh.uservert = vertices.ravel().tolist()
+        mesh.userface = faces.ravel().tolist()
 
 
 def _set_options(spec: mujoco.MjSpec, config: SceneConfig) -> None:
