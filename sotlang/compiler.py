@@ -50,7 +50,17 @@ from sotlang.spans import SourceSpan
 __all__ = ["compile_mission"]
 
 DEFAULT_CAMERA_HZ = 30.0  # the paper's camera rate (§IV), when the mission names no camera rate
-DEFAULT_CAMERAS = ("left", "right")
+
+
+def default_cameras(robot: str) -> tuple[str, ...]:
+    """The cameras of a mission without a ``camera`` line: the first two its robot's profile
+    lists (its stereo pair; all it has if fewer, which E705 then refuses)."""
+    from runtime.robots.profile import load_profile
+
+    try:
+        return tuple(load_profile(robot).cameras)[:2]
+    except RuntimeFault:  # an unknown robot: the checker reported it
+        return ()
 
 
 def compile_mission(mission: ck.CheckedMission, *, validate: bool = True) -> MissionPlan:
@@ -59,7 +69,7 @@ def compile_mission(mission: ck.CheckedMission, *, validate: bool = True) -> Mis
         name=mission.name,
         robot=mission.robot,
         control_hz=mission.control_hz,
-        cameras=mission.cameras or DEFAULT_CAMERAS,
+        cameras=mission.cameras or default_cameras(mission.robot),
         camera_hz=mission.camera_hz or DEFAULT_CAMERA_HZ,
         seed=mission.seed,
         objects=tuple(_object(o) for o in mission.objects.values()),
@@ -275,7 +285,7 @@ def _validate(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]
             if rate_ok and name not in later:  # a pattern at a refused rate would tell nothing
                 walking_provider(robot, spec, q0, plan.control_dt)
             else:
-                plan_from_args(spec.kind, dict(spec.args))
+                plan_from_args(spec.kind, dict(spec.args), robot.profile.walking.step_width)
         except RuntimeFault as exc:
             failed.add(name)
             span = mission.plans[name].span
@@ -305,7 +315,8 @@ def _cameras(mission: ck.CheckedMission, plan: MissionPlan) -> list[Diagnostic]:
             _span_of(mission, ast.CameraStmt),
             f"the cameras '{named}' are {why}: the perception triangulates each object from "
             "two different cameras",
-            help="name two cameras of the robot, e.g. 'camera left, right at 30 Hz'",
+            help="name two cameras of the robot, e.g. "
+            f"'camera {', '.join(default_cameras(plan.robot)) or 'left, right'} at 30 Hz'",
         )
     ]
 

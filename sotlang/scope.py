@@ -15,7 +15,8 @@ from __future__ import annotations
 from collections.abc import Callable, Hashable, Iterable
 
 from runtime.colors import NAMED_COLORS
-from runtime.robots.profile import RobotProfile
+from runtime.errors import RuntimeFault
+from runtime.robots.profile import RobotProfile, available_robots, load_profile
 from sotlang import ast, checked, codes
 from sotlang.diagnostics import Diagnostic
 from sotlang.keywords import KEYWORDS
@@ -172,7 +173,10 @@ class Scope:
     def unknown(self, name: ast.Name, kinds: tuple[str, ...]) -> Diagnostic:
         """E201 for ``name`` where one of ``kinds`` was expected, with a suggestion or a list."""
         what = " or ".join(k if k != "group" else "joint group" for k in kinds)
-        hint = self.suggest_kind(name.text, kinds)
+        other = self._other_robot(name.text, kinds)
+        # a name of another robot's profile (``neck`` on a robot without one): what this robot
+        # has instead, not the nearest spelling of something else
+        hint = None if other else self.suggest_kind(name.text, kinds)
         note = None
         if hint is None:
             parts = []
@@ -183,4 +187,30 @@ class Scope:
                 elif not known:
                     parts.append(f"no {_WORDS[k][1]} are declared")
             note = "; ".join(parts) or None
-        return codes.UNKNOWN_NAME(name.span, f"unknown {what} '{name.text}'", help=hint, note=note)
+        message = f"unknown {what} '{name.text}'"
+        if other is not None and self.profile is not None:
+            message += f" (it is {other}, not of {self.profile.name})"
+        return codes.UNKNOWN_NAME(name.span, message, help=hint, note=note)
+
+    def _other_robot(self, text: str, kinds: tuple[str, ...]) -> str | None:
+        """``a joint group of talos`` when another robot's profile has ``text`` as one of
+        ``kinds`` (None: none has, or no robot is known)."""
+        if self.profile is None:
+            return None
+        for robot in available_robots():
+            if robot == self.profile.name:
+                continue
+            try:
+                other = load_profile(robot)
+            except RuntimeFault:  # a broken profile of the user's: no hint from it
+                continue
+            spaces = {
+                "group": other.joint_groups,
+                "frame": other.frames,
+                "gripper": other.grippers,
+                "camera": other.cameras,
+            }
+            for kind in kinds:
+                if text in spaces.get(kind, ()):
+                    return f"{a_kind(kind)} of {robot}"
+        return None

@@ -249,6 +249,7 @@ def _summary(
     limit, source = time_limit(plan.time_limit, options)
     summary: dict[str, Any] = {
         "mission": plan.name,
+        "robot": plan.robot,
         "outcome": outcome.status,
         "reason": outcome.reason,
         "mode": options.mode,
