@@ -41,6 +41,7 @@ __all__ = [
     "hand_near_point",
     "held",
     "honest",
+    "image_centre",
     "joints_near",
     "looked_at",
     "moved",
@@ -61,7 +62,6 @@ __all__ = [
     "within_joint_range",
 ]
 
-IMAGE_CENTRE_PX = (160.0, 120.0)  # Talos's cameras are 320 x 240 (runtime/robots/talos.yaml)
 LAST_SECOND_S = 1.0
 
 
@@ -102,6 +102,11 @@ class Run:
     @property
     def outcome(self) -> str:
         return str(self.summary["outcome"])
+
+    @property
+    def robot(self) -> str:
+        """The profile the run's mission named (runs before summary.json said: Talos)."""
+        return str(self.summary.get("robot", "talos"))
 
     @property
     def warnings(self) -> list[Any]:
@@ -211,10 +216,16 @@ def did_not_fall(run: Run, min_height: float = 0.95) -> Verdict:
 
 
 @cache
-def _robot() -> Any:
+def _robot(name: str = "talos") -> Any:
     from runtime.robots.model import load_robot
 
-    return load_robot("talos")
+    return load_robot(name)
+
+
+def image_centre(run: Run, camera: str) -> tuple[float, float]:
+    """The centre (px) of one of the run's robot's camera images."""
+    spec = _robot(run.robot).profile.cameras[camera]
+    return 0.5 * spec.width, 0.5 * spec.height
 
 
 def frame_positions(run: Run, frame: str, rows: np.ndarray | slice) -> np.ndarray:
@@ -222,7 +233,7 @@ def frame_positions(run: Run, frame: str, rows: np.ndarray | slice) -> np.ndarra
     log has no frame positions: forward kinematics on the logged configuration)."""
     import pinocchio as pin
 
-    robot = _robot()
+    robot = _robot(run.robot)
     data = robot.create_data()
     fid = robot.frame_id(frame)
     out = []
@@ -234,7 +245,7 @@ def frame_positions(run: Run, frame: str, rows: np.ndarray | slice) -> np.ndarra
 
 def gripper_positions(run: Run, gripper: str, rows: np.ndarray | slice) -> np.ndarray:
     """(n, 3) m: the grip centre of a gripper (its profile frame) at the selected ticks."""
-    return frame_positions(run, _robot().profile.grippers[gripper].frame, rows)
+    return frame_positions(run, _robot(run.robot).profile.grippers[gripper].frame, rows)
 
 
 def _holding_since(run: Run, gripper: str, obj: str) -> float | None:
@@ -293,7 +304,7 @@ def looked_at(
     px = _pixels_while(run, camera, obj, task)
     if len(px) < min_frames:
         return Verdict(False, f"{obj} seen in {len(px)} {camera} frames (want >= {min_frames})")
-    d = float(np.median(np.hypot(*(px - IMAGE_CENTRE_PX).T)))
+    d = float(np.median(np.hypot(*(px - image_centre(run, camera)).T)))
     return Verdict(
         d <= within_px,
         f"{obj} a median {d:.1f} px from the {camera} image centre over {len(px)} frames"
@@ -379,7 +390,7 @@ def decays_at(run: Run, task: str, t0: float, t1: float, rate: float, rel: float
 
 def joints_near(run: Run, group: str, target: tuple[float, ...], within: float) -> Verdict:
     """Every joint of the group ends within ``within`` rad of its target angle."""
-    q = run.log["q"][-1, _robot().group_q(group)]
+    q = run.log["q"][-1, _robot(run.robot).group_q(group)]
     worst = float(np.abs(q - np.asarray(target)).max())
     return Verdict(
         worst <= within,
@@ -390,7 +401,7 @@ def joints_near(run: Run, group: str, target: tuple[float, ...], within: float) 
 
 def within_joint_range(run: Run, group: str, slack: float = 1e-3) -> Verdict:
     """Every joint of the group stayed inside its range (with ``slack`` rad) at every tick."""
-    robot = _robot()
+    robot = _robot(run.robot)
     cols = robot.group_q(group)
     lo, hi = (bound[cols] for bound in robot.position_limits)
     q = run.log["q"][:, cols]
@@ -465,7 +476,7 @@ def group_held_still(run: Run, group: str, t0: float, t1: float, within: float) 
     """No joint of the group moved more than ``within`` rad from its angle at t0, until t1."""
     t = run.log["t"]
     rows = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
-    q = run.log["q"][rows][:, _robot().group_q(group)]
+    q = run.log["q"][rows][:, _robot(run.robot).group_q(group)]
     worst = float(np.abs(q - q[0]).max()) if len(q) else math.inf
     return Verdict(
         worst <= within,

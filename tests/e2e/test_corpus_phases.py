@@ -269,7 +269,7 @@ def test_arm_holds_its_entry_posture_while_the_chest_turns(runs):
     from intent import _robot
 
     hold_t0, hold_t1 = phase_span(r, "hold")
-    torso = r.log["q"][-1, _robot().group_q("torso")]
+    torso = r.log["q"][-1, _robot(r.robot).group_q("torso")]
     hand = gripper_positions(r, "right_gripper", rows_between(r, hold_t0, hold_t1)[[0, -1]])
     travel = float(np.linalg.norm(hand[1] - hand[0]))
     expect(

@@ -10,6 +10,7 @@ import pytest
 
 import sotlang
 from runtime.io import read_events
+from runtime.robots.model import load_robot
 
 MISSIONS = sorted((Path(__file__).resolve().parents[2] / "missions").glob("*.sot"))
 
@@ -60,7 +61,8 @@ def test_log_channels_cover_the_mission(run):
     mission = sotlang.load(path)
     log = np.load(out / "log.npz")
     n = summary["ticks"]
-    assert log["t"].shape == (n,) and log["q"].shape == (n, 39)
+    nq = load_robot(summary["robot"]).model.nq  # the free flyer's 7 and the robot's joints
+    assert log["t"].shape == (n,) and log["q"].shape == (n, nq)
     assert list(log["task_names"]) == list(mission.tasks)
     assert log["active"].shape == (n, len(mission.tasks))
     for task in mission.tasks:
