@@ -132,6 +132,19 @@ def test_suggestions_come_from_the_right_namespace(minimal: str) -> None:
     assert w.code == "E303" and "'e_chest' is a task" in w.message
 
 
+def test_another_robots_name_says_whose_it_is_and_lists_this_robots() -> None:
+    text = (
+        "mission m\nrobot g1\ntask t = posture(neck, 0 deg) gain 1 /s\nstack t\n"
+        "when time > 1 s: succeed\n"
+    )
+    (d,) = sotlang.lint_text(text)
+    assert d.code == "E201" and (d.span.line, d.span.column) == (3, 18)
+    assert d.message == "unknown joint group 'neck' (it is a joint group of talos, not of g1)"
+    (note,) = d.notes
+    assert "waist" in note.message and "right_arm" in note.message and "neck" not in note.message
+    assert "did you mean" not in note.message  # no near spelling of another name: g1's names
+
+
 def test_a_broken_declaration_is_not_reported_again(minimal: str) -> None:
     text = minimal.replace("posture(torso, 0 deg)", "posture(torso 0 deg)")
     assert codes(text) == ["E101"]  # and not E201 for 'e_chest' in the stack
