@@ -37,7 +37,7 @@ from sotlang.declarations import (
 from sotlang.diagnostic_limit import DiagnosticList
 from sotlang.diagnostics import Diagnostic, has_errors
 from sotlang.expressions import Expressions
-from sotlang.overrides import apply_override, parse_overrides
+from sotlang.overrides import OBJECT_ATTRIBUTES, apply_override, parse_overrides
 from sotlang.paramtypes import Ref
 from sotlang.parser import ParseResult
 from sotlang.phase_check import check_entry, check_phase, check_phase_stack
@@ -257,7 +257,24 @@ def _declare(st: CheckState) -> None:
 
 def _unknown_overrides(st: CheckState) -> None:
     consts = st.exprs.later_consts
+    objects = [s.name.text for s in st.module.statements if isinstance(s, ast.ObjectStmt)]
     for name, (stmt, text) in list(st.overrides.items()):
+        if "." in name:
+            obj, _, attr = name.partition(".")
+            wrong = None
+            if obj not in objects:
+                wrong = f"--set names unknown object '{obj}'", suggest(obj, objects)
+            elif attr not in OBJECT_ATTRIBUTES:
+                what = ", ".join(f"{obj}.{a}" for a in OBJECT_ATTRIBUTES)
+                wrong = f"--set cannot set an object's '{attr}'", f"what it can: {what}"
+            if wrong is not None:
+                st.diags.append(
+                    codes.UNKNOWN_OVERRIDE(
+                        stmt.name.span, wrong[0], help=wrong[1], source_line=text
+                    )
+                )
+                del st.overrides[name]
+            continue
         if name not in consts:
             st.diags.append(
                 codes.UNKNOWN_OVERRIDE(

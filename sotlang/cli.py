@@ -363,7 +363,8 @@ def _parser() -> argparse.ArgumentParser:
             action="append",
             default=[],
             metavar="NAME=VALUE",
-            help="override a 'const' of the mission, units checked (e.g. d_max=0.7m)",
+            help="override a 'const' of the mission, or where an object starts, units checked "
+            "(e.g. d_max=0.7m, 'ball.at=(1.3,-0.3,1)m')",
         )
         robots(p)
 

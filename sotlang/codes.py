@@ -323,10 +323,11 @@ USED_BEFORE = define(
 UNKNOWN_OVERRIDE = define(
     "E208",
     "unknown-override",
-    "`--set` names a constant the mission does not have",
+    "`--set` names a constant or an object the mission does not have",
     """
-    `--set NAME=VALUE` replaces the value of `const NAME`; the help suggests the closest
-    constant.""",
+    `--set NAME=VALUE` replaces the value of `const NAME`, and `--set OBJECT.at=VALUE` where
+    an object starts; the help suggests the closest constant or object, or says what of an
+    object can be set.""",
 )
 
 # --- E3xx: units, types, signatures ---------------------------------------------------------

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 from sotlang import ast, checked, codes
+from sotlang.overrides import apply_position_override
 from sotlang.paramtypes import Ref
 from sotlang.scope import suggest
 from sotlang.signatures import CONSTRAINTS, MOTIONS, PLANS, SHAPES, TASK_KINDS, Signature
@@ -50,8 +51,16 @@ def _bind(
 
 def check_object(st: CheckState, s: ast.ObjectStmt) -> None:
     bound = _bind(st, s.shape, SHAPES, "object shape")
-    if bound is not None:
-        st.objects[s.name.text] = checked.Object(s.name.text, bound[0], bound[1], s.span)
+    if bound is None:
+        return
+    args = bound[1]
+    key = f"{s.name.text}.at"
+    if key in st.overrides:  # --set OBJECT.at: where it starts, as a sweep's --vary does
+        at = apply_position_override(st, key, st.overrides[key])
+        if at is None:
+            return
+        args = MappingProxyType({**args, "at": at})
+    st.objects[s.name.text] = checked.Object(s.name.text, bound[0], args, s.span)
 
 
 def check_motion(st: CheckState, s: ast.MotionStmt) -> None:

@@ -27,7 +27,7 @@ from sotlang.sweep.draws import Draw, draw_runs
 from sotlang.sweep.report import run_entry, skeleton, write_report
 from sotlang.sweep.stats import aggregate
 from sotlang.sweep.vary import SweepUsageError, Varied, resolve_vary, si_text
-from sotlang.sweep.work import WorkItem, faults_supported
+from sotlang.sweep.work import WorkItem, faults_supported, rerun_command
 
 __all__ = ["BACKENDS", "SweepOptions", "SweepStopped", "default_jobs", "sweep"]
 
@@ -299,8 +299,13 @@ def _execute(
     by_index: dict[int, dict[str, Any]] = {}
     json_path = out / "sweep.json"
 
+    commands = {item.index: rerun_command(item) for item in items}
+
     def entries() -> list[dict[str, Any]]:
-        return [run_entry(by_index[i], draws[i], names[i]) for i in sorted(by_index)]
+        return [
+            {**run_entry(by_index[i], draws[i], names[i]), "command": commands[i]}
+            for i in sorted(by_index)
+        ]
 
     def update() -> None:
         report["runs"] = entries()

@@ -34,6 +34,7 @@ import ctypes
 import faulthandler
 import inspect
 import os
+import shlex
 import signal
 import sys
 import threading
@@ -75,6 +76,27 @@ class WorkItem:
     solver: str = "nullspace"
     video: bool = False
     faults: Mapping[str, str] = field(default_factory=dict)  # --fault NAME=VALUE, unparsed
+
+
+def rerun_command(item: WorkItem) -> str:
+    """The ``sotlang run`` command line that runs this run again, as a shell would read it:
+    its seed, its constants and its objects' starts (``--set OBJECT.at``, floats written
+    exactly), its mode, perception, solver and faults. It writes to a new directory of runs/
+    (not the sweep's), with the video; a profile found through ``--robots`` needs the same
+    ``--robots``."""
+    words = ["sotlang", "run", item.path, "--seed", str(item.seed)]
+    defaults = {"mode": "dynamic", "perception": "camera", "solver": "nullspace"}
+    for option, default in defaults.items():
+        value = getattr(item, option)
+        if value != default:
+            words += [f"--{option}", value]
+    for name, value in item.overrides.items():
+        words += ["--set", f"{name}={value}"]
+    for name, at in item.positions.items():
+        words += ["--set", f"{name}.at=({', '.join(repr(float(v)) for v in at)}) m"]
+    for name, value in item.faults.items():
+        words += ["--fault", f"{name}={value}"]
+    return shlex.join(words)  # with the video a sweep's run skips: a run is re-run to be seen
 
 
 def faults_supported() -> bool:

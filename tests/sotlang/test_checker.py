@@ -111,6 +111,25 @@ def test_overrides_replace_consts_with_units_checked(showcase_text: str) -> None
     assert codes(showcase_text, overrides={"d_max": "0.7 m extra"}) == ["E101", "W404"]
 
 
+def test_set_object_at_moves_where_an_object_starts(showcase_text: str) -> None:
+    def errors(text: str, overrides: dict[str, str]) -> list[sotlang.Diagnostic]:
+        return [d for d in sotlang.lint_text(text, overrides=overrides) if d.is_error]
+
+    moved = sotlang.loads(showcase_text, overrides={"ball.at": "(130, -30, 95) cm"})
+    assert moved.objects["ball"].args["at"] == pytest.approx((1.3, -0.3, 0.95))
+    exact = sotlang.loads(showcase_text, overrides={"ball.at": "(0.1234567890123457, 0, 1) m"})
+    assert exact.objects["ball"].args["at"][0] == 0.1234567890123457  # a float's repr, exactly
+    (d,) = errors(showcase_text, {"bal.at": "(1, 0, 1) m"})
+    assert d.code == "E208" and d.message == "--set names unknown object 'bal'"
+    assert d.notes[0].message == "did you mean 'ball'?"
+    assert d.source_line == "const bal.at = (1, 0, 1) m"
+    (r,) = errors(showcase_text, {"ball.radius": "3 cm"})
+    assert r.code == "E208" and r.notes[0].message == "what it can: ball.at"
+    (w,) = errors(showcase_text, {"ball.at": "(1, 0) m"})
+    assert w.code == "E302" and "found a tuple of 2 lengths" in w.message
+    assert (w.span.path, w.span.column) == ("--set ball.at", 17)  # the caret under the value
+
+
 def test_names_resolve_by_the_type_of_their_place(minimal: str) -> None:
     # 'torso' is both a joint group and a frame of Talos
     text = minimal.replace(

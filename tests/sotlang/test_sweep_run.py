@@ -5,6 +5,7 @@ seconds per sweep."""
 from __future__ import annotations
 
 import json
+import shlex
 from pathlib import Path
 
 import numpy as np
@@ -98,3 +99,21 @@ def test_a_worker_killed_mid_run_leaves_its_log_merged(
         t = log["t"]
     assert t.size > 0 and t[-1] < 60.0
     np.testing.assert_allclose(np.diff(t), 0.005)
+
+
+def test_a_run_of_a_sweep_runs_again_from_its_command(tmp_path: Path) -> None:
+    out = tmp_path / "sweep"
+    args = ["--runs", "1", "--seed", "5", "--out", str(out), "--vary", "ball.at=±10cm"]
+    assert main(["sweep", FIXTURE, *FAST, *args, "--vary", "wait=0.3s..0.6s"]) == 0
+    (entry,) = json.loads((out / "sweep.json").read_text())["runs"]
+    words = shlex.split(entry["command"])
+    assert words[:3] == ["sotlang", "run", FIXTURE]
+    assert ["--seed", str(entry["seed"])] == words[3:5]
+    again = tmp_path / "again"
+    assert main([*words[1:], "--out", str(again), "--no-video"]) == 0
+    first = np.load(out / entry["run_dir"] / "log.npz")
+    second = np.load(again / "log.npz")
+    for name in ("t", "q", "q_ref", "object/ball/world"):
+        assert np.array_equal(first[name], second[name]), name
+    ball = json.loads((again / "summary.json").read_text())
+    assert ball["seed"] == entry["seed"]
