@@ -1,6 +1,7 @@
-"""The paper's scenario on Unitree G1 (missions/g1_grasp_while_walking.sot), in the kinematic
-world with the oracle perception: the whole controller on the second robot, its three-finger
-hand, its waist turning the camera. What the run did is checked from its directory
+"""The paper's scenario on Unitree G1 (missions/g1_grasp_while_walking.sot): the whole
+controller on the second robot, its three-finger hand, its waist turning the camera, in the
+kinematic world with the oracle perception and in the default run (MuJoCo physics, rendered
+stereo images, the estimator in the loop). What the run did is checked from its directory
 (tests/e2e/intent.py), not from its outcome."""
 
 from __future__ import annotations
@@ -15,12 +16,15 @@ import sotlang
 MISSION = Path(__file__).resolve().parents[2] / "missions" / "g1_grasp_while_walking.sot"
 
 
-@pytest.fixture(scope="module")
-def g1_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("g1")
-    sotlang.run(
-        MISSION, out=out, mode="kinematic", perception="oracle", video=False, progress=False
-    )
+@pytest.fixture(
+    scope="module",
+    params=[("kinematic", "oracle"), ("dynamic", "camera")],
+    ids=["kinematic-oracle", "dynamic-camera"],
+)
+def g1_run(request, tmp_path_factory):
+    mode, perception = request.param
+    out = tmp_path_factory.mktemp(f"g1-{mode}")
+    sotlang.run(MISSION, out=out, mode=mode, perception=perception, video=False, progress=False)
     return intent.Run(out)
 
 
