@@ -35,14 +35,15 @@ import scipy.sparse as sp
 from runtime.choices import DEFAULT_QP_SOLVER
 from runtime.solvers.levels import SolverError
 
-__all__ = ["DEFAULT_QP_SOLVER", "available_qp_solvers", "solve_level"]
+__all__ = ["DAQP_PRIMAL_TOL", "DEFAULT_QP_SOLVER", "available_qp_solvers", "solve_level"]
 
 # DAQP's feasibility tolerance (default 1e-6): a bound may be exceeded by this much, and the
 # levels below start from there; tight, so that the next levels' steps see the bound as held.
 # A level's Hessian is singular (the directions its objective does not use weigh nothing):
 # DAQP then adds a proximal term and iterates; run to convergence (its default stops ~1e-6
 # short of the optimum), it returns an exact optimum of the singular QP.
-_DAQP_SETTINGS: dict[str, Any] = {"primal_tol": 1e-10, "eta_prox": 1e-14}
+DAQP_PRIMAL_TOL = 1e-10
+_DAQP_SETTINGS: dict[str, Any] = {"primal_tol": DAQP_PRIMAL_TOL, "eta_prox": 1e-14}
 _SOLVER_OPTIONS: dict[str, dict[str, Any]] = {
     "osqp": {"eps_abs": 1e-10, "eps_rel": 1e-10, "polishing": True, "max_iter": 100_000},
 }

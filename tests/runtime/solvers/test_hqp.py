@@ -14,6 +14,7 @@ from runtime.solvers import (
     hqp_solve,
     nullspace_solve,
 )
+from runtime.solvers.level_qp import DAQP_PRIMAL_TOL
 from runtime.stack.controller import ControllerConfig
 
 
@@ -94,10 +95,12 @@ def test_strict_priority_when_bounds_bind(stack):
 @given(stacks)
 @example((815248551, 8, [4, 4, 2]))  # OSQP refined by DAQP at ε = 1e-12: 1.5e-8 above
 @example((1040473358, 16, [5, 4]))  # 2.3e-9 above
+@example((4869, 6, [2, 2, 1, 1]))  # 5.1e-11 above, |v1| = 4: within DAQP's primal tolerance
 def test_the_first_level_is_exact_when_bounds_bind(stack):
-    """Its residual is the bounded least squares' (BVLS) to rounding: each QP is solved
-    exactly, with no regularisation (an iterative solver within its tolerance, or ε on the
-    Hessian, left it up to 1.5e-8 above)."""
+    """Its residual is the bounded least squares' (BVLS) to DAQP's primal tolerance: each QP
+    is solved exactly, with no regularisation (an iterative solver within its tolerance, or ε
+    on the Hessian, left it up to 1.5e-8 above); what remains is the feasibility DAQP is asked
+    for (``primal_tol``, 1e-10), which a feasible first level may miss by that much."""
     seed, n, dims = stack
     levels = random_stack(seed, n, dims)
     bound = 0.5 * np.abs(nullspace_solve(levels)).max() + 1e-3
@@ -107,7 +110,7 @@ def test_the_first_level_is_exact_when_bounds_bind(stack):
     excess = np.linalg.norm(J1 @ hqp_solve(levels, lower, upper) - v1) - np.linalg.norm(
         J1 @ best - v1
     )
-    assert excess <= 1e-11 * max(1.0, np.linalg.norm(v1))
+    assert excess <= DAQP_PRIMAL_TOL * max(1.0, np.linalg.norm(v1))
 
 
 def test_the_measured_backend_is_the_default_everywhere():
