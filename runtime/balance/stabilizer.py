@@ -37,7 +37,7 @@ import numpy as np
 import pinocchio as pin
 
 from runtime.robots.model import RobotModel
-from runtime.robots.profile import RobotProfile
+from runtime.robots.profile import BalanceSpec, RobotProfile
 
 __all__ = ["DEFAULT_STABILIZER", "Stabilizer", "StabilizerGains", "stabilizer_gains"]
 
@@ -48,10 +48,13 @@ GRAVITY = 9.81  # m/s²
 class StabilizerGains:
     """Feedback gains and bounds (see the module docstring)."""
 
-    com_p: float = 0.5  # k_p, m of pelvis shift per m of capture-point error
-    com_i: float = 8.0  # k_i, 1/s
-    max_shift: float = 0.05  # m
-    velocity_cutoff: float = 10.0  # Hz, low-pass on the measured CoM velocity
+    # defaults: a profile's without a balance section (runtime.robots.profile.BalanceSpec)
+    com_p: float = BalanceSpec.com_p  # k_p, m of pelvis shift per m of capture-point error
+    com_i: float = BalanceSpec.com_i  # k_i, 1/s
+    max_shift: float = BalanceSpec.max_shift  # m
+    velocity_cutoff: float = (
+        BalanceSpec.velocity_cutoff
+    )  # Hz, low-pass on the measured CoM velocity
     damping: float = 1e-4  # of the leg Jacobian's least-squares inverse
 
 

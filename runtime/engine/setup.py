@@ -135,9 +135,10 @@ def chained_plans(plan: MissionPlan) -> frozenset[str]:
     """The plans whose pattern is also built from :func:`chain_posture`: those a rule pushes,
     but for ``stand`` and a plan given in the world (``to``), which a push builds where it is."""
     out = set()
+    width = _step_width(plan)
     for name in plan.pushed_walks():
         spec = plan.plans[name]
-        walk = plan_from_args(spec.kind, dict(spec.args), _step_width(plan))
+        walk = plan_from_args(spec.kind, dict(spec.args), width)
         if not isinstance(walk, StandPlan) and not walk.anchored:
             out.add(name)
     return frozenset(out)
@@ -148,10 +149,11 @@ def deferred_plans(plan: MissionPlan) -> frozenset[str]:
     route depends on where a push finds the robot, so they are built then, not before the run
     (from the initial posture their goal may even be where the robot stands: nothing to walk)."""
     out = set()
+    width = _step_width(plan)
     for name, spec in plan.plans.items():
         if name in plan.initial_walks():
             continue
-        walk = plan_from_args(spec.kind, dict(spec.args), _step_width(plan))
+        walk = plan_from_args(spec.kind, dict(spec.args), width)
         if not isinstance(walk, StandPlan) and walk.anchored:
             out.add(name)
     return frozenset(out)

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from runtime.robots.profile import BalanceSpec
+
 __all__ = ["FallLimits", "FootContact", "foot_contacts", "has_fallen", "surely_standing", "zmp"]
 
 
@@ -97,8 +99,9 @@ class FallLimits:
     """The robot has fallen when its base is lower than ``min_height`` (m) or tilted more than
     ``max_tilt`` (rad) from upright."""
 
-    min_height: float = 0.6
-    max_tilt: float = math.radians(35.0)
+    # defaults: a profile's without a balance section (runtime.robots.profile.BalanceSpec)
+    min_height: float = BalanceSpec.fall_height
+    max_tilt: float = BalanceSpec.fall_tilt
 
 
 def has_fallen(base_position: np.ndarray, base_rotation: np.ndarray, limits: FallLimits) -> bool:

@@ -27,6 +27,7 @@ from dataclasses import dataclass, fields, replace
 from functools import cached_property
 from typing import Any, ClassVar, Literal
 
+from runtime.robots.profile import WalkingSpec
 from runtime.walking.errors import NothingToWalk, PlanError, PlanTooLong, StepError
 from runtime.walking.moves import SIDES, Along, Move, Shuffle, Side, Turn, other_side, pieces
 from runtime.walking.path import Path, Pose2D, Segment, dubins_path, wrap_angle
@@ -53,7 +54,7 @@ __all__ = [
 ]
 
 START = Pose2D()  # the plan's own start frame
-DEFAULT_STEP_WIDTH = 0.17  # m, a plan's nominal_width made without a robot (tests, tools)
+DEFAULT_STEP_WIDTH = WalkingSpec.step_width  # m, a plan's nominal_width made without a robot
 MAX_TURN_PER_STEP = 0.5  # rad between successive footprints
 # rad between successive footprints of a turn on the spot: the soles open by that much, and their
 # inner corners (heels or toes) come closer by about half a sole's length times it

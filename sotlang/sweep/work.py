@@ -84,11 +84,13 @@ def rerun_command(item: WorkItem) -> str:
     exactly), its mode, perception, solver and faults. It writes to a new directory of runs/
     (not the sweep's), with the video; a profile found through ``--robots`` needs the same
     ``--robots``."""
+    from runtime.run_options import RunOptions
+
     words = ["sotlang", "run", item.path, "--seed", str(item.seed)]
-    defaults = {"mode": "dynamic", "perception": "camera", "solver": "nullspace"}
-    for option, default in defaults.items():
+    defaults = RunOptions()  # what sotlang run takes without the option
+    for option in ("mode", "perception", "solver"):
         value = getattr(item, option)
-        if value != default:
+        if value != getattr(defaults, option):
             words += [f"--{option}", value]
     for name, value in item.overrides.items():
         words += ["--set", f"{name}={value}"]
